@@ -1,0 +1,97 @@
+"""Microstructure equation (eq. 2 with the closure of eq. 3).
+
+For a fixed velocity gradient L the equation is linear with constant
+coefficients in the 6 independent components a = vec(A):
+
+    da/dt = M(L) a + s(L)
+
+so a steady state is one linear solve and a transient under piecewise-constant
+L is exact through the matrix exponential of the augmented 7x7 matrix
+[[M, s], [0, 0]] (which also covers a singular M, e.g. pure rotation).
+"""
+import numpy as np
+from scipy.linalg import expm
+from scipy.integrate import solve_ivp
+from .local import closureContract, splitE
+from .tensors import I3, vec, mat, trace, ddot
+
+_BASIS = mat(np.eye(6))
+
+
+def operator(L, phi, beta):
+    """(M, s) of da/dt = M a + s for the velocity gradient L (L_ij = dv_i/dx_j)."""
+    L = np.asarray(L, dtype=float)
+    E = 0.5 * (L + L.T)
+    Ec, Ee = splitE(E)
+    B = 2.0 * E + beta * Ee
+    lin = L @ _BASIS + _BASIS @ L.T - closureContract(B, _BASIS)
+    M = vec(lin).T
+    s = vec(-beta * phi / 15.0 * (2.0 * Ec + trace(Ec) * I3))
+    return M, s
+
+
+def steadyState(L, phi, beta):
+    """Steady A under a constant L; error if the flow has no attracting steady state."""
+    M, s = operator(L, phi, beta)
+    ev = np.linalg.eigvals(M)
+    if not np.all(ev.real < 0):
+        raise ValueError(
+            f"velocity gradient {np.asarray(L).tolist()} has no attracting steady microstructure "
+            f"(largest growth rate {ev.real.max():.3g}); a flow with E = 0 leaves A unchanged")
+    return mat(np.linalg.solve(M, -s))
+
+
+def xiSteadyShear(phi, beta):
+    """Steady simple-shear jamming coordinate xi_inf(phi, beta) (rate independent, linear in phi)."""
+    L = np.zeros((3, 3))
+    L[0, 1] = 1.0
+    A = steadyState(L, phi, beta)
+    Ec, _ = splitE(0.5 * (L + L.T))
+    return float(-ddot(A, Ec) / np.sqrt(ddot(Ec, Ec)))
+
+
+def propagator(L, dt, phi, beta):
+    """7x7 exact propagator over dt for constant L, acting on [a, 1]."""
+    M, s = operator(L, phi, beta)
+    G = np.zeros((7, 7))
+    G[:6, :6] = M
+    G[:6, 6] = s
+    return expm(G * dt)
+
+
+def propagate(L, A0, times, phi, beta):
+    """Exact A(t) at the (non-decreasing) times t >= 0 under constant L, from A(0) = A0."""
+    times = np.asarray(times, dtype=float)
+    if times.size and (times[0] < 0 or np.any(np.diff(times) < 0)):
+        raise ValueError("output times must be non-negative and non-decreasing")
+    x = np.append(vec(A0), 1.0)
+    out = np.empty((times.size, 6))
+    dts = np.diff(np.concatenate([[0.0], times]))
+    cache = {}
+    for k, dt in enumerate(dts):
+        if dt > 0:
+            key = float(f"{dt:.13e}")  # uniform grids reuse one propagator
+            P = cache.get(key)
+            if P is None:
+                P = cache[key] = propagator(L, dt, phi, beta)
+            x = P @ x
+        out[k] = x[:6]
+    return mat(out)
+
+
+def integrateSmooth(Lfun, A0, times, phi, beta, method="Radau", rtol=1e-10, atol=1e-12):
+    """A(t) for a smoothly varying L(t) with a stiff scipy integrator (Jacobian M(L(t)))."""
+    def rhs(t, a):
+        M, s = operator(Lfun(t), phi, beta)
+        return M @ a + s
+
+    def jac(t, a):
+        return operator(Lfun(t), phi, beta)[0]
+
+    times = np.asarray(times, dtype=float)
+    kw = {"jac": jac} if method in ("Radau", "BDF", "LSODA") else {}
+    sol = solve_ivp(rhs, (0.0, times[-1]), vec(A0), method=method, t_eval=times,
+                    rtol=rtol, atol=atol, **kw)
+    if not sol.success:
+        raise RuntimeError(f"solve_ivp ({method}) failed: {sol.message}")
+    return mat(sol.y.T)

@@ -1,0 +1,174 @@
+"""Protocols: steady flow curve, start-up, reversal, and any piecewise-constant L(t).
+
+The microstructure is rate independent: for a given flow shape it depends on
+the strain only, so it is computed once per protocol and reused for every rate.
+"""
+import numpy as np
+from .local import splitE, jammingPoint, contactStiffness, particleStress, frictionFraction
+from .microstructure import steadyState, propagate
+from .pressure import solvePi, followBranch
+from .tensors import ddot, trace, vec
+from . import flows as _flows
+
+SIGMA_COLS = [f"Sigma_{c}" for c in ("xx", "xy", "xz", "yy", "yz", "zz")]
+NN_COLS = [f"nn_{c}" for c in ("xx", "xy", "xz", "yy", "yz", "zz")]
+
+
+def evaluate(A, L, Pi, p, flow=None):
+    """Every observable of states A (N,3,3) under gradients L (3x3 or N,3,3) at pressures Pi."""
+    L = np.broadcast_to(np.asarray(L, float), A.shape)
+    E = 0.5 * (L + np.swapaxes(L, -1, -2))
+    Ec, _ = splitE(E)
+    nEc = np.sqrt(ddot(Ec, Ec))
+    num = -ddot(A, Ec)
+    xi = np.divide(num, nEc, out=np.zeros_like(num), where=nEc > 0)
+    f = frictionFraction(Pi, p.PiStar)
+    chi = contactStiffness(xi, jammingPoint(f, p), p)
+    Sigma = particleStress(A, E, Ec, chi, p)
+    EE = ddot(E, E)
+    diss = ddot(Sigma, E)
+    out = {
+        "xi": xi, "f": f, "chi": chi, "Pi": np.asarray(Pi, float),
+        # frame-invariant reduced viscosity; equals Sigma_xy/(etaS gammaDot) in simple shear
+        "eta_r": np.divide(diss, 2 * p.etaS * EE, out=np.zeros_like(diss), where=EE > 0),
+        "Pi_over_PiStar": np.asarray(Pi, float) / p.PiStar,
+        "xi_over_xiJ1": xi / p.xiJ1,
+        "Sigma": Sigma, "A": A,
+    }
+    if flow is not None and flow.frame is not None:
+        i, j, k = flow.frame
+        S, Af = Sigma, A
+        if flow.R is not None:  # observables in the flow's own axes
+            S = flow.R.T @ Sigma @ flow.R
+            Af = flow.R.T @ A @ flow.R
+        sxy = S[..., i, j]
+        out["N1_ratio"] = (S[..., i, i] - S[..., j, j]) / sxy
+        out["N2_ratio"] = (S[..., j, j] - S[..., k, k]) / sxy
+        out["A_xy_over_trA"] = Af[..., i, j] / trace(Af)
+    return out
+
+
+def _rate(gammaDot_r, p):
+    return np.asarray(gammaDot_r, float) * p.PiStar / p.etaS
+
+
+def flowCurve(p, gammaDot_r, flow=None):
+    """Steady states at each reduced rate; every root of the pressure equation.
+
+    Returns a list of dicts (one per rate and root). A rate with no finite root
+    (shear jammed) gives one row with jammed = 1 and infinite stresses.
+    """
+    flow = flow or _flows.shear()
+    rates = np.atleast_1d(_rate(gammaDot_r, p))
+    if np.any(rates <= 0):
+        raise ValueError("gammaDot_r must be > 0 for a flow curve")
+    A1 = steadyState(flow.Lhat, p.phi, p.beta)
+    A = np.broadcast_to(A1, (rates.size, 3, 3))
+    L = rates[:, None, None] * flow.Lhat
+    E = 0.5 * (L + np.swapaxes(L, -1, -2))
+    Ec, _ = splitE(E)
+    roots, counts = solvePi(A, E, Ec, p)
+    rows = []
+    for k in range(max(1, roots.shape[1])):
+        sel = counts > k
+        if not sel.any():
+            continue
+        obs = evaluate(A[sel], L[sel], roots[sel, k], p, flow)
+        for n, idx in enumerate(np.nonzero(sel)[0]):
+            rows.append(_row(gammaDot_r, idx, obs, n, k, counts[idx], jammed=0))
+    for idx in np.nonzero(counts == 0)[0]:
+        obs = evaluate(A[idx:idx + 1], L[idx:idx + 1], np.array([np.inf]), p, flow)
+        obs = {key: (np.full_like(v, np.inf) if key not in ("xi", "xi_over_xiJ1", "A_xy_over_trA", "A")
+                     else v) for key, v in obs.items()}
+        xi = obs["xi"][0]
+        obs["f"] = np.array([np.clip((p.xiJ1 - xi) / (p.xiJ1 - p.xiJ2), 0, 1)])
+        rows.append(_row(gammaDot_r, idx, obs, 0, -1, 0, jammed=1))
+    rows.sort(key=lambda r: (r["gammaDot_r"], r["branch"]))
+    return rows
+
+
+def _row(gammaDot_r, idx, obs, n, branch, nroots, jammed):
+    r = {"gammaDot_r": float(np.atleast_1d(gammaDot_r)[idx]), "branch": branch,
+         "n_roots": int(nroots), "jammed": jammed}
+    for key in ("eta_r", "N1_ratio", "N2_ratio", "A_xy_over_trA", "xi_over_xiJ1", "f",
+                "Pi_over_PiStar", "xi", "chi"):
+        if key in obs:
+            r[key] = float(obs[key][n])
+    return r
+
+
+def isotropicState(p, flow=None):
+    """Isotropic A with the trace of the steady state of `flow` (default simple shear)."""
+    flow = flow or _flows.shear()
+    tr = trace(steadyState(flow.Lhat, p.phi, p.beta))
+    return np.eye(3) * tr / 3.0
+
+
+def _columns(strain, time, obs):
+    cols = {"time": time, "strain": strain}
+    for c, v in zip(SIGMA_COLS, vec(obs["Sigma"]).T):
+        cols[c] = v
+    for c, v in zip(NN_COLS, vec(obs["A"]).T):
+        cols[c] = v
+    for key in ("xi", "f", "chi", "Pi", "eta_r", "Pi_over_PiStar", "xi_over_xiJ1",
+                "N1_ratio", "N2_ratio", "A_xy_over_trA"):
+        if key in obs:
+            cols[key] = obs[key]
+    return cols
+
+
+def transient(p, gammaDot_r, flow, A0, strain):
+    """States at the given strains under the constant flow `flow` at rate gammaDot_r from A0."""
+    strain = np.asarray(strain, float)
+    A = propagate(flow.Lhat, A0, strain, p.phi, p.beta)  # strain-parametrised
+    rate = float(_rate(gammaDot_r, p))
+    L = rate * flow.Lhat
+    E = 0.5 * (L + L.T)
+    Ec, _ = splitE(E)
+    Eb = np.broadcast_to(E, A.shape)
+    roots, counts = solvePi(A, Eb, np.broadcast_to(Ec, A.shape), p)
+    Pi = followBranch(roots, counts, p.PiStar, label=lambda k: f"strain {strain[k]:.6g}")
+    return _columns(strain, strain / rate, evaluate(A, L, Pi, p, flow))
+
+
+def startup(p, gammaDot_r, flow=None, strain=None, A0=None):
+    """Start-up from an isotropic state (trace of steady shear unless A0 is given)."""
+    flow = flow or _flows.shear()
+    strain = np.linspace(0, 5, 501) if strain is None else strain
+    A0 = isotropicState(p) if A0 is None else A0
+    return transient(p, gammaDot_r, flow, A0, strain)
+
+
+def reversal(p, gammaDot_r, flow=None, strain=None):
+    """Pre-shear at -gammaDot to steady state, then +gammaDot from strain 0."""
+    flow = flow or _flows.shear()
+    strain = np.linspace(0, 2, 500) if strain is None else strain
+    A0 = steadyState(-flow.Lhat, p.phi, p.beta)
+    return transient(p, gammaDot_r, flow, A0, strain)
+
+
+def history(p, segments, A0, nOut=50):
+    """Piecewise-constant L(t): segments = [(duration, L 3x3), ...]; nOut points per segment.
+
+    Times and L are physical (1/s with etaS, PiStar as given). Returns columns.
+    """
+    A_all, L_all, t_all, g_all = [], [], [], []
+    t0, g0, A = 0.0, 0.0, np.asarray(A0, float)
+    for k, (dur, L) in enumerate(segments):
+        L = np.asarray(L, float)
+        E = 0.5 * (L + L.T)
+        rate = np.sqrt(2 * ddot(E, E))
+        tl = np.linspace(0, dur, nOut + 1)[1:] if k else np.linspace(0, dur, nOut + 1)
+        As = propagate(L, A, tl, p.phi, p.beta)
+        A_all.append(As)
+        L_all.append(np.broadcast_to(L, As.shape))
+        t_all.append(t0 + tl)
+        g_all.append(g0 + rate * tl)
+        A, t0, g0 = As[-1], t0 + dur, g0 + rate * dur
+    A, L = np.concatenate(A_all), np.concatenate(L_all)
+    t, g = np.concatenate(t_all), np.concatenate(g_all)
+    E = 0.5 * (L + np.swapaxes(L, -1, -2))
+    Ec, _ = splitE(E)
+    roots, counts = solvePi(A, E, Ec, p)
+    Pi = followBranch(roots, counts, p.PiStar, label=lambda k: f"time {t[k]:.6g}")
+    return _columns(g, t, evaluate(A, L, Pi, p))
