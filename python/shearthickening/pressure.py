@@ -59,9 +59,11 @@ def solvePiReduced(ul, bb, xi, p):
     fmax = np.clip((p.xiJ1 - xi) / span, 0.0, 1.0)
     with np.errstate(divide="ignore"):
         uJam = np.where(fmax > 0, -1.0 / np.log(np.where(fmax > 0, fmax, 0.5)), 0.0)
-    uHi = np.where(bounded, np.maximum(um0, um1), uJam)
+    # bounded: g(u) >= u - max(u_model) > 0 just past the top, so a small margin makes the end positive
+    uHi = np.where(bounded, np.maximum(um0, um1) * (1 + 1e-9), uJam)
     uMin = np.where(bounded, np.minimum(um0, um1), um0)
-    uLo = np.where(uMin > 0, uMin, _U_FLOOR)
+    # likewise g(u) <= u - min(u_model) < 0 just below the bottom (when that bottom is positive)
+    uLo = np.where(uMin > 0, uMin * (1 - 1e-9), _U_FLOOR)
     scan = (uHi > uLo) & (uHi > 0)
 
     roots = [[] for _ in range(N)]

@@ -77,11 +77,12 @@ def flowCurve(p, gammaDot_r, flow=None):
         for n, idx in enumerate(np.nonzero(sel)[0]):
             rows.append(_row(gammaDot_r, idx, obs, n, k, counts[idx], jammed=0))
     for idx in np.nonzero(counts == 0)[0]:
-        obs = evaluate(A[idx:idx + 1], L[idx:idx + 1], np.array([np.inf]), p, flow)
-        obs = {key: (np.full_like(v, np.inf) if key not in ("xi", "xi_over_xiJ1", "A_xy_over_trA", "A")
-                     else v) for key, v in obs.items()}
-        xi = obs["xi"][0]
-        obs["f"] = np.array([np.clip((p.xiJ1 - xi) / (p.xiJ1 - p.xiJ2), 0, 1)])
+        # shear jammed: the microstructure is finite, every stress is infinite
+        obs = evaluate(A[idx:idx + 1], L[idx:idx + 1], np.zeros(1), p, flow)
+        xi = obs["xi"]
+        for key in ("eta_r", "N1_ratio", "N2_ratio", "Pi_over_PiStar", "chi"):
+            obs[key] = np.full(1, np.inf)
+        obs["f"] = np.clip((p.xiJ1 - xi) / (p.xiJ1 - p.xiJ2), 0, 1)  # where chi diverges
         rows.append(_row(gammaDot_r, idx, obs, 0, -1, 0, jammed=1))
     rows.sort(key=lambda r: (r["gammaDot_r"], r["branch"]))
     return rows
