@@ -107,3 +107,14 @@ def test_history_matches_single_protocols_and_no_flow_segment():
          [h["nn_xz"][40], h["nn_yz"][40], h["nn_zz"][40]]]), rate * (h["time"][last] - 15))
     assert np.allclose(ref["eta_r"], h["eta_r"][last], rtol=1e-10)
     assert not np.allclose(A_rest[0, 1], h["nn_xy"][40])
+
+
+def test_own_expm_matches_scipy():
+    from scipy.linalg import expm as scipyExpm
+    from shearthickening.microstructure import expm
+    rng = np.random.default_rng(3)
+    for scale in (1e-6, 0.1, 3.0, 40.0):
+        G = rng.normal(size=(7, 7)) * scale
+        ref = scipyExpm(G)
+        # scaling and squaring loses about k bits for 2^k squarings: allow 1e-12 relative
+        assert np.abs(expm(G) - ref).max() <= 1e-12 * np.abs(ref).max()

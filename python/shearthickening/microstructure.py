@@ -10,7 +10,6 @@ L is exact through the matrix exponential of the augmented 7x7 matrix
 [[M, s], [0, 0]] (which also covers a singular M, e.g. pure rotation).
 """
 import numpy as np
-from scipy.linalg import expm
 from scipy.integrate import solve_ivp
 from .local import closureContract, splitE
 from .tensors import I3, vec, mat, trace, ddot
@@ -50,6 +49,22 @@ def xiSteadyShear(phi, beta):
     return float(-ddot(A, Ec) / np.sqrt(ddot(Ec, Ec)))
 
 
+def expm(G):
+    """Matrix exponential by scaling and squaring of a Taylor series (7x7: cheaper than scipy's
+    general Pade for these small matrices; accurate to a few ulp, checked against scipy in the tests)."""
+    norm = np.abs(G).sum(axis=0).max()
+    k = max(0, int(np.ceil(np.log2(norm / 0.25)))) if norm > 0.25 else 0
+    X = G / 2.0 ** k
+    term = np.eye(G.shape[0])
+    out = term.copy()
+    for n in range(1, 20):  # ||X|| <= 1/4: 0.25^19/19! is far below machine precision
+        term = term @ X / n
+        out += term
+    for _ in range(k):
+        out = out @ out
+    return out
+
+
 def propagator(L, dt, phi, beta):
     """7x7 exact propagator over dt for constant L, acting on [a, 1]."""
     M, s = operator(L, phi, beta)
@@ -70,10 +85,9 @@ def propagate(L, A0, times, phi, beta):
     cache = {}
     for k, dt in enumerate(dts):
         if dt > 0:
-            key = float(f"{dt:.13e}")  # uniform grids reuse one propagator
-            P = cache.get(key)
+            P = cache.get(dt)  # a uniform grid has only a few distinct steps
             if P is None:
-                P = cache[key] = propagator(L, dt, phi, beta)
+                P = cache[dt] = propagator(L, dt, phi, beta)
             x = P @ x
         out[k] = x[:6]
     return mat(out)

@@ -15,9 +15,10 @@ Roots:
   fmax = (xiJ1 - xi)/(xiJ1 - xiJ2), i.e. at u_jam = -1/ln(fmax), where g -> -inf:
   an even number of roots, none meaning shear jamming.
 All roots are found by scanning g on a log grid (plus points clustered at the
-upper end) and bisecting every sign change to machine precision. Two roots
-closer than one grid cell (a relative spacing of about 10 % in Pi) would be
-missed; this only happens at the fold of an S-shaped flow curve.
+upper end) and refining every sign change to machine precision (vectorised
+Illinois iteration). Two roots closer than one grid cell (1/63 of the scanned
+range in log Pi) would be missed; this only happens at the fold of an
+S-shaped flow curve, where the two roots merge.
 
 Branch rule: with no history the smallest root (the state reached by raising
 the stress from rest); in a transient the root nearest the previous one in
@@ -27,8 +28,9 @@ import numpy as np
 from .local import contactStiffness, jammingPoint
 from .tensors import ddot
 
-N_GRID = 160
-_JAM_CLUSTER = 1.0 - 10.0 ** -np.arange(1, 16)
+N_GRID = 64
+_T = np.linspace(0.0, 1.0, N_GRID)
+_LOG_CLUSTER = np.log1p(-10.0 ** -np.arange(1, 16))  # points piling up at the upper end
 _U_FLOOR = 1.0 / 800.0  # exp(-800) underflows: f = 0 exactly below this u
 
 
@@ -36,11 +38,34 @@ class JammingError(RuntimeError):
     """No finite-stiffness root: the state is shear jammed (xi >= xiJ(f))."""
 
 
-def _uModel(u, ul, bb, xi, p):
-    with np.errstate(divide="ignore", over="ignore"):
-        f = np.where(u > 0, np.exp(-1.0 / np.where(u > 0, u, 1.0)), 0.0)
-    chi = contactStiffness(xi, jammingPoint(f, p), p)
-    return ul + np.where(bb == 0, 0.0, bb * chi)
+def _g(s, ul, bb, xi, p):
+    """g at u = exp(s) > 0 (the scan's variable is s = log u); inlined for speed."""
+    u = np.exp(s)
+    xiJ = p.xiJ1 - np.exp(-1.0 / u) * (p.xiJ1 - p.xiJ2)
+    gap = 1.0 - xi / xiJ
+    with np.errstate(divide="ignore"):
+        chi = np.where(gap > 0, p.chi0 / (gap * gap), np.inf)
+    if p.chiMax is not None:
+        chi = np.minimum(chi, p.chiMax)
+    return u - ul - np.where(bb == 0, 0.0, bb * chi)
+
+
+def _illinois(a, b, ga, gb, args, p, maxIter=200):
+    """Vectorised Illinois (modified regula falsi) on brackets [a, b] with ga, gb of opposite sign."""
+    for _ in range(maxIter):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            c = np.where(np.isfinite(ga) & np.isfinite(gb), b - gb * (b - a) / (gb - ga), 0.5 * (a + b))
+        bad = ~((c > np.minimum(a, b)) & (c < np.maximum(a, b)))
+        c = np.where(bad, 0.5 * (a + b), c)
+        gc = _g(c, *args, p)
+        same = np.sign(gc) == np.sign(gb)
+        # the end that is kept twice in a row is halved (Illinois), which keeps convergence superlinear
+        ga = np.where(same, ga * 0.5, gb)
+        a = np.where(same, a, b)
+        b, gb = c, gc
+        if np.all((np.abs(b - a) <= 4e-16 * np.maximum(1.0, np.abs(b))) | (gc == 0)):
+            break
+    return b
 
 
 def solvePiReduced(ul, bb, xi, p):
@@ -66,41 +91,32 @@ def solvePiReduced(ul, bb, xi, p):
     uLo = np.where(uMin > 0, uMin * (1 - 1e-9), _U_FLOOR)
     scan = (uHi > uLo) & (uHi > 0)
 
-    roots = [[] for _ in range(N)]
-    for i in np.nonzero(nonPos)[0]:
-        roots[i].append(um0[i])
+    st_all, u_all = [np.nonzero(nonPos)[0]], [um0[nonPos]]
     idx = np.nonzero(scan)[0]
     if idx.size:
         lo, hi = np.log(uLo[idx]), np.log(uHi[idx])
-        t = np.linspace(0.0, 1.0, N_GRID)
-        s = lo[:, None] + (hi - lo)[:, None] * t
-        s = np.concatenate([s, hi[:, None] + np.log(_JAM_CLUSTER)[None, :]], axis=1)
+        s = lo[:, None] + (hi - lo)[:, None] * _T[None, :]
+        s = np.concatenate([s, hi[:, None] + _LOG_CLUSTER[None, :]], axis=1)
         s = np.sort(np.maximum(s, lo[:, None]), axis=1)
-        g = np.exp(s) - _uModel(np.exp(s), ul[idx, None], bb[idx, None], xi[idx, None], p)
+        args = (ul[idx, None], bb[idx, None], xi[idx, None])
+        g = _g(s, *args, p)
         sg = np.sign(g)
-        exact = sg == 0
         cross = sg[:, :-1] * sg[:, 1:] < 0
         r_i, c_i = np.nonzero(cross)
-        a, b = s[r_i, c_i], s[r_i, c_i + 1]
-        ga = g[r_i, c_i]
         st = idx[r_i]
-        for _ in range(64):  # bisection in log u to machine precision
-            m = 0.5 * (a + b)
-            gm = np.exp(m) - _uModel(np.exp(m), ul[st], bb[st], xi[st], p)
-            left = np.sign(gm) == np.sign(ga)
-            a = np.where(left, m, a)
-            ga = np.where(left, gm, ga)
-            b = np.where(left, b, m)
-        for k, u in zip(st, np.exp(0.5 * (a + b))):
-            roots[k].append(u)
-        for r, c in zip(*np.nonzero(exact)):
-            roots[idx[r]].append(np.exp(s[r, c]))
-    counts = np.array([len(r) for r in roots], dtype=int)
+        root = _illinois(s[r_i, c_i], s[r_i, c_i + 1], g[r_i, c_i], g[r_i, c_i + 1],
+                         (ul[st], bb[st], xi[st]), p)
+        r0, c0 = np.nonzero(sg == 0)  # a grid point that is a root exactly
+        st_all += [st, idx[r0]]
+        u_all += [np.exp(root), np.exp(s[r0, c0])]
+    st_cat, u_cat = np.concatenate(st_all), np.concatenate(u_all)
+    counts = np.bincount(st_cat, minlength=N)
     K = max(1, counts.max(initial=0))
     out = np.full((N, K), np.nan)
-    for i, r in enumerate(roots):
-        if r:
-            out[i, :len(r)] = np.sort(r)
+    order = np.lexsort((u_cat, st_cat))
+    st_cat, u_cat = st_cat[order], u_cat[order]
+    slot = np.arange(st_cat.size) - np.searchsorted(st_cat, st_cat)
+    out[st_cat, slot] = u_cat
     return out, counts
 
 
