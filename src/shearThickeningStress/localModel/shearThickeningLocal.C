@@ -1,0 +1,744 @@
+#include "shearThickeningLocal.H"
+#include "error.H"
+
+namespace Foam
+{
+namespace shearThickeningLocal
+{
+
+// * * * * * * * * * * * * * * * Closure, kinematics  * * * * * * * * * * * //
+
+symmTensor closureContract(const symmTensor& B, const symmTensor& A)
+{
+    const scalar trA = tr(A);
+    const scalar trB = tr(B);
+    return
+        (-trA/35.0)*(trB*symmTensor::I + 2.0*B)
+      + (1.0/7.0)*(trB*A + 2.0*twoSymm(B & A) + (A && B)*symmTensor::I);
+}
+
+
+void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee)
+{
+    // Cyclic Jacobi: each rotation zeroes one off-diagonal entry; converges
+    // quadratically and handles repeated eigenvalues without special cases
+    scalar a[3][3] =
+    {
+        {E.xx(), E.xy(), E.xz()},
+        {E.xy(), E.yy(), E.yz()},
+        {E.xz(), E.yz(), E.zz()}
+    };
+    scalar v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+
+    for (label sweep = 0; sweep < 50; ++sweep)
+    {
+        const scalar off = sqr(a[0][1]) + sqr(a[0][2]) + sqr(a[1][2]);
+        const scalar diag = sqr(a[0][0]) + sqr(a[1][1]) + sqr(a[2][2]);
+        if (off == 0 || off < 1e-34*diag)
+        {
+            break;
+        }
+        for (label p = 0; p < 2; ++p)
+        {
+            for (label q = p + 1; q < 3; ++q)
+            {
+                const scalar apq = a[p][q];
+                if (apq == 0)
+                {
+                    continue;
+                }
+                const scalar theta = (a[q][q] - a[p][p])/(2.0*apq);
+                scalar t;
+                if (mag(theta) > 1e150)
+                {
+                    t = 0.5/theta;
+                }
+                else
+                {
+                    t = sign(theta)/(mag(theta) + Foam::sqrt(sqr(theta) + 1));
+                }
+                const scalar c = 1.0/Foam::sqrt(sqr(t) + 1);
+                const scalar s = t*c;
+
+                // a <- J^T a J on rows/columns p, q
+                for (label k = 0; k < 3; ++k)
+                {
+                    const scalar akp = a[k][p], akq = a[k][q];
+                    a[k][p] = c*akp - s*akq;
+                    a[k][q] = s*akp + c*akq;
+                }
+                for (label k = 0; k < 3; ++k)
+                {
+                    const scalar apk = a[p][k], aqk = a[q][k];
+                    a[p][k] = c*apk - s*aqk;
+                    a[q][k] = s*apk + c*aqk;
+                }
+                a[p][q] = a[q][p] = 0;
+                for (label k = 0; k < 3; ++k)
+                {
+                    const scalar vkp = v[k][p], vkq = v[k][q];
+                    v[k][p] = c*vkp - s*vkq;
+                    v[k][q] = s*vkp + c*vkq;
+                }
+            }
+        }
+    }
+
+    Ec = Zero;
+    Ee = Zero;
+    for (label k = 0; k < 3; ++k)
+    {
+        const vector e(v[0][k], v[1][k], v[2][k]);
+        const symmTensor ee(sqr(e));
+        if (a[k][k] < 0)
+        {
+            Ec += a[k][k]*ee;
+        }
+        else if (a[k][k] > 0)
+        {
+            Ee += a[k][k]*ee;
+        }
+    }
+}
+
+
+scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec)
+{
+    const scalar magEc = Foam::sqrt(Ec && Ec);
+    if (magEc <= VSMALL)
+    {
+        return 0;
+    }
+    return -(A && Ec)/magEc;
+}
+
+
+scalar frictionFraction(const scalar Pi, const scalar PiStar)
+{
+    return Pi > 0 ? Foam::exp(-PiStar/Pi) : 0;
+}
+
+
+scalar jammingPoint(const scalar f, const parameters& p)
+{
+    return (1 - f)*p.xiJ1 + f*p.xiJ2;
+}
+
+
+scalar contactStiffness(const scalar xi, const scalar xiJ, const scalar chi0)
+{
+    const scalar w = 1 - xi/xiJ;
+    // w below 1e-100 would overflow chi: treat as jammed
+    if (!(w > 1e-100))
+    {
+        return jammedChi;
+    }
+    return chi0/sqr(w);
+}
+
+
+scalar cappedStiffness(const scalar xi, const scalar xiJ, const parameters& p)
+{
+    const scalar chi = contactStiffness(xi, xiJ, p.chi0);
+    return p.limit ? min(chi, p.chiMax) : chi;
+}
+
+
+symmTensor particleStress
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const symmTensor& Ec,
+    const scalar chi,
+    const scalar nuS,
+    const parameters& p
+)
+{
+    return nuS*(p.alpha*closureContract(E, A) + chi*closureContract(Ec, A));
+}
+
+
+scalar particlePressure
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const scalar xi,
+    const scalar magEc,
+    const scalar chi,
+    const scalar nuS,
+    const parameters& p
+)
+{
+    return (nuS/3.0)*(-p.alpha*(A && E) + chi*xi*magEc);
+}
+
+
+// * * * * * * * * * * * * * * Particle pressure solve * * * * * * * * * * * //
+
+namespace
+{
+
+// G(Pi) = Pi - Pi_model(f(Pi)) = Pi - c0 - c1 chi(f(Pi)), c1 > 0
+struct pressureFunction
+{
+    scalar c0, c1, xi;
+    const parameters& p;
+
+    // value of G; jammed (chi infinite) returns a negative sentinel
+    scalar G(const scalar Pi, bool& jammed) const
+    {
+        const scalar chi =
+            cappedStiffness(xi, jammingPoint(frictionFraction(Pi, p.PiStar), p), p);
+        jammed = (chi >= jammedChi);
+        return jammed ? -1 : Pi - c0 - c1*chi;
+    }
+
+    // dG/du with u = ln Pi (Pi > 0)
+    scalar dGdu(const scalar Pi) const
+    {
+        const scalar f = frictionFraction(Pi, p.PiStar);
+        const scalar xiJ = jammingPoint(f, p);
+        const scalar chi = contactStiffness(xi, xiJ, p.chi0);
+        scalar dPmdPi = 0;
+        if (chi < jammedChi && !(p.limit && chi > p.chiMax))
+        {
+            const scalar w = 1 - xi/xiJ;
+            const scalar dchidxiJ = -2*chi/w*xi/sqr(xiJ);
+            const scalar dfdPi = f*p.PiStar/sqr(Pi);
+            dPmdPi = c1*dchidxiJ*(p.xiJ2 - p.xiJ1)*dfdPi;
+        }
+        return Pi*(1 - dPmdPi);
+    }
+
+    // signed test value at u (jammed counts as negative)
+    scalar Gu(const scalar u) const
+    {
+        bool j;
+        return G(Foam::exp(u), j);
+    }
+
+    // Root in [ua, ub] (sign change) by Newton safeguarded with bisection
+    scalar root(scalar ua, scalar ub, scalar ga) const
+    {
+        scalar u = 0.5*(ua + ub);
+        for (label iter = 0; iter < 200; ++iter)
+        {
+            bool jam;
+            const scalar Pi = Foam::exp(u);
+            const scalar g = G(Pi, jam);
+            if (g == 0)
+            {
+                return u;
+            }
+            if ((g < 0) == (ga < 0))
+            {
+                ua = u;
+                ga = g;
+            }
+            else
+            {
+                ub = u;
+            }
+            if (mag(ub - ua) < 1e-14*max(1, mag(u)))
+            {
+                break;
+            }
+            scalar uNew = 0.5*(ua + ub);
+            if (!jam)
+            {
+                const scalar d = dGdu(Pi);
+                if (d != 0)
+                {
+                    const scalar uN = u - g/d;
+                    if ((uN - ua)*(uN - ub) < 0)
+                    {
+                        uNew = uN;
+                        if (mag(uN - u) < 1e-15*max(1, mag(u)))
+                        {
+                            return uN;
+                        }
+                    }
+                }
+            }
+            u = uNew;
+        }
+        return u;
+    }
+};
+
+} // End anonymous namespace
+
+
+pressureState solvePressure
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const symmTensor& Ec,
+    const scalar nuS,
+    const scalar PiPrev,
+    const bool havePrev,
+    const parameters& p
+)
+{
+    pressureState st{0, 0, p.xiJ1, p.chi0, false, false};
+
+    const scalar magEc = Foam::sqrt(Ec && Ec);
+    const scalar xi = jammingCoordinate(A, Ec);
+    const scalar c0 = -(nuS/3.0)*p.alpha*(A && E);
+    const scalar c1 = (nuS/3.0)*xi*magEc;
+
+    auto finish = [&](const scalar Pi)
+    {
+        st.Pi = Pi;
+        st.f = frictionFraction(Pi, p.PiStar);
+        st.xiJ = jammingPoint(st.f, p);
+        const scalar raw = contactStiffness(xi, st.xiJ, p.chi0);
+        st.chi = p.limit ? min(raw, p.chiMax) : raw;
+        st.limited = p.limit && raw > p.chiMax;
+        st.jammed = st.chi >= jammedChi;
+        return st;
+    };
+
+    // No contact contribution (no compression or xi = 0): Pi = c0 exactly
+    if (c1 == 0)
+    {
+        return finish(c0);
+    }
+
+    const scalar chiAt0 = cappedStiffness(xi, p.xiJ1, p);
+    const scalar chiAt1 = cappedStiffness(xi, p.xiJ2, p);
+
+    // xi < 0 is unphysical (A not positive) but handled: G is then
+    // monotone increasing, one root between the f = 0 and f = 1 values
+    if (c1 < 0)
+    {
+        scalar a = min(c0 + c1*chiAt0, c0 + c1*chiAt1);
+        scalar b = max(c0 + c1*chiAt0, c0 + c1*chiAt1);
+        bool j;
+        pressureFunction pf{c0, c1, xi, p};
+        for (label i = 0; i < 200 && b - a > 1e-15*max(mag(a), mag(b)); ++i)
+        {
+            const scalar m = 0.5*(a + b);
+            (pf.G(m, j) < 0 ? a : b) = m;
+        }
+        return finish(0.5*(a + b));
+    }
+
+    if (chiAt0 >= jammedChi)
+    {
+        // Jammed even without friction (xi >= xiJ1)
+        finish(0);
+        st.jammed = true;
+        return st;
+    }
+
+    const scalar Pm0 = c0 + c1*chiAt0;
+    const bool nonPositiveRoot = (Pm0 <= 0);
+
+    // Bracket for positive roots in u = ln Pi
+    scalar PiHi;
+    if (chiAt1 < jammedChi)
+    {
+        PiHi = c0 + c1*chiAt1;
+    }
+    else
+    {
+        // chi diverges at f = fmax < 1: Pi_jam = -PiStar/ln(fmax)
+        const scalar fmax =
+            min((p.xiJ1 - xi)/(p.xiJ1 - p.xiJ2), 1 - 1e-15);
+        PiHi = -p.PiStar/Foam::log(fmax);
+    }
+    const scalar PiLo = (Pm0 > 0) ? Pm0 : 1e-3*p.PiStar;
+
+    pressureFunction pf{c0, c1, xi, p};
+    bool haveBracket = (PiHi > PiLo);
+    const scalar uLo = haveBracket ? Foam::log(PiLo) : 0;
+    const scalar uHi = haveBracket ? Foam::log(PiHi) : 0;
+
+    if (haveBracket && havePrev && PiPrev > 0)
+    {
+        // Nearest root: expand symmetric steps around ln PiPrev
+        const scalar u0 = min(max(Foam::log(PiPrev), uLo), uHi);
+        const scalar g0 = pf.Gu(u0);
+        if (g0 == 0)
+        {
+            return finish(Foam::exp(u0));
+        }
+        scalar uUp = u0, gUp = g0, uDn = u0, gDn = g0;
+        scalar h = 1e-4;
+        while (uUp < uHi || uDn > uLo)
+        {
+            scalar rootUp = -1, rootDn = -1;
+            bool foundUp = false, foundDn = false;
+            if (uUp < uHi)
+            {
+                const scalar u1 = min(u0 + h, uHi);
+                const scalar g1 = pf.Gu(u1);
+                if ((g1 < 0) != (gUp < 0) || g1 == 0)
+                {
+                    rootUp = pf.root(uUp, u1, gUp);
+                    foundUp = true;
+                }
+                uUp = u1;
+                gUp = g1;
+            }
+            if (uDn > uLo)
+            {
+                const scalar u1 = max(u0 - h, uLo);
+                const scalar g1 = pf.Gu(u1);
+                if ((g1 < 0) != (gDn < 0) || g1 == 0)
+                {
+                    rootDn = pf.root(u1, uDn, g1);
+                    foundDn = true;
+                }
+                uDn = u1;
+                gDn = g1;
+            }
+            if (foundUp || foundDn)
+            {
+                scalar u;
+                if (foundUp && foundDn)
+                {
+                    u = (rootUp - u0 <= u0 - rootDn) ? rootUp : rootDn;
+                }
+                else
+                {
+                    u = foundUp ? rootUp : rootDn;
+                }
+                return finish(Foam::exp(u));
+            }
+            h *= 2;
+        }
+        // No positive root: fall through to the non-positive one
+    }
+    else if (!nonPositiveRoot && haveBracket)
+    {
+        // Smallest positive root: scan upwards from PiLo
+        const label n = 200;
+        scalar ua = uLo, ga = pf.Gu(uLo);
+        if (ga == 0)
+        {
+            return finish(PiLo);
+        }
+        for (label i = 1; i <= n; ++i)
+        {
+            const scalar ub = uLo + (uHi - uLo)*i/n;
+            const scalar gb = pf.Gu(ub);
+            if ((gb < 0) != (ga < 0) || gb == 0)
+            {
+                return finish(Foam::exp(pf.root(ua, ub, ga)));
+            }
+            ua = ub;
+            ga = gb;
+        }
+    }
+
+    if (nonPositiveRoot)
+    {
+        return finish(Pm0);
+    }
+
+    // No root with finite chi: shear jammed
+    finish(PiHi);
+    st.jammed = true;
+    return st;
+}
+
+
+// * * * * * * * * * * * * * * * Microstructure  * * * * * * * * * * * * * //
+
+namespace
+{
+
+// Linear part of the right-hand side, applied to A
+inline symmTensor linearRate
+(
+    const symmTensor& A,
+    const tensor& L,
+    const symmTensor& E,
+    const symmTensor& Ee,
+    const scalar beta
+)
+{
+    return twoSymm(L & A) - 2.0*closureContract(E, A)
+      - beta*closureContract(Ee, A);
+}
+
+inline symmTensor sourceRate(const symmTensor& Ec, const parameters& p)
+{
+    return (-p.beta*p.phi/15.0)*(2.0*Ec + tr(Ec)*symmTensor::I);
+}
+
+} // End anonymous namespace
+
+
+void microstructureSystem
+(
+    const tensor& L,
+    const parameters& p,
+    Mat6& M,
+    Vec6& s
+)
+{
+    const symmTensor E(symm(L));
+    symmTensor Ec, Ee;
+    splitE(E, Ec, Ee);
+
+    for (direction j = 0; j < 6; ++j)
+    {
+        symmTensor ej(Zero);
+        ej.component(j) = 1;
+        const symmTensor col(linearRate(ej, L, E, Ee, p.beta));
+        for (direction i = 0; i < 6; ++i)
+        {
+            M[i][j] = col.component(i);
+        }
+    }
+    const symmTensor src(sourceRate(Ec, p));
+    for (direction i = 0; i < 6; ++i)
+    {
+        s[i] = src.component(i);
+    }
+}
+
+
+symmTensor microstructureRate
+(
+    const symmTensor& A,
+    const tensor& L,
+    const parameters& p
+)
+{
+    const symmTensor E(symm(L));
+    symmTensor Ec, Ee;
+    splitE(E, Ec, Ee);
+    return linearRate(A, L, E, Ee, p.beta) + sourceRate(Ec, p);
+}
+
+
+void expm(const scalar* X, scalar* expX, const label n)
+{
+    // 1-norm for the scaling
+    scalar nrm = 0;
+    for (label j = 0; j < n; ++j)
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i)
+        {
+            c += mag(X[i*n + j]);
+        }
+        nrm = max(nrm, c);
+    }
+    label sq = 0;
+    while (nrm > 0.5 && sq < 60)
+    {
+        nrm *= 0.5;
+        ++sq;
+    }
+    const scalar scale = Foam::pow(2.0, -sq);
+
+    scalar Y[49], R[49], T[49];
+    for (label k = 0; k < n*n; ++k)
+    {
+        Y[k] = X[k]*scale;
+    }
+
+    // Horner: R = I + Y/12 (I + Y/11 (... (I + Y/1)))... from the inside
+    for (label k = 0; k < n*n; ++k)
+    {
+        R[k] = (k % (n + 1) == 0) ? 1 : 0;
+    }
+    for (label deg = 12; deg >= 1; --deg)
+    {
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j)
+            {
+                scalar sum = 0;
+                for (label k = 0; k < n; ++k)
+                {
+                    sum += Y[i*n + k]*R[k*n + j];
+                }
+                T[i*n + j] = sum/deg + (i == j ? 1 : 0);
+            }
+        }
+        for (label k = 0; k < n*n; ++k)
+        {
+            R[k] = T[k];
+        }
+    }
+
+    for (label q = 0; q < sq; ++q)
+    {
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j)
+            {
+                scalar sum = 0;
+                for (label k = 0; k < n; ++k)
+                {
+                    sum += R[i*n + k]*R[k*n + j];
+                }
+                T[i*n + j] = sum;
+            }
+        }
+        for (label k = 0; k < n*n; ++k)
+        {
+            R[k] = T[k];
+        }
+    }
+
+    for (label k = 0; k < n*n; ++k)
+    {
+        expX[k] = R[k];
+    }
+}
+
+
+bool solveDense(const scalar* a, const scalar* b, scalar* x, const label n)
+{
+    scalar m[49], r[7];
+    for (label k = 0; k < n*n; ++k) m[k] = a[k];
+    for (label k = 0; k < n; ++k) r[k] = b[k];
+
+    scalar amax = 0;
+    for (label k = 0; k < n*n; ++k) amax = max(amax, mag(m[k]));
+
+    for (label c = 0; c < n; ++c)
+    {
+        label piv = c;
+        for (label i = c + 1; i < n; ++i)
+        {
+            if (mag(m[i*n + c]) > mag(m[piv*n + c])) piv = i;
+        }
+        if (!(mag(m[piv*n + c]) > 1e-14*amax))
+        {
+            return false;
+        }
+        if (piv != c)
+        {
+            for (label j = 0; j < n; ++j)
+            {
+                Swap(m[c*n + j], m[piv*n + j]);
+            }
+            Swap(r[c], r[piv]);
+        }
+        for (label i = c + 1; i < n; ++i)
+        {
+            const scalar fct = m[i*n + c]/m[c*n + c];
+            if (fct == 0) continue;
+            for (label j = c; j < n; ++j)
+            {
+                m[i*n + j] -= fct*m[c*n + j];
+            }
+            r[i] -= fct*r[c];
+        }
+    }
+    for (label i = n - 1; i >= 0; --i)
+    {
+        scalar sum = r[i];
+        for (label j = i + 1; j < n; ++j) sum -= m[i*n + j]*x[j];
+        x[i] = sum/m[i*n + i];
+    }
+    return true;
+}
+
+
+symmTensor advanceExact
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const scalar dt,
+    const parameters& p
+)
+{
+    Mat6 M;
+    Vec6 s;
+    microstructureSystem(L, p, M, s);
+
+    // [[M s],[0 0]] dt: its exponential carries the forced response too
+    scalar X[49] = {0}, eX[49];
+    for (label i = 0; i < 6; ++i)
+    {
+        for (label j = 0; j < 6; ++j) X[i*7 + j] = M[i][j]*dt;
+        X[i*7 + 6] = s[i]*dt;
+    }
+    expm(X, eX, 7);
+
+    symmTensor A(Zero);
+    for (direction i = 0; i < 6; ++i)
+    {
+        scalar sum = eX[i*7 + 6];
+        for (direction j = 0; j < 6; ++j) sum += eX[i*7 + j]*A0.component(j);
+        A.component(i) = sum;
+    }
+    return A;
+}
+
+
+symmTensor advanceImplicit
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const scalar dt,
+    const parameters& p
+)
+{
+    Mat6 M;
+    Vec6 s;
+    microstructureSystem(L, p, M, s);
+
+    scalar a[36], b[6], x[6];
+    for (label i = 0; i < 6; ++i)
+    {
+        for (label j = 0; j < 6; ++j) a[i*6 + j] = (i == j ? 1 : 0) - dt*M[i][j];
+        b[i] = A0.component(i) + dt*s[i];
+    }
+    if (!solveDense(a, b, x, 6))
+    {
+        FatalErrorInFunction
+            << "Singular backward-Euler matrix for L = " << L
+            << " dt = " << dt << abort(FatalError);
+    }
+    symmTensor A;
+    for (direction i = 0; i < 6; ++i) A.component(i) = x[i];
+    return A;
+}
+
+
+symmTensor steadyMicrostructure(const tensor& L, const parameters& p)
+{
+    Mat6 M;
+    Vec6 s;
+    microstructureSystem(L, p, M, s);
+    scalar a[36], b[6], x[6];
+    for (label i = 0; i < 6; ++i)
+    {
+        for (label j = 0; j < 6; ++j) a[i*6 + j] = M[i][j];
+        b[i] = -s[i];
+    }
+    if (!solveDense(a, b, x, 6))
+    {
+        FatalErrorInFunction
+            << "No unique steady microstructure for L = " << L
+            << abort(FatalError);
+    }
+    symmTensor A;
+    for (direction i = 0; i < 6; ++i) A.component(i) = x[i];
+    return A;
+}
+
+
+scalar steadyShearXi(const scalar beta, const scalar phiV)
+{
+    parameters p{0, 0, beta, phiV, 1, 1, 0.5, false, 0};
+    tensor L(Zero);
+    L.xy() = 1;
+    const symmTensor A(steadyMicrostructure(L, p));
+    symmTensor Ec, Ee;
+    splitE(symm(L), Ec, Ee);
+    return jammingCoordinate(A, Ec);
+}
+
+} // End namespace shearThickeningLocal
+} // End namespace Foam

@@ -1,0 +1,177 @@
+/*---------------------------------------------------------------------------*\
+    shearThickeningLocal
+
+    Pointwise (per cell / per face) part of the Gillissen et al. (PRL 2019)
+    shear-thickening model: pure functions of the microstructure A = <nn>,
+    the velocity gradient L (L_ij = dv_i/dx_j) and the coefficients.
+    No fields, no mesh: the same names are used by the Python reference.
+
+    Sign convention: Sigma is the physical particle stress (tension
+    positive), kinematic (divided by density).
+
+    Matrices: a symmTensor is a 6-vector in OpenFOAM component order
+    (xx xy xz yy yz zz).  For frozen L the microstructure equation is
+    dA/dt = M(L) A + s(L).
+\*---------------------------------------------------------------------------*/
+
+#ifndef shearThickeningLocal_H
+#define shearThickeningLocal_H
+
+#include "symmTensor.H"
+#include "tensor.H"
+
+namespace Foam
+{
+namespace shearThickeningLocal
+{
+
+// Coefficients of the model (kinematic units)
+struct parameters
+{
+    scalar alpha;   // lubrication prefactor
+    scalar chi0;    // contact prefactor
+    scalar beta;    // pair creation/destruction rate per unit strain
+    scalar phi;     // solid volume fraction
+    scalar PiStar;  // onset (kinematic) pressure of friction
+    scalar xiJ1;    // frictionless jamming point
+    scalar xiJ2;    // frictional jamming point
+    bool limit;     // jamming policy: cap chi at chiMax (else: jammed)
+    scalar chiMax;
+};
+
+// Returned by contactStiffness when xi >= xiJ (jammed).  A finite sentinel,
+// not inf, so that OpenFOAM's floating-point traps never fire; callers test
+// for it instead of using it in arithmetic.
+static const scalar jammedChi = VGREAT;
+
+typedef scalar Mat6[6][6];
+typedef scalar Vec6[6];
+
+//- B:Q(A), the closed form of B:<nnnn> (Hinch & Leal); B symmetric
+symmTensor closureContract(const symmTensor& B, const symmTensor& A);
+
+//- Split E into compressive (Ec <= 0) and extensional (Ee >= 0) parts
+//  through a Jacobi eigen-decomposition (exact for E = 0 and repeated
+//  eigenvalues)
+void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee);
+
+//- xi = -A:Ec/|Ec|, 0 when Ec = 0
+scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec);
+
+//- f = exp(-PiStar/Pi) for Pi > 0, else 0
+scalar frictionFraction(const scalar Pi, const scalar PiStar);
+
+//- xiJ = (1-f) xiJ1 + f xiJ2
+scalar jammingPoint(const scalar f, const parameters& p);
+
+//- chi0 (1 - xi/xiJ)^-2 for xi < xiJ; jammedChi otherwise.
+//  Not capped: the limit policy is applied by cappedStiffness.
+scalar contactStiffness(const scalar xi, const scalar xiJ, const scalar chi0);
+
+//- contactStiffness with the limit policy applied (min(chi, chiMax))
+scalar cappedStiffness(const scalar xi, const scalar xiJ, const parameters& p);
+
+//- Sigma = nuS [alpha E:Q(A) + chi Ec:Q(A)]
+symmTensor particleStress
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const symmTensor& Ec,
+    const scalar chi,
+    const scalar nuS,
+    const parameters& p
+);
+
+//- Pi_model = (nuS/3)(-alpha A:E + chi xi |Ec|) = -tr(Sigma)/3
+scalar particlePressure
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const scalar xi,
+    const scalar magEc,
+    const scalar chi,
+    const scalar nuS,
+    const parameters& p
+);
+
+//- Result of the self-consistent particle-pressure solve
+struct pressureState
+{
+    scalar Pi;
+    scalar f;
+    scalar xiJ;
+    scalar chi;
+    bool limited;   // chi capped at chiMax (limit policy)
+    bool jammed;    // no root with finite chi (stop policy)
+};
+
+//- Solve Pi = Pi_model(f(Pi)).  Branch rule: with a previous value
+//  (havePrev) the root nearest to PiPrev in log Pi (expanding search from
+//  PiPrev, then safeguarded Newton); otherwise the smallest root.
+//  A non-positive root (f = 0) exists iff Pi_model(f=0) <= 0; it is
+//  preferred when PiPrev <= 0 or no positive root exists.
+pressureState solvePressure
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const symmTensor& Ec,
+    const scalar nuS,
+    const scalar PiPrev,
+    const bool havePrev,
+    const parameters& p
+);
+
+//- M(L) and s(L) of dA/dt = M A + s
+void microstructureSystem
+(
+    const tensor& L,
+    const parameters& p,
+    Mat6& M,
+    Vec6& s
+);
+
+//- dA/dt for given A and L (direct evaluation of the right-hand side)
+symmTensor microstructureRate
+(
+    const symmTensor& A,
+    const tensor& L,
+    const parameters& p
+);
+
+//- Exact update over dt with L frozen (augmented 7x7 matrix exponential;
+//  valid for singular M, e.g. E = 0)
+symmTensor advanceExact
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const scalar dt,
+    const parameters& p
+);
+
+//- Backward-Euler update: (I - dt M) A = A0 + dt s
+symmTensor advanceImplicit
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const scalar dt,
+    const parameters& p
+);
+
+//- Steady state M A + s = 0 (FatalError if M is singular)
+symmTensor steadyMicrostructure(const tensor& L, const parameters& p);
+
+//- Steady simple-shear jamming coordinate at volume fraction phiV
+//  (rate independent); used to convert phiJ to xiJ
+scalar steadyShearXi(const scalar beta, const scalar phiV);
+
+//- exp(X) for a dense n x n matrix (n <= 7), scaling and squaring with
+//  a degree-12 Taylor polynomial; X and result row-major n*n
+void expm(const scalar* X, scalar* expX, const label n);
+
+//- Solve a x = b (n <= 7) by LU with partial pivoting; false if singular
+bool solveDense(const scalar* a, const scalar* b, scalar* x, const label n);
+
+} // End namespace shearThickeningLocal
+} // End namespace Foam
+
+#endif

@@ -1,0 +1,561 @@
+#include "shearThickening.H"
+#include "fvc.H"
+#include "fvm.H"
+#include "wordRes.H"
+
+namespace Foam
+{
+namespace laminarModels
+{
+
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::jammingPolicy>
+shearThickening<BasicTurbulenceModel>::jammingPolicyNames
+({
+    { jammingPolicy::stop, "stop" },
+    { jammingPolicy::limit, "limit" },
+});
+
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::integrationMethod>
+shearThickening<BasicTurbulenceModel>::integrationMethodNames
+({
+    { integrationMethod::exact, "exact" },
+    { integrationMethod::implicit, "implicit" },
+});
+
+
+namespace
+{
+
+// Read a scalar coefficient and check lo <(=) value <(=) hi
+scalar readChecked
+(
+    const dictionary& d,
+    const word& key,
+    const scalar lo,
+    const bool loIncl,
+    const scalar hi,
+    const bool hiIncl,
+    const char* range
+)
+{
+    const scalar v = d.get<scalar>(key);
+    const bool ok =
+        (loIncl ? v >= lo : v > lo) && (hiIncl ? v <= hi : v < hi);
+    if (!ok)
+    {
+        FatalIOErrorInFunction(d)
+            << "Coefficient " << key << " = " << v
+            << " is out of range; allowed: " << range
+            << exit(FatalIOError);
+    }
+    return v;
+}
+
+const wordList diagnosticNames({"Sigma", "xi", "f", "chi", "nuP", "jammed"});
+
+IOobject diagnosticIO(const word& name, const fvMesh& mesh)
+{
+    return IOobject
+    (
+        name,
+        mesh.time().timeName(),
+        mesh,
+        IOobject::NO_READ,
+        IOobject::NO_WRITE
+    );
+}
+
+} // End anonymous namespace
+
+
+// * * * * * * * * * * * * * * Private Functions * * * * * * * * * * * * * //
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::readCoeffs()
+{
+    const dictionary& d = this->coeffDict();
+    shearThickeningLocal::parameters& p = params_;
+
+    p.alpha = readChecked(d, "alpha", 0, true, VGREAT, true, "alpha >= 0");
+    p.chi0 = readChecked(d, "chi0", 0, false, VGREAT, true, "chi0 > 0");
+    p.beta = readChecked(d, "beta", 3, false, VGREAT, true, "beta > 3");
+    p.phi = readChecked(d, "phi", 0, false, 1, false, "0 < phi < 1");
+
+    const dimensionedScalar PiStar("PiStar", sqr(dimVelocity), d);
+    if (!(PiStar.value() > 0))
+    {
+        FatalIOErrorInFunction(d)
+            << "Coefficient PiStar = " << PiStar.value()
+            << " is out of range; allowed: PiStar > 0 [m2/s2, kinematic]"
+            << exit(FatalIOError);
+    }
+    p.PiStar = PiStar.value();
+
+    const bool byXi = d.found("xiJ1") || d.found("xiJ2");
+    const bool byPhi = d.found("phiJ1") || d.found("phiJ2");
+    if (byXi == byPhi)
+    {
+        FatalIOErrorInFunction(d)
+            << "Give the jamming points either as xiJ1, xiJ2 or as"
+            << " phiJ1, phiJ2 (exactly one pair)" << exit(FatalIOError);
+    }
+    if (byXi)
+    {
+        p.xiJ2 = readChecked(d, "xiJ2", 0, false, VGREAT, true, "xiJ2 > 0");
+        p.xiJ1 = readChecked
+        (
+            d, "xiJ1", p.xiJ2, false, VGREAT, true, "xiJ1 > xiJ2"
+        );
+    }
+    else
+    {
+        const scalar phiJ1 =
+            readChecked(d, "phiJ1", 0, false, 1, false, "0 < phiJ1 < 1");
+        const scalar phiJ2 =
+            readChecked(d, "phiJ2", 0, false, phiJ1, false, "0 < phiJ2 < phiJ1");
+        // Steady simple-shear A is proportional to phi, so xi_inf(phiJ)
+        // is one steady 6x6 solve per jamming point
+        p.xiJ1 = shearThickeningLocal::steadyShearXi(p.beta, phiJ1);
+        p.xiJ2 = shearThickeningLocal::steadyShearXi(p.beta, phiJ2);
+        Info<< "    shearThickening: phiJ1 " << phiJ1 << " -> xiJ1 " << p.xiJ1
+            << ", phiJ2 " << phiJ2 << " -> xiJ2 " << p.xiJ2 << endl;
+    }
+
+    jamming_ = jammingPolicyNames.get("jamming", d);
+    p.limit = (jamming_ == jammingPolicy::limit);
+    p.chiMax = VGREAT;
+    if (p.limit)
+    {
+        p.chiMax = readChecked
+        (
+            d, "chiMax", p.chi0, false, VGREAT, true, "chiMax > chi0"
+        );
+    }
+
+    integration_ = integrationMethodNames.getOrDefault
+    (
+        "integration", d, integrationMethod::exact
+    );
+    advection_ = d.getOrDefault<Switch>("advection", Switch(true));
+
+    const wordList wf(d.getOrDefault<wordList>("writeFields", wordList()));
+    for (const word& w : wf)
+    {
+        if (!diagnosticNames.found(w))
+        {
+            FatalIOErrorInFunction(d)
+                << "Unknown writeFields entry " << w << "; allowed: "
+                << diagnosticNames << exit(FatalIOError);
+        }
+    }
+    auto setWrite = [&wf](regIOobject& fld, const word& name)
+    {
+        fld.writeOpt() =
+            wf.found(name) ? IOobject::AUTO_WRITE : IOobject::NO_WRITE;
+    };
+    setWrite(Sigma_, "Sigma");
+    setWrite(xi_, "xi");
+    setWrite(f_, "f");
+    setWrite(chi_, "chi");
+    setWrite(nuP_, "nuP");
+    setWrite(jammed_, "jammed");
+}
+
+
+template<class BasicTurbulenceModel>
+bool shearThickening<BasicTurbulenceModel>::evaluatePoint
+(
+    const symmTensor& A,
+    const tensor& L,
+    const scalar nuS,
+    const scalar PiPrev,
+    const bool havePrev,
+    symmTensor& Sigma,
+    scalar& Pi,
+    scalar& xi,
+    scalar& f,
+    scalar& chi,
+    scalar& nuP,
+    bool& limited
+) const
+{
+    using namespace shearThickeningLocal;
+
+    const symmTensor E(symm(L));
+    symmTensor Ec, Ee;
+    splitE(E, Ec, Ee);
+    xi = jammingCoordinate(A, Ec);
+
+    const pressureState st =
+        solvePressure(A, E, Ec, nuS, PiPrev, havePrev, params_);
+    Pi = st.Pi;
+    f = st.f;
+    limited = st.limited;
+    if (st.jammed)
+    {
+        chi = 0;
+        Sigma = Zero;
+        nuP = 0;
+        return false;
+    }
+    chi = st.chi;
+    Sigma = particleStress(A, E, Ec, chi, nuS, params_);
+
+    const scalar EE = E && E;
+    nuP = EE > VSMALL ? max((Sigma && E)/(2*EE), 0) : 0;
+    return true;
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+template<class BasicTurbulenceModel>
+shearThickening<BasicTurbulenceModel>::shearThickening
+(
+    const alphaField& alpha,
+    const rhoField& rho,
+    const volVectorField& U,
+    const surfaceScalarField& alphaRhoPhi,
+    const surfaceScalarField& phi,
+    const transportModel& transport,
+    const word& propertiesName,
+    const word& type
+)
+:
+    laminarModel<BasicTurbulenceModel>
+    (
+        type, alpha, rho, U, alphaRhoPhi, phi, transport, propertiesName
+    ),
+    params_(),
+    jamming_(jammingPolicy::stop),
+    integration_(integrationMethod::exact),
+    advection_(true),
+    nn_
+    (
+        IOobject
+        (
+            IOobject::groupName("nn", alphaRhoPhi.group()),
+            this->runTime_.timeName(),
+            this->mesh_,
+            IOobject::MUST_READ,
+            IOobject::AUTO_WRITE
+        ),
+        this->mesh_
+    ),
+    Pi_
+    (
+        IOobject
+        (
+            IOobject::groupName("Pi", alphaRhoPhi.group()),
+            this->runTime_.timeName(),
+            this->mesh_,
+            IOobject::READ_IF_PRESENT,
+            IOobject::AUTO_WRITE
+        ),
+        this->mesh_,
+        dimensionedScalar(sqr(dimVelocity), Zero)
+    ),
+    PiRead_(false),
+    firstTimeIndex_(-1),
+    Sigma_
+    (
+        diagnosticIO("Sigma", this->mesh_),
+        this->mesh_,
+        dimensionedSymmTensor(sqr(dimVelocity), Zero)
+    ),
+    xi_(diagnosticIO("xi", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
+    f_(diagnosticIO("f", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
+    chi_(diagnosticIO("chi", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
+    nuP_(diagnosticIO("nuP", this->mesh_), this->mesh_, dimensionedScalar(dimViscosity, Zero)),
+    jammed_(diagnosticIO("jammed", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero))
+{
+    PiRead_ = IOobject
+    (
+        Pi_.name(),
+        this->runTime_.timeName(),
+        this->mesh_,
+        IOobject::MUST_READ
+    ).typeHeaderOk<volScalarField>(true);
+
+    // Keep old-time copies: each correct() restarts from the old state, so
+    // repeated calls within one time step (outer correctors) are consistent
+    nn_.oldTime();
+    Pi_.oldTime();
+
+    readCoeffs();
+
+    if (type == typeName)
+    {
+        this->printCoeffs(type);
+        Info<< "    shearThickening: xiJ1 " << params_.xiJ1
+            << " xiJ2 " << params_.xiJ2
+            << " jamming " << jammingPolicyNames[jamming_]
+            << " integration " << integrationMethodNames[integration_]
+            << " advection " << advection_
+            << (PiRead_ ? " (Pi read: continuing its branch)" : "")
+            << endl;
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+template<class BasicTurbulenceModel>
+bool shearThickening<BasicTurbulenceModel>::read()
+{
+    if (laminarModel<BasicTurbulenceModel>::read())
+    {
+        readCoeffs();
+        return true;
+    }
+    return false;
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<volSymmTensorField> shearThickening<BasicTurbulenceModel>::R() const
+{
+    return tmp<volSymmTensorField>
+    (
+        new volSymmTensorField
+        (
+            IOobject
+            (
+                IOobject::groupName("R", this->alphaRhoPhi_.group()),
+                this->runTime_.timeName(),
+                this->mesh_
+            ),
+            -Sigma_
+        )
+    );
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<volSymmTensorField>
+shearThickening<BasicTurbulenceModel>::devRhoReff() const
+{
+    return tmp<volSymmTensorField>
+    (
+        new volSymmTensorField
+        (
+            IOobject
+            (
+                IOobject::groupName("devRhoReff", this->alphaRhoPhi_.group()),
+                this->runTime_.timeName(),
+                this->mesh_
+            ),
+            this->alpha_*this->rho_
+           *(
+              - dev(Sigma_)
+              - this->nu()*dev(twoSymm(fvc::grad(this->U_)))
+            )
+        )
+    );
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<fvVectorMatrix>
+shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
+{
+    // nuP: implicit on one side, explicit on the other (exact cancellation
+    // at convergence because both use the same face values)
+    const surfaceScalarField nuPf
+    (
+        fvc::interpolate(this->alpha_*this->rho_*nuP_)
+    );
+    return
+    (
+      - fvc::div(this->alpha_*this->rho_*dev(Sigma_), "div(Sigma)")
+      - fvc::div((this->alpha_*this->rho_*this->nuEff())*dev2(T(fvc::grad(U))))
+      - fvm::laplacian(this->alpha_*this->rho_*this->nuEff(), U)
+      - fvm::laplacian(nuPf, U)
+      + fvc::laplacian(nuPf, U)
+    );
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<fvVectorMatrix>
+shearThickening<BasicTurbulenceModel>::divDevRhoReff
+(
+    const volScalarField& rho,
+    volVectorField& U
+) const
+{
+    const surfaceScalarField nuPf(fvc::interpolate(this->alpha_*rho*nuP_));
+    return
+    (
+      - fvc::div(this->alpha_*rho*dev(Sigma_), "div(Sigma)")
+      - fvc::div((this->alpha_*rho*this->nuEff())*dev2(T(fvc::grad(U))))
+      - fvm::laplacian(this->alpha_*rho*this->nuEff(), U)
+      - fvm::laplacian(nuPf, U)
+      + fvc::laplacian(nuPf, U)
+    );
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::correct()
+{
+    using namespace shearThickeningLocal;
+
+    laminarModel<BasicTurbulenceModel>::correct();
+
+    const Time& runTime = this->runTime_;
+    if (firstTimeIndex_ < 0)
+    {
+        firstTimeIndex_ = runTime.timeIndex();
+    }
+    // The previous Pi selects the branch; without it the smallest root
+    const bool havePrev = PiRead_ || runTime.timeIndex() > firstTimeIndex_;
+    const scalar dt = runTime.deltaTValue();
+
+    tmp<volTensorField> tgradU(fvc::grad(this->U_));
+    const volTensorField& gradU = tgradU();
+    tmp<volScalarField> tnu(this->nu());
+    const volScalarField& nu = tnu();
+
+    // 1. Local microstructure update from the old state, L frozen
+    const volSymmTensorField& nn0 = nn_.oldTime();
+    DimensionedField<symmTensor, volMesh> nnLocal
+    (
+        IOobject("nnLocal", runTime.timeName(), this->mesh_),
+        this->mesh_,
+        dimensionedSymmTensor(dimless, Zero)
+    );
+    const bool exact = (integration_ == integrationMethod::exact);
+    forAll(nnLocal, celli)
+    {
+        const tensor L(gradU[celli].T());
+        nnLocal[celli] =
+            exact
+          ? advanceExact(nn0[celli], L, dt, params_)
+          : advanceImplicit(nn0[celli], L, dt, params_);
+    }
+
+    // 2. Advection, split after the local step: (nn - nnLocal)/dt
+    //    + div(phi nn) - nn div(phi) = 0, backward Euler over the step
+    if (advection_)
+    {
+        const dimensionedScalar rDt("rDt", inv(dimTime), 1.0/dt);
+        const surfaceScalarField& phi = this->phi_;
+        fvSymmTensorMatrix nnEqn
+        (
+            fvm::Sp(rDt, nn_)
+          + fvm::div(phi, nn_)
+          - fvm::Sp(fvc::div(phi), nn_)
+         ==
+            rDt*nnLocal
+        );
+        nnEqn.relax();
+        nnEqn.solve();
+    }
+    else
+    {
+        nn_.primitiveFieldRef() = nnLocal;
+        nn_.correctBoundaryConditions();
+    }
+
+    // 3. Stress in cells and on non-coupled boundary faces
+    const volScalarField& Pi0 = Pi_.oldTime();
+    label nLimited = 0;
+
+    auto jammedError = [&](const word& where, const label i, const scalar xi)
+    {
+        FatalErrorInFunction
+            << "Shear jammed at " << where << ' ' << i
+            << ": xi = " << xi << " has no self-consistent particle pressure"
+            << " with finite contact stiffness (xiJ1 = " << params_.xiJ1
+            << ", xiJ2 = " << params_.xiJ2 << ") at time "
+            << runTime.timeName() << nl
+            << "    Use 'jamming limit; chiMax <value>;' to cap chi"
+            << exit(FatalError);
+    };
+
+    forAll(nn_, celli)
+    {
+        scalar Pi, xi, f, chi, nuP;
+        symmTensor S;
+        bool limited;
+        const bool ok = evaluatePoint
+        (
+            nn_[celli], gradU[celli].T(), nu[celli], Pi0[celli], havePrev,
+            S, Pi, xi, f, chi, nuP, limited
+        );
+        if (!ok)
+        {
+            jammedError("cell", celli, xi);
+        }
+        Sigma_[celli] = S;
+        Pi_[celli] = Pi;
+        xi_[celli] = xi;
+        f_[celli] = f;
+        chi_[celli] = chi;
+        nuP_[celli] = nuP;
+        jammed_[celli] = limited ? 1 : 0;
+        nLimited += limited;
+    }
+
+    forAll(this->mesh_.boundary(), patchi)
+    {
+        if (Sigma_.boundaryField()[patchi].coupled())
+        {
+            continue;
+        }
+        const fvPatchSymmTensorField& nnp = nn_.boundaryField()[patchi];
+        const fvPatchTensorField& gUp = gradU.boundaryField()[patchi];
+        const fvPatchScalarField& nup = nu.boundaryField()[patchi];
+        const fvPatchScalarField& Pi0p = Pi0.boundaryField()[patchi];
+
+        forAll(nnp, facei)
+        {
+            scalar Pi, xi, f, chi, nuP;
+            symmTensor S;
+            bool limited;
+            const bool ok = evaluatePoint
+            (
+                nnp[facei], gUp[facei].T(), nup[facei], Pi0p[facei],
+                havePrev, S, Pi, xi, f, chi, nuP, limited
+            );
+            if (!ok)
+            {
+                jammedError
+                (
+                    "face of patch " + this->mesh_.boundary()[patchi].name(),
+                    facei,
+                    xi
+                );
+            }
+            Sigma_.boundaryFieldRef()[patchi][facei] = S;
+            Pi_.boundaryFieldRef()[patchi][facei] = Pi;
+            xi_.boundaryFieldRef()[patchi][facei] = xi;
+            f_.boundaryFieldRef()[patchi][facei] = f;
+            chi_.boundaryFieldRef()[patchi][facei] = chi;
+            nuP_.boundaryFieldRef()[patchi][facei] = nuP;
+            jammed_.boundaryFieldRef()[patchi][facei] = limited ? 1 : 0;
+        }
+    }
+
+    // Coupled patches (cyclic, processor) from the neighbouring cells
+    Sigma_.correctBoundaryConditions();
+    Pi_.correctBoundaryConditions();
+    xi_.correctBoundaryConditions();
+    f_.correctBoundaryConditions();
+    chi_.correctBoundaryConditions();
+    nuP_.correctBoundaryConditions();
+    jammed_.correctBoundaryConditions();
+
+    if (params_.limit)
+    {
+        reduce(nLimited, sumOp<label>());
+        Info<< "shearThickening: chi limited to chiMax in " << nLimited
+            << " cells" << endl;
+    }
+}
+
+} // End namespace laminarModels
+} // End namespace Foam

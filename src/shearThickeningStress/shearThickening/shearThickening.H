@@ -1,0 +1,191 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::laminarModels::shearThickening
+
+Description
+    Laminar stress model for dense shear-thickening suspensions
+    (Gillissen, Ness, Peterson, Wilson & Cates, PRL 2019), for
+    incompressible solvers (kinematic units).
+
+    State: the microstructure nn = <nn> (volSymmTensorField, MUST_READ) and
+    the particle pressure Pi (READ_IF_PRESENT, always written: it selects
+    the branch of the self-consistent friction solve, so an exact restart
+    needs it).  The pointwise physics is in localModel/shearThickeningLocal.
+
+    Per time step (correct()):
+      1. local update of nn over dt with L = T(grad U) frozen
+         (integration exact: matrix exponential; implicit: backward Euler)
+      2. optional advection (operator split, backward-Euler transport solve)
+      3. per cell and boundary face: eigen-split of E, jamming coordinate,
+         Pi solve, particle stress Sigma and effective viscosity nuP
+
+    Momentum: Sigma enters explicitly; nuP is added implicitly and removed
+    explicitly (as Maxwell does with nuM) so a large particle viscosity does
+    not restrict the time step.  R() and devRhoReff() are the negative of
+    the physical stress (OpenFOAM convention), so wallShearStress and forces
+    report true wall stresses.  Only dev(Sigma) enters the momentum equation;
+    the solver's p therefore contains the particle pressure.
+
+Usage (constant/turbulenceProperties)
+    simulationType laminar;
+    laminar
+    {
+        laminarModel    shearThickening;
+        shearThickeningCoeffs
+        {
+            alpha       120;     // >= 0
+            chi0        2.4;     // > 0
+            beta        50;      // > 3
+            phi         0.56;    // (0,1)
+            PiStar      1;       // [m2/s2] > 0
+            xiJ1 0.88; xiJ2 0.78;        // or: phiJ1 0.65; phiJ2 0.57;
+            jamming     stop;    // stop | limit (then chiMax <value>;)
+            integration exact;   // exact | implicit
+            advection   on;      // transport of nn (off: homogeneous flows)
+            writeFields (Sigma xi f chi nuP jammed);   // optional
+        }
+    }
+\*---------------------------------------------------------------------------*/
+
+#ifndef shearThickening_H
+#define shearThickening_H
+
+#include "laminarModel.H"
+#include "Enum.H"
+#include "shearThickeningLocal.H"
+
+namespace Foam
+{
+namespace laminarModels
+{
+
+template<class BasicTurbulenceModel>
+class shearThickening
+:
+    public laminarModel<BasicTurbulenceModel>
+{
+public:
+
+    enum class jammingPolicy { stop, limit };
+    enum class integrationMethod { exact, implicit };
+
+    static const Enum<jammingPolicy> jammingPolicyNames;
+    static const Enum<integrationMethod> integrationMethodNames;
+
+protected:
+
+    // Coefficients
+    shearThickeningLocal::parameters params_;
+    jammingPolicy jamming_;
+    integrationMethod integration_;
+    Switch advection_;
+
+    // State
+    volSymmTensorField nn_;
+    volScalarField Pi_;
+    bool PiRead_;           // Pi was read: previous value valid from step 1
+    label firstTimeIndex_;  // time index of the first correct()
+
+    // Derived fields (written on request)
+    volSymmTensorField Sigma_;
+    volScalarField xi_;
+    volScalarField f_;
+    volScalarField chi_;
+    volScalarField nuP_;
+    volScalarField jammed_;
+
+    // Read and check the coefficients
+    void readCoeffs();
+
+    // Evaluate the local model at one point; returns false if jammed
+    bool evaluatePoint
+    (
+        const symmTensor& A,
+        const tensor& L,
+        const scalar nuS,
+        const scalar PiPrev,
+        const bool havePrev,
+        symmTensor& Sigma,
+        scalar& Pi,
+        scalar& xi,
+        scalar& f,
+        scalar& chi,
+        scalar& nuP,
+        bool& limited
+    ) const;
+
+    tmp<fvVectorMatrix> divDevStress
+    (
+        const volScalarField& rhoAlpha,
+        volVectorField& U
+    ) const;
+
+public:
+
+    typedef typename BasicTurbulenceModel::alphaField alphaField;
+    typedef typename BasicTurbulenceModel::rhoField rhoField;
+    typedef typename BasicTurbulenceModel::transportModel transportModel;
+
+    TypeName("shearThickening");
+
+    shearThickening
+    (
+        const alphaField& alpha,
+        const rhoField& rho,
+        const volVectorField& U,
+        const surfaceScalarField& alphaRhoPhi,
+        const surfaceScalarField& phi,
+        const transportModel& transport,
+        const word& propertiesName = turbulenceModel::propertiesName,
+        const word& type = typeName
+    );
+
+    virtual ~shearThickening() = default;
+
+    virtual bool read();
+
+    const shearThickeningLocal::parameters& parameters() const
+    {
+        return params_;
+    }
+
+    //- Physical particle stress (kinematic, tension positive)
+    const volSymmTensorField& Sigma() const { return Sigma_; }
+
+    //- Microstructure <nn>
+    const volSymmTensorField& nn() const { return nn_; }
+    volSymmTensorField& nn() { return nn_; }
+
+    //- Particle pressure, jamming coordinate, friction fraction, stiffness
+    const volScalarField& Pi() const { return Pi_; }
+    const volScalarField& xi() const { return xi_; }
+    const volScalarField& f() const { return f_; }
+    const volScalarField& chi() const { return chi_; }
+    const volScalarField& nuP() const { return nuP_; }
+
+    //- Reynolds-stress analogue: minus the physical particle stress
+    virtual tmp<volSymmTensorField> R() const;
+
+    //- Minus the physical deviatoric stress (solvent + particles)
+    virtual tmp<volSymmTensorField> devRhoReff() const;
+
+    virtual tmp<fvVectorMatrix> divDevRhoReff(volVectorField& U) const;
+
+    virtual tmp<fvVectorMatrix> divDevRhoReff
+    (
+        const volScalarField& rho,
+        volVectorField& U
+    ) const;
+
+    //- Advance nn over the current time step and update the stress
+    virtual void correct();
+};
+
+} // End namespace laminarModels
+} // End namespace Foam
+
+#ifdef NoRepository
+    #include "shearThickening.C"
+#endif
+
+#endif
