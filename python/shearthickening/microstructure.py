@@ -75,10 +75,23 @@ def propagator(L, dt, phi, beta):
 
 
 def propagate(L, A0, times, phi, beta):
-    """Exact A(t) at the (non-decreasing) times t >= 0 under constant L, from A(0) = A0."""
+    """Exact A(t) at the (non-decreasing) times t >= 0 under constant L, from A(0) = A0.
+
+    When M is diagonalisable with a well-conditioned eigenbasis (all the flows
+    of this model seen so far: cond(V) < 3) every output time is evaluated at
+    once, a(t) = a_ss + V exp(Lambda t) V^-1 (a0 - a_ss), with an error of about
+    cond(V) machine epsilons; otherwise the augmented propagator steps from one
+    output time to the next.
+    """
     times = np.asarray(times, dtype=float)
     if times.size and (times[0] < 0 or np.any(np.diff(times) < 0)):
         raise ValueError("output times must be non-negative and non-decreasing")
+    M, s = operator(L, phi, beta)
+    lam, V = np.linalg.eig(M)
+    if np.all(lam != 0) and np.linalg.cond(V) < 1e3:
+        ass = np.linalg.solve(M, -s)
+        c = np.linalg.solve(V, vec(A0) - ass)
+        return mat(ass + ((np.exp(np.outer(times, lam)) * c) @ V.T).real)
     x = np.append(vec(A0), 1.0)
     out = np.empty((times.size, 6))
     dts = np.diff(np.concatenate([[0.0], times]))
