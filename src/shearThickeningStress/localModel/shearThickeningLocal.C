@@ -339,7 +339,8 @@ pressureState solvePressure
     scalar PiHi;
     if (chiAt1 < jammedChi)
     {
-        PiHi = c0 + c1*chiAt1;
+        // G(Pm1) >= 0 exactly; the margin keeps it so after rounding
+        PiHi = (c0 + c1*chiAt1)*(1 + 1e-10);
     }
     else
     {
@@ -348,7 +349,9 @@ pressureState solvePressure
             min((p.xiJ1 - xi)/(p.xiJ1 - p.xiJ2), 1 - 1e-15);
         PiHi = -p.PiStar/Foam::log(fmax);
     }
-    const scalar PiLo = (Pm0 > 0) ? Pm0 : 1e-3*p.PiStar;
+    // G < 0 strictly below Pm0 > 0 (the margin survives rounding); for
+    // Pm0 <= 0, G > 0 wherever f(Pi) is negligible
+    const scalar PiLo = (Pm0 > 0) ? Pm0*(1 - 1e-10) : 1e-3*p.PiStar;
 
     pressureFunction pf{c0, c1, xi, p};
     bool haveBracket = (PiHi > PiLo);

@@ -29,7 +29,7 @@ namespace
 {
 
 // Read a scalar coefficient and check lo <(=) value <(=) hi
-scalar readChecked
+inline scalar readChecked
 (
     const dictionary& d,
     const word& key,
@@ -55,7 +55,7 @@ scalar readChecked
 
 const wordList diagnosticNames({"Sigma", "xi", "f", "chi", "nuP", "jammed"});
 
-IOobject diagnosticIO(const word& name, const fvMesh& mesh)
+inline IOobject diagnosticIO(const word& name, const fvMesh& mesh)
 {
     return IOobject
     (
