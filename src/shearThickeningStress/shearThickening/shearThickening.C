@@ -139,6 +139,14 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         "integration", d, integrationMethod::exact
     );
     advection_ = d.getOrDefault<Switch>("advection", Switch(true));
+    stabilisation_ = d.getOrDefault<scalar>("stabilisation", 1);
+    if (!(stabilisation_ >= 0))
+    {
+        FatalIOErrorInFunction(d)
+            << "Coefficient stabilisation = " << stabilisation_
+            << " is out of range; allowed: stabilisation >= 0"
+            << exit(FatalIOError);
+    }
 
     const wordList wf(d.getOrDefault<wordList>("writeFields", wordList()));
     for (const word& w : wf)
@@ -232,6 +240,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     jamming_(jammingPolicy::stop),
     integration_(integrationMethod::exact),
     advection_(true),
+    stabilisation_(1),
     nn_
     (
         IOobject
@@ -361,11 +370,14 @@ template<class BasicTurbulenceModel>
 tmp<fvVectorMatrix>
 shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
 {
-    // nuP: implicit on one side, explicit on the other (exact cancellation
-    // at convergence because both use the same face values)
+    // Particle viscosity (times the stabilisation factor) implicit on one
+    // side and explicit on the other, with the same face values so that
+    // they cancel at convergence (Maxwell does this with nuM).  A wide-
+    // stencil explicit side (div(nuP grad U)) was tried and grew near-wall
+    // oscillations in Couette flow.
     const surfaceScalarField nuPf
     (
-        fvc::interpolate(this->alpha_*this->rho_*nuP_)
+        stabilisation_*fvc::interpolate(this->alpha_*this->rho_*nuP_)
     );
     return
     (
@@ -386,7 +398,10 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff
     volVectorField& U
 ) const
 {
-    const surfaceScalarField nuPf(fvc::interpolate(this->alpha_*rho*nuP_));
+    const surfaceScalarField nuPf
+    (
+        stabilisation_*fvc::interpolate(this->alpha_*rho*nuP_)
+    );
     return
     (
       - fvc::div(this->alpha_*rho*dev(Sigma_), "div(Sigma)")

@@ -23,7 +23,9 @@ Description
     explicitly (as Maxwell does with nuM) so a large particle viscosity does
     not restrict the time step.  R() and devRhoReff() are the negative of
     the physical stress (OpenFOAM convention), so wallShearStress and forces
-    report true wall stresses.  Only dev(Sigma) enters the momentum equation;
+    report true wall stresses.  fvSchemes needs div(Sigma) (e.g. Gauss
+    linear), and div(phi,nn) with advection on.
+    Only dev(Sigma) enters the momentum equation;
     the solver's p therefore contains the particle pressure.
 
 Usage (constant/turbulenceProperties)
@@ -42,6 +44,7 @@ Usage (constant/turbulenceProperties)
             jamming     stop;    // stop | limit (then chiMax <value>;)
             integration exact;   // exact | implicit
             advection   on;      // transport of nn (off: homogeneous flows)
+            stabilisation 1;     // factor on nuP in the both-sides term
             writeFields (Sigma xi f chi nuP jammed);   // optional
         }
     }
@@ -79,6 +82,7 @@ protected:
     jammingPolicy jamming_;
     integrationMethod integration_;
     Switch advection_;
+    scalar stabilisation_;  // factor on nuP in the both-sides term
 
     // State
     volSymmTensorField nn_;
@@ -112,12 +116,6 @@ protected:
         scalar& chi,
         scalar& nuP,
         bool& limited
-    ) const;
-
-    tmp<fvVectorMatrix> divDevStress
-    (
-        const volScalarField& rhoAlpha,
-        volVectorField& U
     ) const;
 
 public:
