@@ -149,13 +149,15 @@ def reversal(p, gammaDot_r, flow=None, strain=None):
 
 
 def history(p, segments, A0, nOut=50):
-    """Piecewise-constant L(t): segments = [(duration, L 3x3), ...]; nOut points per segment.
+    """Piecewise-constant L(t): segments = [(duration, L 3x3), ...]; nOut points per segment
+    (one number, or one per segment).
 
     Times and L are physical (1/s with etaS, PiStar as given). Returns columns.
     """
     A_all, L_all, t_all, g_all = [], [], [], []
     t0, g0, A = 0.0, 0.0, np.asarray(A0, float)
-    for k, (dur, L) in enumerate(segments):
+    nOuts = np.broadcast_to(np.asarray(nOut, dtype=int), (len(segments),))
+    for k, ((dur, L), nOut) in enumerate(zip(segments, nOuts)):
         L = np.asarray(L, float)
         E = 0.5 * (L + L.T)
         rate = np.sqrt(2 * ddot(E, E))

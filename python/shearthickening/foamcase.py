@@ -1,0 +1,93 @@
+"""Running the project's OpenFOAM cases from Python: copy a case, set entries, run, read CSV."""
+import re
+import shutil
+import subprocess
+from pathlib import Path
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]  # the repository (editable install)
+HOMOGENEOUS_BASE = ROOT / "cases" / "homogeneous" / "base"
+
+
+def run(cmd, cwd, check=True, timeout=900):
+    """Run a shell command with the project's OpenFOAM environment; returns CompletedProcess."""
+    r = subprocess.run(["bash", "-c", f". '{ROOT}/etc/bashrc' && {cmd}"], cwd=cwd, capture_output=True,
+                       text=True, timeout=timeout)
+    if check and r.returncode != 0:
+        raise RuntimeError(f"'{cmd}' failed in {cwd} (exit {r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}")
+    return r
+
+
+def readCsv(path):
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    return {k: np.atleast_1d(data[k]) for k in data.dtype.names}
+
+
+def setEntry(path, key, value):
+    """Replace the value of a 'key value;' entry in an OpenFOAM dictionary file (first match)."""
+    text = Path(path).read_text()
+    new, n = re.subn(rf"(^\s*{re.escape(key)}\s+)[^;]*;", rf"\g<1>{value};", text, count=1, flags=re.M)
+    if n == 0:
+        raise KeyError(f"{key} not found in {path}")
+    Path(path).write_text(new)
+
+
+def removeEntry(path, key):
+    text = Path(path).read_text()
+    Path(path).write_text(re.sub(rf"^\s*{re.escape(key)}\s+[^;]*;.*\n", "", text, count=1, flags=re.M))
+
+
+def addCoeff(path, line):
+    """Append an entry to shearThickeningCoeffs."""
+    text = Path(path).read_text()
+    Path(path).write_text(re.sub(r"(shearThickeningCoeffs\s*\{)", rf"\1\n        {line}", text, count=1))
+
+
+def fmtL(L):
+    return "(" + " ".join(repr(float(x)) for x in np.asarray(L).ravel()) + ")"
+
+
+def homogeneousCase(dest, segments, deltaT, integration="exact", nn0=None, steady=False, coeffs=None,
+                    nCells=1):
+    """A homogeneous case in dest (nCells^3 identical cells; one is enough):
+    segments = [(duration, L 3x3)], nn0 = 6 components."""
+    dest = Path(dest)
+    shutil.copytree(HOMOGENEOUS_BASE, dest)
+    nn0 = "(0 0 0 0 0 0)" if nn0 is None else "(" + " ".join(repr(float(x)) for x in nn0) + ")"
+    for f, tok, val in (("system/controlDict", "DELTAT", repr(float(deltaT))),
+                        ("constant/turbulenceProperties", "INTEGRATION", integration),
+                        ("0/nn", "NN0", nn0)):
+        p = dest / f
+        p.write_text(p.read_text().replace(tok, val))
+    if nCells != 1:
+        bm = dest / "system" / "blockMeshDict"
+        bm.write_text(bm.read_text().replace("(1 1 1) simpleGrading", f"({nCells} {nCells} {nCells}) simpleGrading"))
+    tp = dest / "constant" / "turbulenceProperties"
+    for k, v in (coeffs or {}).items():
+        try:
+            setEntry(tp, k, v)
+        except KeyError:
+            addCoeff(tp, f"{k} {v};")
+    seg = "\n".join(f"    ({float(d)!r} {fmtL(L)})" for d, L in segments)
+    (dest / "system" / "flowHistory").write_text(
+        "FoamFile { version 2.0; format ascii; class dictionary; object flowHistory; }\n"
+        f"initialSteadyState {'yes' if steady else 'no'};\n"
+        'csvFile "postProcessing/homogeneous.csv";\n'
+        f"segments\n(\n{seg}\n);\n")
+    return dest
+
+
+def runHomogeneous(case, check=True):
+    run("blockMesh > log.blockMesh 2>&1", case)
+    r = run("shearThickeningHomogeneousFoam > log.run 2>&1", case, check=False)
+    if check and r.returncode != 0:
+        raise RuntimeError((Path(case) / "log.run").read_text()[-3000:])
+    if r.returncode != 0:
+        return r.returncode, (Path(case) / "log.run").read_text()
+    return 0, readCsv(Path(case) / "postProcessing" / "homogeneous.csv")
+
+
+def shearL(rate, plane=(0, 1)):
+    L = np.zeros((3, 3))
+    L[plane] = rate
+    return L
