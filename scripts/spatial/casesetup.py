@@ -1,0 +1,182 @@
+#!/usr/bin/env python3
+"""Write system/caseSettings (and setFieldsDict where needed) for the spatial cases.
+
+    casesetup.py <kind> <caseDir> [key=value ...]
+
+kind: couetteTransient | wideGapCouette | channel.  Every key and its default
+is in DEFAULTS below; derived entries (time step, end time, wall-speed
+tables, initial microstructure) are computed here so that the case files
+only hold $-macros.  Reduced units: nu = PiStar = 1, so gammaDot_r = gammaDot.
+"""
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import reference as ref  # noqa: E402
+
+COMMON = dict(phi=0.56, jamming="stop", chiMax=1e4, integration="exact", advection="on",
+              stabilisation=6, model="shearThickening", nu=1.0, nn0="steady", writes=1,
+              ddt="Euler", np=1, nOuter=1, outerTol=1e-9)
+
+DEFAULTS = {
+    # gap h, wall speed gr*h; start-up for strain1, then (strain2 > 0) reversal
+    "couetteTransient": dict(gr=0.1, h=0.1, n=20, strain1=3.0, strain2=0.0, stepsPerStrain=200, ramp=0.0,
+                             reversal="flip", stage=1,
+                             nn0="iso"),
+    # inner radius R1 rotating at Omega, outer R2 fixed; sector of dtheta degrees;
+    # time in units of 1/Omega: tEnd1 = turns of Omega*t before (optional) reversal
+    "wideGapCouette": dict(Omega=0.1, R1=1.0, R2=2.0, n=40, dtheta=2.0, t1=None, t2=0.0,
+                           stepsPerUnit=200, tDiff=None),
+    # walls at y = 0 and 2h, pressure gradient G along x; run for nDiff
+    # momentum-diffusion times of the zero-rate viscosity
+    "channel": dict(G=10.0, h=1.0, n=40, nDiff=12.0, stepsPerDiff=40, nn0="steady"),
+}
+
+
+def fmt(x):
+    return repr(float(x))
+
+
+def vecStr(v):
+    return "(" + " ".join(fmt(c) for c in v) + ")"
+
+
+def symmStr(A):
+    return "(" + " ".join(fmt(A[i, j]) for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))) + ")"
+
+
+def parse(argv, kind):
+    s = dict(COMMON)
+    s.update(DEFAULTS[kind])
+    for a in argv:
+        k, _, v = a.partition("=")
+        if k not in s:
+            raise SystemExit(f"casesetup: unknown key '{k}' for {kind}; known: {sorted(s)}")
+        try:
+            s[k] = float(v) if "." in v or "e" in v.lower() or v.lstrip("-").isdigit() else v
+        except ValueError:
+            s[k] = v
+    for k in ("n", "writes", "np"):
+        s[k] = int(s[k])
+    return s
+
+
+def initialNN(s, Lhat):
+    """Initial <nn>: steady state of the flow Lhat, its isotropic trace, or zero."""
+    p = ref.params(s["phi"], s["jamming"], s["chiMax"])
+    if s["nn0"] == "steady":
+        return ref.steadyNN(p, Lhat)
+    if s["nn0"] == "iso":
+        return ref.isoNN(p)
+    if s["nn0"] == "zero":
+        return np.zeros((3, 3))
+    raise SystemExit(f"casesetup: nn0 must be steady, iso or zero, not {s['nn0']}")
+
+
+def common(s, endTime, deltaT):
+    wi = endTime / s["writes"]
+    return (f"endTime {fmt(endTime)}; deltaT {fmt(deltaT)}; writeInterval {fmt(wi)};\n"
+            f"model {s['model']}; nu {fmt(s['nu'])}; phi {fmt(s['phi'])};\n"
+            f"jamming {s['jamming']}; chiMax {fmt(s['chiMax'])}; integration {s['integration']};\n"
+            f"advection {s['advection']}; stabilisation {fmt(s['stabilisation'])}; ddt {s['ddt']};\n"
+            f"nProcs {s['np']}; nOuter {int(s['nOuter'])}; outerTol {fmt(s['outerTol'])};\n")
+
+
+def couetteTransient(s):
+    gr, h = s["gr"], s["h"]
+    dt = 1.0 / (gr * s["stepsPerStrain"])
+    t1 = s["strain1"] / gr
+    t2 = s["strain2"] / gr
+    U = gr * h
+    # reversal=table: the wall speed follows the table only (a linear ramp over
+    # strain `ramp`, at least one step); the momentum transient is then left
+    # to the coupled solver.  reversal=flip: the run stops at t1, Allrun
+    # negates U (the Stokes-limit response to the wall) and restarts: stage 2.
+    flip = t2 > 0 and s["reversal"] == "flip"
+    if t2 > 0:
+        tr = max(s["ramp"] / gr, dt)
+        table = f"((0 ({fmt(U)} 0 0)) ({fmt(t1)} ({fmt(U)} 0 0)) ({fmt(t1 + tr)} ({fmt(-U)} 0 0)))"
+    else:
+        table = f"((0 ({fmt(U)} 0 0)) (1e30 ({fmt(U)} 0 0)))"
+    A0 = initialNN(s, ref.shearL(1.0))
+    end = t1 if flip and int(s["stage"]) == 1 else t1 + t2
+    return (f"h {fmt(h)}; nCells {s['n']}; Utable {table};\nnn0 {symmStr(A0)};\n"
+            f"flipAt {fmt(t1) if flip else -1};\n" + common(s, end, dt))
+
+
+def wideGapCouette(s):
+    R1, R2, Om = s["R1"], s["R2"], s["Omega"]
+    th = math.radians(s["dtheta"]) / 2
+    c, sn = math.cos(th), math.sin(th)
+    # time scale: one unit of Omega*t; steady after the slowest of momentum
+    # diffusion and strain 5 at the outer wall (from the steady reference)
+    dt = 1.0 / (Om * s["stepsPerUnit"])
+    if s["t1"] is None:
+        sol = ref.wideGapSteady(ref.params(s["phi"], s["jamming"], s["chiMax"]), Om, R1, R2)
+        s["t1"] = max(5.0 / max(sol["gdot"][-1], 1e-12), 0.5) * Om  # strain 5 where slowest
+    t1 = s["t1"] / Om
+    t2 = s["t2"] / Om
+    if t2 > 0:
+        table = f"((0 {fmt(Om)}) ({fmt(t1)} {fmt(Om)}) ({fmt(t1 + dt)} {fmt(-Om)}))"
+    else:
+        table = f"((0 {fmt(Om)}) (1e30 {fmt(Om)}))"
+    # cell centres at theta = 0: u_theta = u_y(x), local shear rate r d(omega)/dr < 0
+    A0 = initialNN(s, -ref.shearL(1.0, flow=1, grad=0))
+    pts = dict(x1=R1 * c, y1=R1 * sn, x2=R2 * c, y2=R2 * sn)
+    geo = " ".join(f"{k} {fmt(v)};" for k, v in pts.items())
+    return (f"R1 {fmt(R1)}; R2 {fmt(R2)}; nCells {s['n']}; {geo}\nOmegaTable {table};\n"
+            f"nn0 {symmStr(A0)};\n" + common(s, t1 + t2, dt))
+
+
+def channel(s, case):
+    G, h = s["G"], s["h"]
+    p = ref.params(s["phi"], s["jamming"], s["chiMax"])
+    nu0 = s["nu"] * (1 + ref.etaZero(p)) if s["model"] == "shearThickening" else s["nu"]
+    tau = 4 * h * h / (math.pi ** 2 * nu0)  # slowest momentum mode, zero-rate viscosity
+    dt = tau / s["stepsPerDiff"]
+    A0 = initialNN(s, ref.shearL(1.0))  # lower half: du/dy > 0
+    A1 = A0.copy()
+    A1[0, 1] = A1[1, 0] = -A0[0, 1]     # upper half: the mirror image
+    (Path(case) / "system" / "setFieldsDict").write_text(
+        "FoamFile { version 2.0; format ascii; class dictionary; object setFieldsDict; }\n"
+        f"// written by casesetup.py: steady/mirrored <nn> in the two halves\n"
+        f"defaultFieldValues ( volSymmTensorFieldValue nn {symmStr(A0)} );\n"
+        f"regions ( boxToCell {{ box (-1e9 {fmt(h)} -1e9) (1e9 1e9 1e9);\n"
+        f"    fieldValues ( volSymmTensorFieldValue nn {symmStr(A1)} ); }} );\n")
+    return (f"h {fmt(h)}; twoH {fmt(2 * h)}; nCells {s['n']}; G {fmt(G)};\n"
+            + common(s, s["nDiff"] * tau, dt))
+
+
+def flipU(path):
+    import re
+    text = path.read_text()
+    m = re.search(r"internalField\s+nonuniform\s+List<vector>\s*\d+\s*\(", text)
+    if not m:
+        raise SystemExit(f"flipU: no nonuniform internalField in {path}")
+    end = text.index("\n)", m.end())
+    body = re.sub(r"\(([^()]*)\)",
+                  lambda v: "(" + " ".join(repr(-float(x)) for x in v.group(1).split()) + ")",
+                  text[m.end():end])
+    path.write_text(text[:m.end()] + body + text[end:])
+
+
+def main(argv):
+    if argv and argv[0] == "flipU":   # flipU <timeDir>: negate the internal velocity
+        flipU(Path(argv[1]) / "U")
+        return
+    if len(argv) < 2 or argv[0] not in DEFAULTS:
+        raise SystemExit(__doc__)
+    kind, case = argv[0], Path(argv[1])
+    s = parse(argv[2:], kind)
+    text = {"couetteTransient": lambda: couetteTransient(s),
+            "wideGapCouette": lambda: wideGapCouette(s),
+            "channel": lambda: channel(s, case)}[kind]()
+    (case / "system" / "caseSettings").write_text(
+        "// written by scripts/spatial/casesetup.py " + " ".join(argv[2:]) + "\n" + text)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

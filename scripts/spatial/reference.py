@@ -1,0 +1,147 @@
+"""Independent answers for the spatial cases, built from the Python reference only.
+
+* homogeneous start-up / reversal (Couette in the low-Reynolds limit):
+  the exact transient of the reference under piecewise-constant shear;
+* steady profiles by inverting the steady flow curve: the total shear
+  stress tau = nu gammaDot (1 + eta_r(gammaDot)) is known in space
+  (1/r^2 in cylindrical Couette, linear in a channel) and the local rate is
+  its inverse, integrated for the velocity.
+
+Reduced units (nu = etaS = PiStar = 1) unless nu is passed.
+"""
+from functools import lru_cache
+
+import numpy as np
+from scipy.integrate import cumulative_simpson
+from scipy.interpolate import PchipInterpolator
+
+import shearthickening as st
+from shearthickening import protocols, flows
+from shearthickening.microstructure import steadyState
+
+
+def params(phi=0.56, jamming="stop", chiMax=1e4):
+    return st.Parameters(phi=float(phi), xiJ1=0.88, xiJ2=0.78,
+                         chiMax=float(chiMax) if jamming == "limit" else None)
+
+
+def shearL(rate, flow=0, grad=1):
+    L = np.zeros((3, 3))
+    L[flow, grad] = rate
+    return L
+
+
+def steadyNN(p, L):
+    return steadyState(np.asarray(L, float), p.phi, p.beta)
+
+
+def isoNN(p):
+    return protocols.isotropicState(p)
+
+
+def etaZero(p):
+    """Particle viscosity in the limit of zero rate (friction off)."""
+    return protocols.flowCurve(p, [1e-9])[0]["eta_r"]
+
+
+# ---------------------------------------------------------------- flow curve
+@lru_cache(maxsize=8)
+def _curve(phi, jamming, chiMax, lo=-9.0, hi=4.0, n=20001):
+    p = params(phi, jamming, chiMax)
+    g = np.logspace(lo, hi, n)
+    rows = protocols.flowCurve(p, g)
+    if len(rows) != n:
+        raise ValueError("flow curve is not single valued (S-shaped or jammed): no inversion")
+    eta = np.array([r["eta_r"] for r in rows])
+    tau = g * (1 + eta)
+    if np.any(np.diff(tau) <= 0):
+        raise ValueError("stress is not monotone in the rate: no inversion")
+    return g, eta, tau
+
+
+def flowCurve(p, gdot):
+    """eta_r at the rates gdot (steady simple shear)."""
+    return np.array([r["eta_r"] for r in protocols.flowCurve(p, np.atleast_1d(gdot))])
+
+
+def rateFromStress(p, tau, nu=1.0):
+    """Local shear rate where the total steady shear stress is tau (kinematic, any sign)."""
+    g, eta, t = _curve(p.phi, "limit" if p.chiMax else "stop", p.chiMax or 0.0)
+    tau = np.asarray(tau, float)
+    a = np.abs(tau) / nu
+    out = np.empty_like(a)
+    low = a <= t[0]
+    out[low] = a[low] / (1 + eta[0])  # Newtonian plateau below the table
+    inv = PchipInterpolator(np.log(t), np.log(g))
+    out[~low] = np.exp(inv(np.log(a[~low])))
+    return np.sign(tau) * out
+
+
+# ------------------------------------------------------ homogeneous transients
+def couetteHistory(p, gr, strain1, strain2, strainsOut, A0):
+    """Shear stress (total, signed) under +gr for strain1, then -gr for strain2, from A0.
+
+    strainsOut: accumulated |strain| gr*t at which to report.  Returns the total
+    sigma_xy = gr_signed + Sigma_xy (particle) and eta_r = |Sigma_xy|/gr.
+    """
+    s = np.asarray(strainsOut, float)
+    pos, neg = flows.shear(), flows.Flow("shear-neg", -flows.shear().Lhat, (0, 1, 2))
+    s1 = s[s <= strain1 + 1e-12]
+    r1 = protocols.transient(p, gr, pos, A0, np.append(s1, strain1))
+    sxy = list(r1["Sigma_xy"][:-1] + gr)
+    if strain2 > 0 and s.size > s1.size:
+        A1 = np.array([[r1["nn_xx"][-1], r1["nn_xy"][-1], r1["nn_xz"][-1]],
+                       [r1["nn_xy"][-1], r1["nn_yy"][-1], r1["nn_yz"][-1]],
+                       [r1["nn_xz"][-1], r1["nn_yz"][-1], r1["nn_zz"][-1]]])
+        r2 = protocols.transient(p, gr, neg, A1, s[s.size - (s.size - s1.size):] - strain1)
+        sxy += list(r2["Sigma_xy"] - gr)
+    sxy = np.array(sxy)
+    return sxy
+
+
+# ------------------------------------------------------------ steady profiles
+def wideGapSteady(p, Omega, R1, R2, nu=1.0, n=4001):
+    """Cylindrical Couette, inner cylinder at Omega, outer at rest.
+
+    tau(r) = tau1 (R1/r)^2 (torque balance); gammaDot(r) = -r d(omega)/dr is
+    the inverse flow curve of tau(r); omega(r) = int_r^R2 gammaDot/s ds; tau1
+    solves omega(R1) = Omega.  Returns r, u_theta, gdot, tau and tau1.
+    """
+    r = np.linspace(R1, R2, n)
+
+    def omegaOf(tau1):
+        gd = rateFromStress(p, tau1 * (R1 / r) ** 2, nu)
+        w = cumulative_simpson(gd / r, x=r, initial=0.0)
+        return w[-1] - w, gd
+
+    lo, hi = 1e-12, 1.0
+    while omegaOf(hi)[0][0] < Omega:
+        hi *= 4
+    for _ in range(200):  # bisection in log tau1 to round-off
+        mid = np.sqrt(lo * hi)
+        if omegaOf(mid)[0][0] < Omega:
+            lo = mid
+        else:
+            hi = mid
+        if hi / lo - 1 < 1e-14:
+            break
+    tau1 = np.sqrt(lo * hi)
+    w, gd = omegaOf(tau1)
+    return {"r": r, "u": r * w, "gdot": gd, "tau": tau1 * (R1 / r) ** 2, "tau1": tau1}
+
+
+def channelSteady(p, G, h, nu=1.0, n=4001):
+    """Channel between walls y = 0 and 2h, driving force G per unit mass along x.
+
+    tau(y) = G (h - y); u(y) = int_0^y gammaDot(tau) dy (symmetric); returns
+    y (lower half), u, gdot, the flow rate per unit depth Q and the wall stress.
+    """
+    y = np.linspace(0.0, h, n)
+    gd = rateFromStress(p, G * (h - y), nu)
+    u = cumulative_simpson(gd, x=y, initial=0.0)
+    Q = 2 * float(cumulative_simpson(u, x=y, initial=0.0)[-1])
+    return {"y": y, "u": u, "gdot": gd, "Q": Q, "tauW": G * h}
+
+
+def interpProfile(x, xs, us):
+    return PchipInterpolator(xs, us)(x)
