@@ -121,6 +121,36 @@ pressureState solvePressure
     const parameters& p
 );
 
+//- dchi/dPi of the (capped) contact stiffness at a solved state: through
+//  f(Pi) and xiJ(f); 0 where chi does not depend on Pi (Pi <= 0, chi capped
+//  by the limit policy, jammed)
+scalar stiffnessSlope(const pressureState& st, const scalar xi, const parameters& p);
+
+//- Differential (tangent) particle viscosity along the current strain-rate
+//  direction, nu_d = d/ds [Sigma(A(s), sE)] : E / (2 E:E) at s = 1, with
+//  Sigma(A, sE) = nuS s [alpha E:Q(A) + chi(Pi(s)) Ec:Q(A)].
+//  dA = dA/ds is the response of the microstructure to the scaling of L
+//  over the time step (advance*'s dAds; Zero: frozen microstructure, the
+//  instantaneous tangent).  The pressure follows from implicit
+//  differentiation of Pi = P(A, s, chi), chi = C(Pi, xi(A)):
+//      dPi/ds = gain (Pi + P_A:dA + P_chi C_xi dxi),  gain = 1/(1 - P_chi C_Pi)
+//  The gain diverges at the fold of an S-shaped flow curve and is negative
+//  on its middle branch; there (gain < 1 or > maxGain, or not finite) it is
+//  replaced by maxGain (>= 1), so the result stays finite; a non-finite
+//  result (overflow next to jamming) falls back to the secant viscosity.
+//  Returns 0 for E = 0 or a jammed state.
+scalar tangentViscosity
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const symmTensor& Ec,
+    const pressureState& st,
+    const scalar nuS,
+    const parameters& p,
+    const scalar maxGain,
+    const symmTensor& dA = symmTensor::zero
+);
+
 //- M(L) and s(L) of dA/dt = M A + s
 void microstructureSystem
 (
@@ -145,16 +175,21 @@ symmTensor advanceExact
     const symmTensor& A0,
     const tensor& L,
     const scalar dt,
-    const parameters& p
+    const parameters& p,
+    symmTensor* dAds = nullptr
 );
 
 //- Backward-Euler update: (I - dt M) A = A0 + dt s
+//  Both updates optionally return dAds = dA/ds of the update under L -> sL
+//  at s = 1 (M and s are linear in L): exact: dt (M A + s);
+//  backward Euler: (I - dt M)^-1 dt (M A + s).
 symmTensor advanceImplicit
 (
     const symmTensor& A0,
     const tensor& L,
     const scalar dt,
-    const parameters& p
+    const parameters& p,
+    symmTensor* dAds = nullptr
 );
 
 //- Steady state M A + s = 0 (FatalError if M is singular)

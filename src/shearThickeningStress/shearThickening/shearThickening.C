@@ -24,6 +24,14 @@ shearThickening<BasicTurbulenceModel>::integrationMethodNames
     { integrationMethod::implicit, "implicit" },
 });
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::tangentType>
+shearThickening<BasicTurbulenceModel>::tangentTypeNames
+({
+    { tangentType::frozen, "frozen" },
+    { tangentType::consistent, "consistent" },
+});
+
 
 namespace
 {
@@ -53,7 +61,8 @@ inline scalar readChecked
     return v;
 }
 
-const wordList diagnosticNames({"Sigma", "xi", "f", "chi", "nuP", "jammed"});
+const wordList diagnosticNames
+({"Sigma", "xi", "f", "chi", "nuP", "nuStab", "jammed"});
 
 inline IOobject diagnosticIO(const word& name, const fvMesh& mesh)
 {
@@ -147,6 +156,18 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
             << " is out of range; allowed: stabilisation >= 0"
             << exit(FatalIOError);
     }
+    maxTangentGain_ = d.getOrDefault<scalar>("maxTangentGain", 100);
+    if (!(maxTangentGain_ >= 1) || !std::isfinite(maxTangentGain_))
+    {
+        FatalIOErrorInFunction(d)
+            << "Coefficient maxTangentGain = " << maxTangentGain_
+            << " is out of range; allowed: finite, >= 1"
+            << exit(FatalIOError);
+    }
+    tangent_ = tangentTypeNames.getOrDefault
+    (
+        "tangent", d, tangentType::consistent
+    );
 
     const wordList wf(d.getOrDefault<wordList>("writeFields", wordList()));
     for (const word& w : wf)
@@ -168,6 +189,7 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     setWrite(f_, "f");
     setWrite(chi_, "chi");
     setWrite(nuP_, "nuP");
+    setWrite(nuStab_, "nuStab");
     setWrite(jammed_, "jammed");
 }
 
@@ -180,12 +202,14 @@ bool shearThickening<BasicTurbulenceModel>::evaluatePoint
     const scalar nuS,
     const scalar PiPrev,
     const bool havePrev,
+    const symmTensor& dAds,
     symmTensor& Sigma,
     scalar& Pi,
     scalar& xi,
     scalar& f,
     scalar& chi,
     scalar& nuP,
+    scalar& nuStab,
     bool& limited
 ) const
 {
@@ -206,6 +230,7 @@ bool shearThickening<BasicTurbulenceModel>::evaluatePoint
         chi = 0;
         Sigma = Zero;
         nuP = 0;
+        nuStab = 0;
         return false;
     }
     chi = st.chi;
@@ -213,6 +238,11 @@ bool shearThickening<BasicTurbulenceModel>::evaluatePoint
 
     const scalar EE = E && E;
     nuP = EE > VSMALL ? max((Sigma && E)/(2*EE), 0) : 0;
+    nuStab = max
+    (
+        nuP,
+        tangentViscosity(A, E, Ec, st, nuS, params_, maxTangentGain_, dAds)
+    );
     return true;
 }
 
@@ -241,6 +271,8 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     integration_(integrationMethod::exact),
     advection_(true),
     stabilisation_(1),
+    maxTangentGain_(100),
+    tangent_(tangentType::consistent),
     nn_
     (
         IOobject
@@ -278,6 +310,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     f_(diagnosticIO("f", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
     chi_(diagnosticIO("chi", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
     nuP_(diagnosticIO("nuP", this->mesh_), this->mesh_, dimensionedScalar(dimViscosity, Zero)),
+    nuStab_(diagnosticIO("nuStab", this->mesh_), this->mesh_, dimensionedScalar(dimViscosity, Zero)),
     jammed_(diagnosticIO("jammed", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero))
 {
     PiRead_ = IOobject
@@ -303,6 +336,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " jamming " << jammingPolicyNames[jamming_]
             << " integration " << integrationMethodNames[integration_]
             << " advection " << advection_
+            << " tangent " << tangentTypeNames[tangent_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
     }
@@ -370,14 +404,14 @@ template<class BasicTurbulenceModel>
 tmp<fvVectorMatrix>
 shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
 {
-    // Particle viscosity (times the stabilisation factor) implicit on one
-    // side and explicit on the other, with the same face values so that
-    // they cancel at convergence (Maxwell does this with nuM).  A wide-
-    // stencil explicit side (div(nuP grad U)) was tried and grew near-wall
-    // oscillations in Couette flow.
+    // nuStab (times the stabilisation factor) implicit on one side and
+    // explicit on the other, with the same face values so that they cancel
+    // at convergence (Maxwell does this with nuM).  A wide-stencil explicit
+    // side (div(nuP grad U)) was tried and grew near-wall oscillations in
+    // Couette flow.
     const surfaceScalarField nuPf
     (
-        stabilisation_*fvc::interpolate(this->alpha_*this->rho_*nuP_)
+        stabilisation_*fvc::interpolate(this->alpha_*this->rho_*nuStab_)
     );
     return
     (
@@ -400,7 +434,7 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff
 {
     const surfaceScalarField nuPf
     (
-        stabilisation_*fvc::interpolate(this->alpha_*rho*nuP_)
+        stabilisation_*fvc::interpolate(this->alpha_*rho*nuStab_)
     );
     return
     (
@@ -442,14 +476,23 @@ void shearThickening<BasicTurbulenceModel>::correct()
         this->mesh_,
         dimensionedSymmTensor(dimless, Zero)
     );
+    // dnn/ds of the update under L -> sL, for the consistent tangent
+    DimensionedField<symmTensor, volMesh> dAds
+    (
+        IOobject("dnnds", runTime.timeName(), this->mesh_),
+        this->mesh_,
+        dimensionedSymmTensor(dimless, Zero)
+    );
     const bool exact = (integration_ == integrationMethod::exact);
+    const bool consistent = (tangent_ == tangentType::consistent);
     forAll(nnLocal, celli)
     {
         const tensor L(gradU[celli].T());
+        symmTensor* d = consistent ? &dAds[celli] : nullptr;
         nnLocal[celli] =
             exact
-          ? advanceExact(nn0[celli], L, dt, params_)
-          : advanceImplicit(nn0[celli], L, dt, params_);
+          ? advanceExact(nn0[celli], L, dt, params_, d)
+          : advanceImplicit(nn0[celli], L, dt, params_, d);
     }
 
     // 2. Advection, split after the local step: (nn - nnLocal)/dt
@@ -493,13 +536,13 @@ void shearThickening<BasicTurbulenceModel>::correct()
 
     forAll(nn_, celli)
     {
-        scalar Pi, xi, f, chi, nuP;
+        scalar Pi, xi, f, chi, nuP, nuStab;
         symmTensor S;
         bool limited;
         const bool ok = evaluatePoint
         (
             nn_[celli], gradU[celli].T(), nu[celli], Pi0[celli], havePrev,
-            S, Pi, xi, f, chi, nuP, limited
+            dAds[celli], S, Pi, xi, f, chi, nuP, nuStab, limited
         );
         if (!ok)
         {
@@ -511,6 +554,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
         f_[celli] = f;
         chi_[celli] = chi;
         nuP_[celli] = nuP;
+        nuStab_[celli] = nuStab;
         jammed_[celli] = limited ? 1 : 0;
         nLimited += limited;
     }
@@ -525,16 +569,19 @@ void shearThickening<BasicTurbulenceModel>::correct()
         const fvPatchTensorField& gUp = gradU.boundaryField()[patchi];
         const fvPatchScalarField& nup = nu.boundaryField()[patchi];
         const fvPatchScalarField& Pi0p = Pi0.boundaryField()[patchi];
+        // faces take the sensitivity of their cells
+        const labelUList& faceCells = this->mesh_.boundary()[patchi].faceCells();
 
         forAll(nnp, facei)
         {
-            scalar Pi, xi, f, chi, nuP;
+            scalar Pi, xi, f, chi, nuP, nuStab;
             symmTensor S;
             bool limited;
             const bool ok = evaluatePoint
             (
                 nnp[facei], gUp[facei].T(), nup[facei], Pi0p[facei],
-                havePrev, S, Pi, xi, f, chi, nuP, limited
+                havePrev, dAds[faceCells[facei]],
+                S, Pi, xi, f, chi, nuP, nuStab, limited
             );
             if (!ok)
             {
@@ -551,6 +598,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
             f_.boundaryFieldRef()[patchi][facei] = f;
             chi_.boundaryFieldRef()[patchi][facei] = chi;
             nuP_.boundaryFieldRef()[patchi][facei] = nuP;
+            nuStab_.boundaryFieldRef()[patchi][facei] = nuStab;
             jammed_.boundaryFieldRef()[patchi][facei] = limited ? 1 : 0;
         }
     }
@@ -562,6 +610,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
     f_.correctBoundaryConditions();
     chi_.correctBoundaryConditions();
     nuP_.correctBoundaryConditions();
+    nuStab_.correctBoundaryConditions();
     jammed_.correctBoundaryConditions();
 
     if (params_.limit)

@@ -19,9 +19,19 @@ Description
       3. per cell and boundary face: eigen-split of E, jamming coordinate,
          Pi solve, particle stress Sigma and effective viscosity nuP
 
-    Momentum: Sigma enters explicitly; nuP is added implicitly and removed
-    explicitly (as Maxwell does with nuM) so a large particle viscosity does
-    not restrict the time step.  R() and devRhoReff() are the negative of
+    Momentum: Sigma enters explicitly; a stabilising viscosity nuStab is
+    added implicitly and removed explicitly with the same face values (as
+    Maxwell does with nuM), so a large particle viscosity does not restrict
+    the time step.  nuStab = stabilisation*max(nuP, nu_d): nuP is the secant
+    viscosity Sigma:E/(2E:E), nu_d the differential (tangent) one along E
+    (shearThickeningLocal::tangentViscosity).  On the steep part of the flow
+    curve nu_d > nuP, and the explicit remainder of the stress is stable
+    only if the implicit coefficient exceeds about nu_d/2.  With
+    'tangent consistent' (default) nu_d also contains the response of nn
+    to the rate over the step (dnn/ds of the exact or backward-Euler
+    update): without it the lagged nn feedback oscillates at strain steps
+    of order 0.1 in Couette start-up; 'tangent frozen' keeps nn fixed (the
+    instantaneous tangent, the same for small steps).  R() and devRhoReff() are the negative of
     the physical stress (OpenFOAM convention), so wallShearStress and forces
     report true wall stresses.  fvSchemes needs div(Sigma) (e.g. Gauss
     linear), and div(phi,nn) with advection on.
@@ -44,8 +54,11 @@ Usage (constant/turbulenceProperties)
             jamming     stop;    // stop | limit (then chiMax <value>;)
             integration exact;   // exact | implicit
             advection   on;      // transport of nn (off: homogeneous flows)
-            stabilisation 1;     // factor on nuP in the both-sides term
-            writeFields (Sigma xi f chi nuP jammed);   // optional
+            stabilisation 1;     // factor on nuStab (both-sides term)
+            tangent     consistent;  // consistent | frozen (optional)
+            maxTangentGain 100;  // cap on the pressure gain in nu_d (fold
+                                 // of an S-curve); optional, >= 1
+            writeFields (Sigma xi f chi nuP nuStab jammed);   // optional
         }
     }
 \*---------------------------------------------------------------------------*/
@@ -71,9 +84,11 @@ public:
 
     enum class jammingPolicy { stop, limit };
     enum class integrationMethod { exact, implicit };
+    enum class tangentType { frozen, consistent };
 
     static const Enum<jammingPolicy> jammingPolicyNames;
     static const Enum<integrationMethod> integrationMethodNames;
+    static const Enum<tangentType> tangentTypeNames;
 
 protected:
 
@@ -82,7 +97,9 @@ protected:
     jammingPolicy jamming_;
     integrationMethod integration_;
     Switch advection_;
-    scalar stabilisation_;  // factor on nuP in the both-sides term
+    scalar stabilisation_;  // factor on nuStab in the both-sides term
+    scalar maxTangentGain_; // bound of the pressure gain in nu_d
+    tangentType tangent_;   // nn frozen in nu_d, or its response over dt
 
     // State
     volSymmTensorField nn_;
@@ -96,6 +113,7 @@ protected:
     volScalarField f_;
     volScalarField chi_;
     volScalarField nuP_;
+    volScalarField nuStab_;   // max(nuP, nu_d), before the factor
     volScalarField jammed_;
 
     // Read and check the coefficients
@@ -109,12 +127,14 @@ protected:
         const scalar nuS,
         const scalar PiPrev,
         const bool havePrev,
+        const symmTensor& dAds,
         symmTensor& Sigma,
         scalar& Pi,
         scalar& xi,
         scalar& f,
         scalar& chi,
         scalar& nuP,
+        scalar& nuStab,
         bool& limited
     ) const;
 
@@ -160,6 +180,7 @@ public:
     const volScalarField& f() const { return f_; }
     const volScalarField& chi() const { return chi_; }
     const volScalarField& nuP() const { return nuP_; }
+    const volScalarField& nuStab() const { return nuStab_; }
 
     //- Reynolds-stress analogue: minus the physical particle stress
     virtual tmp<volSymmTensorField> R() const;
