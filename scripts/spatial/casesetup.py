@@ -28,8 +28,9 @@ DEFAULTS = {
                              nn0="iso"),
     # inner radius R1 rotating at Omega, outer R2 fixed; sector of dtheta degrees;
     # time in units of 1/Omega: tEnd1 = turns of Omega*t before (optional) reversal
-    "wideGapCouette": dict(Omega=0.1, R1=1.0, R2=2.0, n=40, dtheta=2.0, t1=None, t2=0.0,
-                           stepsPerUnit=200, tDiff=None),
+    "wideGapCouette": dict(Omega=0.1, R1=1.0, R2=2.0, n=20, nTheta=96, t1=None, t2=0.0,
+                           stepsPerUnit=200, reversal="flip", stage=1,
+                           U0="steady"),
     # walls at y = 0 and 2h, pressure gradient G along x; run for nDiff
     # momentum-diffusion times of the zero-rate viscosity
     "channel": dict(G=10.0, h=1.0, n=40, nDiff=12.0, stepsPerDiff=40, nn0="steady"),
@@ -107,28 +108,80 @@ def couetteTransient(s):
             f"flipAt {fmt(t1) if flip else -1};\n" + common(s, end, dt))
 
 
-def wideGapCouette(s):
+def annulusBlockMesh(R1, R2, nr, nq, dz=0.1):
+    """Full annulus, four quadrant blocks with arc edges: nr radial, nq per quadrant."""
+    ang = [0.5 * math.pi * k for k in range(4)]
+    pts = []
+    for z in (0.0, dz):
+        for a in ang:
+            pts += [(R1 * math.cos(a), R1 * math.sin(a), z), (R2 * math.cos(a), R2 * math.sin(a), z)]
+    V = lambda k, outer, top: 8 * top + 2 * (k % 4) + outer  # noqa: E731
+    blocks, edges, inner, outer, fb = [], [], [], [], []
+    for k in range(4):
+        a, b = k, k + 1
+        blocks.append(f"hex ({V(a,0,0)} {V(a,1,0)} {V(b,1,0)} {V(b,0,0)} {V(a,0,1)} {V(a,1,1)} {V(b,1,1)} {V(b,0,1)})"
+                      f" ({nr} {nq} 1) simpleGrading (1 1 1)")
+        am = 0.5 * math.pi * (k + 0.5)
+        for o, R in ((0, R1), (1, R2)):
+            for top in (0, 1):
+                edges.append(f"arc {V(a,o,top)} {V(b,o,top)} ({fmt(R*math.cos(am))} {fmt(R*math.sin(am))} {fmt(top*dz)})")
+        inner.append(f"({V(a,0,0)} {V(a,0,1)} {V(b,0,1)} {V(b,0,0)})")
+        outer.append(f"({V(a,1,0)} {V(b,1,0)} {V(b,1,1)} {V(a,1,1)})")
+        fb.append(f"({V(a,0,0)} {V(b,0,0)} {V(b,1,0)} {V(a,1,0)})")
+        fb.append(f"({V(a,0,1)} {V(a,1,1)} {V(b,1,1)} {V(b,0,1)})")
+    P = "\n    ".join(f"({fmt(x)} {fmt(y)} {fmt(z)})" for x, y, z in pts)
+    return ("FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }\n"
+            "// written by scripts/spatial/casesetup.py: full annulus, empty front/back\n"
+            f"scale 1;\nvertices\n(\n    {P}\n);\nblocks\n(\n    " + "\n    ".join(blocks) + "\n);\n"
+            "edges\n(\n    " + "\n    ".join(edges) + "\n);\nboundary\n(\n"
+            f"    inner {{ type wall; faces ({' '.join(inner)}); }}\n"
+            f"    outer {{ type wall; faces ({' '.join(outer)}); }}\n"
+            f"    frontAndBack {{ type empty; faces ({' '.join(fb)}); }}\n);\n")
+
+
+def wideGapCouette(s, case):
     R1, R2, Om = s["R1"], s["R2"], s["Omega"]
-    th = math.radians(s["dtheta"]) / 2
-    c, sn = math.cos(th), math.sin(th)
-    # time scale: one unit of Omega*t; steady after the slowest of momentum
-    # diffusion and strain 5 at the outer wall (from the steady reference)
+    # time in units of 1/Omega; steady after strain 5 at the outer wall
+    # (slowest shear, from the steady reference) unless t1 is given
     dt = 1.0 / (Om * s["stepsPerUnit"])
     if s["t1"] is None:
         sol = ref.wideGapSteady(ref.params(s["phi"], s["jamming"], s["chiMax"]), Om, R1, R2)
-        s["t1"] = max(5.0 / max(sol["gdot"][-1], 1e-12), 0.5) * Om  # strain 5 where slowest
+        s["t1"] = max(5.0 / max(sol["gdot"][-1], 1e-12), 0.5) * Om
     t1 = s["t1"] / Om
     t2 = s["t2"] / Om
+    flip = t2 > 0 and s["reversal"] == "flip"   # as in couetteTransient
     if t2 > 0:
         table = f"((0 {fmt(Om)}) ({fmt(t1)} {fmt(Om)}) ({fmt(t1 + dt)} {fmt(-Om)}))"
     else:
         table = f"((0 {fmt(Om)}) (1e30 {fmt(Om)}))"
-    # cell centres at theta = 0: u_theta = u_y(x), local shear rate r d(omega)/dr < 0
+    nq = int(s["nTheta"]) // 4
+    (Path(case) / "system" / "blockMeshDict").write_text(annulusBlockMesh(R1, R2, s["n"], nq))
+    return (f"R1 {fmt(R1)}; R2 {fmt(R2)}; nCells {s['n']};\nOmegaTable {table};\n"
+            f"flipAt {fmt(t1) if flip else -1};\n"
+            + common(s, t1 if flip and int(s["stage"]) == 1 else t1 + t2, dt))
+
+
+def wideGapInitNN(case, timeDir, s):
+    """Steady shear state rotated to each cell's polar frame (needs 0/C)."""
+    import foamio
+    p = ref.params(s["phi"], s["jamming"], s["chiMax"])
+    C = foamio.readField(Path(case) / timeDir / "C")
+    # at theta = 0, u_theta = u_y(x) and r d(omega)/dr < 0: L = -e_y e_x
     A0 = initialNN(s, -ref.shearL(1.0, flow=1, grad=0))
-    pts = dict(x1=R1 * c, y1=R1 * sn, x2=R2 * c, y2=R2 * sn)
-    geo = " ".join(f"{k} {fmt(v)};" for k, v in pts.items())
-    return (f"R1 {fmt(R1)}; R2 {fmt(R2)}; nCells {s['n']}; {geo}\nOmegaTable {table};\n"
-            f"nn0 {symmStr(A0)};\n" + common(s, t1 + t2, dt))
+    th = np.arctan2(C[:, 1], C[:, 0])
+    c, sn = np.cos(th), np.sin(th)
+    R = np.zeros((th.size, 3, 3))
+    R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -sn, sn, c, 1
+    A = R @ A0 @ np.swapaxes(R, 1, 2)
+    foamio.writeInternalField(Path(case) / timeDir / "nn", A, "symmTensor")
+    if s["U0"] == "steady":
+        # the steady profile of the reference: the impulsive start from rest
+        # is not survived by the explicit stress coupling (see README of case)
+        sol = ref.wideGapSteady(p, s["Omega"], s["R1"], s["R2"])
+        r = np.hypot(C[:, 0], C[:, 1])
+        u = ref.interpProfile(r, sol["r"], sol["u"])
+        U = np.stack([-u * sn, u * c, 0 * u], axis=1)
+        foamio.writeInternalField(Path(case) / timeDir / "U", U, "vector")
 
 
 def channel(s, case):
@@ -151,19 +204,26 @@ def channel(s, case):
 
 
 def flipU(path):
+    """Negate the internal velocity in place (boundary entries untouched)."""
     import re
     text = path.read_text()
     m = re.search(r"internalField\s+nonuniform\s+List<vector>\s*\d+\s*\(", text)
     if not m:
         raise SystemExit(f"flipU: no nonuniform internalField in {path}")
-    end = text.index("\n)", m.end())
+    depth, end = 1, m.end()
+    while depth:  # the list's own closing bracket (short lists are on one line)
+        depth += {"(": 1, ")": -1}.get(text[end], 0)
+        end += 1
     body = re.sub(r"\(([^()]*)\)",
                   lambda v: "(" + " ".join(repr(-float(x)) for x in v.group(1).split()) + ")",
-                  text[m.end():end])
-    path.write_text(text[:m.end()] + body + text[end:])
+                  text[m.end():end - 1])
+    path.write_text(text[:m.end()] + body + text[end - 1:])
 
 
 def main(argv):
+    if argv and argv[0] == "initNN":  # initNN <caseDir> <timeDir> [key=value]: wide gap
+        wideGapInitNN(argv[1], argv[2], parse(argv[3:], "wideGapCouette"))
+        return
     if argv and argv[0] == "flipU":   # flipU <timeDir>: negate the internal velocity
         flipU(Path(argv[1]) / "U")
         return
@@ -172,8 +232,14 @@ def main(argv):
     kind, case = argv[0], Path(argv[1])
     s = parse(argv[2:], kind)
     text = {"couetteTransient": lambda: couetteTransient(s),
-            "wideGapCouette": lambda: wideGapCouette(s),
+            "wideGapCouette": lambda: wideGapCouette(s, case),
             "channel": lambda: channel(s, case)}[kind]()
+    dp = case / "system" / "decomposeParDict"
+    if s["np"] > 1:  # split across the gap (the walls' normal direction)
+        n = {"couetteTransient": "(1 %d 1)", "wideGapCouette": "(%d 1 1)", "channel": "(1 %d 1)"}[kind]
+        dp.write_text("FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n"
+                      f"numberOfSubdomains {s['np']};\nmethod simple;\n"
+                      f"coeffs {{ n {n % s['np']}; }}\n")
     (case / "system" / "caseSettings").write_text(
         "// written by scripts/spatial/casesetup.py " + " ".join(argv[2:]) + "\n" + text)
 
