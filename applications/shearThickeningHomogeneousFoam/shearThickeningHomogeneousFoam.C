@@ -7,7 +7,7 @@ Description
     a piecewise-constant velocity gradient L(t) (L_ij = dv_i/dx_j) by
     setting U = L.x in every cell and boundary face, so that the library's
     own correct() (grad U, integration, Pi solve) is what is exercised.
-    Momentum is not solved.  Writes one CSV row per time step (cell 0).
+    Momentum is not solved.  Writes one CSV row for the start state and one per time step (cell 0).
 
     system/flowHistory:
         segments                 // (duration (Lxx Lxy Lxz Lyx ... Lzz))
@@ -160,28 +160,18 @@ int main(int argc, char *argv[])
 
     turbulence->validate();
 
-    Info<< "\nStarting time loop: " << nTotal - step0 << " steps\n" << endl;
-    const scalar cpu0 = runTime.elapsedCpuTime();
-    label nDone = 0;
-
-    while (runTime.run())
+    // U = L.x: the Gauss gradient of a linear field is exact
+    auto setVelocity = [&](const tensor& L)
     {
-        ++runTime;
-        const label step = label(std::round(runTime.value()/dt));
-        const tensor& L = segments[segmentOf(step)].second();
-
-        // U = L.x: the Gauss gradient of a linear field is exact
         U.primitiveFieldRef() = (L & mesh.C().primitiveField());
         forAll(U.boundaryField(), patchi)
         {
             U.boundaryFieldRef()[patchi] ==
                 (L & mesh.C().boundaryField()[patchi]);
         }
-
-        turbulence->correct();
-        ++nDone;
-
-        strain += strainRate(L)*dt;
+    };
+    auto writeRow = [&](const tensor& L)
+    {
         const scalar nuS = laminarTransport.nu()()[0];
         const symmTensor& S = model.Sigma()[0];
         const symmTensor& A = model.nn()[0];
@@ -195,6 +185,33 @@ int main(int argc, char *argv[])
         csv << ',' << model.xi()[0] << ',' << model.f()[0]
             << ',' << model.chi()[0] << ',' << model.Pi()[0]
             << ',' << etaR << nl;
+    };
+
+    // Row of the start state (t = 0 or the restart time): its nn with the
+    // L that acts next, as the reference tabulates its first point
+    {
+        const tensor& L = segments[segmentOf(step0 + 1)].second();
+        setVelocity(L);
+        model.updateStress();
+        writeRow(L);
+    }
+
+    Info<< "\nStarting time loop: " << nTotal - step0 << " steps\n" << endl;
+    const scalar cpu0 = runTime.elapsedCpuTime();
+    label nDone = 0;
+
+    while (runTime.run())
+    {
+        ++runTime;
+        const label step = label(std::round(runTime.value()/dt));
+        const tensor& L = segments[segmentOf(step)].second();
+
+        setVelocity(L);
+        turbulence->correct();
+        ++nDone;
+
+        strain += strainRate(L)*dt;
+        writeRow(L);
 
         runTime.write();
     }

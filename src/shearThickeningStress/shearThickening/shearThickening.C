@@ -465,8 +465,6 @@ void shearThickening<BasicTurbulenceModel>::correct()
 
     tmp<volTensorField> tgradU(fvc::grad(this->U_));
     const volTensorField& gradU = tgradU();
-    tmp<volScalarField> tnu(this->nu());
-    const volScalarField& nu = tnu();
 
     // 1. Local microstructure update from the old state, L frozen
     const volSymmTensorField& nn0 = nn_.oldTime();
@@ -519,6 +517,24 @@ void shearThickening<BasicTurbulenceModel>::correct()
     }
 
     // 3. Stress in cells and on non-coupled boundary faces
+    evaluateStress(gradU, dAds, havePrev);
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::evaluateStress
+(
+    const volTensorField& gradU,
+    const DimensionedField<symmTensor, volMesh>& dAds,
+    const bool havePrev
+)
+{
+    using namespace shearThickeningLocal;
+
+    const Time& runTime = this->runTime_;
+    tmp<volScalarField> tnu(this->nu());
+    const volScalarField& nu = tnu();
+
     const volScalarField& Pi0 = Pi_.oldTime();
     label nLimited = 0;
 
@@ -619,6 +635,21 @@ void shearThickening<BasicTurbulenceModel>::correct()
         Info<< "shearThickening: chi limited to chiMax in " << nLimited
             << " cells" << endl;
     }
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::updateStress()
+{
+    tmp<volTensorField> tgradU(fvc::grad(this->U_));
+    const DimensionedField<symmTensor, volMesh> frozen
+    (
+        IOobject("dnnds", this->runTime_.timeName(), this->mesh_),
+        this->mesh_,
+        dimensionedSymmTensor(dimless, Zero)
+    );
+    // The branch as in correct(): from the old-time Pi if it was read
+    evaluateStress(tgradU(), frozen, PiRead_);
 }
 
 } // End namespace laminarModels

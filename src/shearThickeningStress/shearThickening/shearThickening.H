@@ -138,6 +138,15 @@ protected:
         bool& limited
     ) const;
 
+    // Stress, Pi and diagnostics from the current nn and grad U (step 3
+    // of correct()); dAds: response of nn to the rate over the step
+    void evaluateStress
+    (
+        const volTensorField& gradU,
+        const DimensionedField<symmTensor, volMesh>& dAds,
+        const bool havePrev
+    );
+
 public:
 
     typedef typename BasicTurbulenceModel::alphaField alphaField;
@@ -198,6 +207,10 @@ public:
 
     //- Advance nn over the current time step and update the stress
     virtual void correct();
+
+    //- Update the stress from the current nn and U without advancing nn
+    //  (e.g. to output the initial state); nn response taken as frozen
+    void updateStress();
 };
 
 } // End namespace laminarModels
