@@ -77,8 +77,9 @@ def initialNN(s, Lhat):
     raise SystemExit(f"casesetup: nn0 must be steady, iso or zero, not {s['nn0']}")
 
 
-def common(s, endTime, deltaT):
-    wi = endTime / s["writes"]
+def common(s, endTime, deltaT, start=0.0):
+    # runTime writeControl counts from the start time of the run (stage 2 restarts)
+    wi = (endTime - start) / s["writes"]
     return (f"endTime {fmt(endTime)}; deltaT {fmt(deltaT)}; writeInterval {fmt(wi)};\n"
             f"model {s['model']}; nu {fmt(s['nu'])}; phi {fmt(s['phi'])};\n"
             f"jamming {s['jamming']}; chiMax {fmt(s['chiMax'])}; integration {s['integration']};\n"
@@ -105,7 +106,8 @@ def couetteTransient(s):
     A0 = initialNN(s, ref.shearL(1.0))
     end = t1 if flip and int(s["stage"]) == 1 else t1 + t2
     return (f"h {fmt(h)}; nCells {s['n']}; Utable {table};\nnn0 {symmStr(A0)};\n"
-            f"flipAt {fmt(t1) if flip else -1};\n" + common(s, end, dt))
+            f"flipAt {fmt(t1) if flip else -1};\n"
+            + common(s, end, dt, t1 if flip and int(s["stage"]) == 2 else 0.0))
 
 
 def annulusBlockMesh(R1, R2, nr, nq, dz=0.1):
@@ -158,7 +160,8 @@ def wideGapCouette(s, case):
     (Path(case) / "system" / "blockMeshDict").write_text(annulusBlockMesh(R1, R2, s["n"], nq))
     return (f"R1 {fmt(R1)}; R2 {fmt(R2)}; nCells {s['n']};\nOmegaTable {table};\n"
             f"flipAt {fmt(t1) if flip else -1};\n"
-            + common(s, t1 if flip and int(s["stage"]) == 1 else t1 + t2, dt))
+            + common(s, t1 if flip and int(s["stage"]) == 1 else t1 + t2, dt,
+                     t1 if flip and int(s["stage"]) == 2 else 0.0))
 
 
 def wideGapInitNN(case, timeDir, s):

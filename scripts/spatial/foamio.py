@@ -46,8 +46,11 @@ def readField(path):
         u = re.search(r"internalField\s+uniform\s+([^;]+);", text).group(1)
         return np.array([float(x) for x in u.strip("() ").split()])
     kind, n = m.group(1), int(m.group(2))
-    end = text.index("\n)", m.end())
-    vals = np.array(text[m.end():end].replace("(", " ").replace(")", " ").split(), float)
+    depth, end = 1, m.end()
+    while depth:  # the list's own closing bracket (short lists are on one line)
+        depth += {"(": 1, ")": -1}.get(text[end], 0)
+        end += 1
+    vals = np.array(text[m.end():end - 1].replace("(", " ").replace(")", " ").split(), float)
     return vals.reshape(n, NCOMP[kind]) if NCOMP[kind] > 1 else vals
 
 
