@@ -28,7 +28,9 @@ def compare(foam, ref, dt):
     kr = np.rint(ref["time"] / dt).astype(int)
     common, i_f, i_r = np.intersect1d(kf, kr, return_indices=True)
     assert common.size >= len(kf) - 1  # every step of the run is in the reference
-    e_eta = np.max(np.abs(foam["eta_r"][i_f] - ref["eta_r"][i_r]) / np.abs(ref["eta_r"][i_r]))
+    er = ref["eta_r"][i_r]
+    # pointwise relative error; a start from nn = 0 has eta_r = 0 at t = 0 (round-off on both sides)
+    e_eta = np.max(np.abs(foam["eta_r"][i_f] - er) / np.maximum(np.abs(er), 1e-9 * np.abs(er).max()))
     nf = np.stack([foam[c][i_f] for c in NN], 1)
     nr = np.stack([ref[c][i_r] for c in NN], 1)
     e_nn = np.max(np.abs(nf - nr)) / np.abs(nr).max()

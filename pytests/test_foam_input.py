@@ -17,8 +17,8 @@ def test_restart_continues_exactly(tmp_path):
     runHomogeneous(part)
     shutil.rmtree(part / "30")
     _, b = runHomogeneous(part)  # startFrom latestTime: continues from t = 15
-    assert b["time"][0] == pytest.approx(15.1) and b["time"][-1] == pytest.approx(30.0)
-    rows = np.rint(a["time"] / dt).astype(int) >= 151
+    assert b["time"][0] == pytest.approx(15.0) and b["time"][-1] == pytest.approx(30.0)
+    rows = np.rint(a["time"] / dt).astype(int) >= 150  # the restart's first row is its start state
     # OpenFOAM accumulates time by adding deltaT, a restart reads it back from the folder name:
     # the times agree to round-off, every model column bit for bit
     assert np.allclose(a["time"][rows], b["time"], rtol=1e-13, atol=0)
@@ -108,3 +108,27 @@ def test_limit_policy_runs_above_jamming(tmp_path):
     from shearthickening import protocols
     ref = protocols.startup(st.Parameters(phi=0.6, chiMax=1e5), 1.0, strain=res["strain"], A0=np.zeros((3, 3)))
     assert np.allclose(res["eta_r"], ref["eta_r"], rtol=1e-8)
+
+
+def test_missing_nn_field(tmp_path):
+    case = homogeneousCase(tmp_path / "c", [(1.0, shearL(1.0))], 0.1, "exact")
+    (case / "0" / "nn").unlink()
+    rc, log = runHomogeneous(case, check=False)
+    assert rc != 0 and "nn" in fatalMessage(log)
+
+
+def test_nn_of_the_wrong_class(tmp_path):
+    case = homogeneousCase(tmp_path / "c", [(1.0, shearL(1.0))], 0.1, "exact")
+    f = case / "0" / "nn"
+    f.write_text(f.read_text().replace("volSymmTensorField", "volTensorField")
+                 .replace("uniform (0 0 0 0 0 0)", "uniform (0 1 0 0 0 0 0 0 0)"))
+    rc, log = runHomogeneous(case, check=False)
+    assert rc != 0 and "while reading object nn" in fatalMessage(log)
+
+
+def test_malformed_segment(tmp_path):
+    case = homogeneousCase(tmp_path / "c", [(1.0, shearL(1.0))], 0.1, "exact")
+    f = case / "system" / "flowHistory"
+    f.write_text(f.read_text().replace("(0.0 1.0 0.0 0.0 0.0 0.0 0.0 0.0 0.0)", "(0 1 0 0 0)"))
+    rc, log = runHomogeneous(case, check=False)
+    assert rc != 0 and "flowHistory.segments" in fatalMessage(log)
