@@ -649,12 +649,25 @@ void expm(const scalar* X, scalar* expX, const label n)
         Y[k] = X[k]*scale;
     }
 
-    // Horner: R = I + Y/12 (I + Y/11 (... (I + Y/1)))... from the inside
+    // Taylor degree from the scaled norm: the smallest m whose first
+    // neglected term nrm^(m+1)/(m+1)! is below 1e-16 (at most 12, the old
+    // fixed degree); small strain steps need far fewer products
+    label degree = 1;
+    {
+        scalar term = nrm*nrm/2;
+        while (term > 1e-16 && degree < 12)
+        {
+            ++degree;
+            term *= nrm/(degree + 1);
+        }
+    }
+
+    // Horner: R = I + Y/1 (I + Y/2 (... (I + Y/m))) from the inside
     for (label k = 0; k < n*n; ++k)
     {
         R[k] = (k % (n + 1) == 0) ? 1 : 0;
     }
-    for (label deg = 12; deg >= 1; --deg)
+    for (label deg = degree; deg >= 1; --deg)
     {
         for (label i = 0; i < n; ++i)
         {

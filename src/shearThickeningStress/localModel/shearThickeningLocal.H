@@ -200,7 +200,8 @@ symmTensor steadyMicrostructure(const tensor& L, const parameters& p);
 scalar steadyShearXi(const scalar beta, const scalar phiV);
 
 //- exp(X) for a dense n x n matrix (n <= 7), scaling and squaring with
-//  a degree-12 Taylor polynomial; X and result row-major n*n
+//  a Taylor polynomial of degree <= 12 chosen from the scaled 1-norm (first
+//  neglected term below 1e-16); X and result row-major n*n
 void expm(const scalar* X, scalar* expX, const label n);
 
 //- Solve a x = b (n <= 7) by LU with partial pivoting; false if singular
