@@ -1,0 +1,278 @@
+#!/usr/bin/env python3
+"""Cost of the shearThickening laminar model against OpenFOAM's own models.
+
+Every variant runs stock pimpleFoam on the same 3D box (NX x NY x NZ cells,
+walls at y = 0 and y = 1 with the top one moving at U = 1, cyclic in x and
+z), from the same linear shear profile, with the same fvSchemes, fvSolution
+and number of steps.  Only constant/turbulenceProperties (and the model's
+own initial field) differ:
+
+  Newtonian          laminar Stokes (solvent only): the floor
+  Maxwell            OpenFOAM's Maxwell (one transported symmTensor, sigma)
+  ST exact           shearThickening, integration exact, advection on,
+                     no extra fields written: the default
+  ST implicit        integration implicit (backward Euler)
+  ST advection off   no transport solve for nn
+  ST writeFields all Sigma xi f chi nuP nuStab jammed also written
+
+Each variant is run REPEAT times, interleaved, and the median is reported.
+Nothing is subtracted: the solver time is pimpleFoam's final ExecutionTime
+(CPU seconds, start-up included) and the wall time is the whole process.
+Writes output/bench_cost.csv and prints a table.
+
+    .venv/bin/python scripts/bench_cost.py [--cells 20 20 20] [--steps 40]
+                                           [--repeat 3]
+"""
+
+import argparse
+import csv
+import os
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+HEADER = "FoamFile {{ version 2.0; format ascii; class {cls}; object {obj}; }}\n"
+
+# steady simple-shear microstructure at phi = 0.56, beta = 50 (rate
+# independent): the model starts on its steady branch in every cell
+NN_STEADY = "(0.447510306058713 -0.287695190505934 0 0.501213408286488 0 0.359283780970227)"
+
+COEFFS_ST = """
+        alpha 120; chi0 2.4; beta 50; phi 0.56; PiStar 1;
+        xiJ1 0.88; xiJ2 0.78; jamming stop;
+        integration {integ}; advection {adv};
+        writeFields ({fields});
+"""
+
+VARIANTS = [
+    # name, laminarModel, coeffs dict text
+    ("Newtonian", "Stokes", ""),
+    ("Maxwell", "Maxwell", "MaxwellCoeffs { nuM 500; lambda 0.01; }"),
+    ("ST exact", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on", fields="") + "}"),
+    ("ST implicit", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="implicit", adv="on", fields="") + "}"),
+    ("ST advection off", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="off", fields="") + "}"),
+    ("ST writeFields all", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on",
+         fields="Sigma xi f chi nuP nuStab jammed") + "}"),
+]
+
+
+def foam_env():
+    env = dict(os.environ)
+    env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
+    if not Path(env["WM_PROJECT_DIR"], "etc").is_dir():
+        env["WM_PROJECT_DIR"] = "/usr/share/openfoam"
+    lib = str(ROOT / "platforms" / "lib")
+    env["LD_LIBRARY_PATH"] = lib + (":" + env["LD_LIBRARY_PATH"]
+                                    if env.get("LD_LIBRARY_PATH") else "")
+    return env
+
+
+def write(path, text):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+
+
+def make_case(case, model, coeffs, n, steps, dt, write_end):
+    nx, ny, nz = n
+    if case.exists():
+        shutil.rmtree(case)
+    sysd, cons, zero = case / "system", case / "constant", case / "0"
+    libs = 'libs ("libshearThickeningStress.so");' if model == "shearThickening" else ""
+    write(sysd / "controlDict", HEADER.format(cls="dictionary", obj="controlDict") + f"""
+application pimpleFoam; {libs}
+startFrom startTime; startTime 0; stopAt endTime;
+endTime {steps*dt!r}; deltaT {dt!r};
+writeControl timeStep; writeInterval {steps if write_end else 10*steps};
+writeFormat binary; writePrecision 12; timePrecision 8;
+runTimeModifiable false;
+""")
+    write(sysd / "blockMeshDict", HEADER.format(cls="dictionary", obj="blockMeshDict") + f"""
+scale 1;
+vertices ((0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 1) (1 0 1) (1 1 1) (0 1 1));
+blocks (hex (0 1 2 3 4 5 6 7) ({nx} {ny} {nz}) simpleGrading (1 1 1));
+boundary
+(
+    bottom {{ type wall; faces ((0 1 5 4)); }}
+    top    {{ type wall; faces ((3 7 6 2)); }}
+    left   {{ type cyclic; neighbourPatch right; faces ((0 4 7 3)); }}
+    right  {{ type cyclic; neighbourPatch left;  faces ((1 2 6 5)); }}
+    front  {{ type cyclic; neighbourPatch back;  faces ((0 3 2 1)); }}
+    back   {{ type cyclic; neighbourPatch front; faces ((4 5 6 7)); }}
+);
+""")
+    # one set of schemes for all variants (default Gauss linear covers
+    # div(phi,U), div(phi,nn), div(phi,sigma), div(Sigma), Maxwell's terms)
+    write(sysd / "fvSchemes", HEADER.format(cls="dictionary", obj="fvSchemes") + """
+ddtSchemes { default Euler; }
+gradSchemes { default Gauss linear; }
+divSchemes { default Gauss linear; }
+laplacianSchemes { default Gauss linear corrected; }
+interpolationSchemes { default linear; }
+snGradSchemes { default corrected; }
+""")
+    write(sysd / "fvSolution", HEADER.format(cls="dictionary", obj="fvSolution") + """
+solvers
+{
+    p { solver GAMG; smoother GaussSeidel; tolerance 1e-8; relTol 0.01; }
+    pFinal { $p; relTol 0; }
+    "(U|nn|sigma)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-10; relTol 0; }
+    "(U|nn|sigma)Final" { $U; }
+}
+PIMPLE { nOuterCorrectors 1; nCorrectors 2; nNonOrthogonalCorrectors 0;
+         pRefCell 0; pRefValue 0; }
+""")
+    write(cons / "transportProperties",
+          HEADER.format(cls="dictionary", obj="transportProperties")
+          + "transportModel Newtonian;\nnu 1;\n")
+    write(cons / "turbulenceProperties",
+          HEADER.format(cls="dictionary", obj="turbulenceProperties")
+          + f"simulationType laminar;\nlaminar\n{{\n    laminarModel {model};\n"
+          f"    {coeffs}\n}}\n")
+
+    cyc = "".join(f"    {p} {{ type cyclic; }}\n"
+                  for p in ("left", "right", "front", "back"))
+    # linear shear profile U_x = y (cells ordered x fastest, then y, z)
+    ux = [(j + 0.5)/ny for k in range(nz) for j in range(ny) for i in range(nx)]
+    ulist = "\n".join(f"({u!r} 0 0)" for u in ux)
+    write(zero / "U", HEADER.format(cls="volVectorField", obj="U") + f"""
+dimensions [0 1 -1 0 0 0 0];
+internalField nonuniform List<vector> {len(ux)}
+(
+{ulist}
+);
+boundaryField
+{{
+    bottom {{ type noSlip; }}
+    top {{ type fixedValue; value uniform (1 0 0); }}
+{cyc}}}
+""")
+    write(zero / "p", HEADER.format(cls="volScalarField", obj="p") + f"""
+dimensions [0 2 -2 0 0 0 0];
+internalField uniform 0;
+boundaryField
+{{
+    "(bottom|top)" {{ type zeroGradient; }}
+{cyc}}}
+""")
+    if model == "shearThickening":
+        write(zero / "nn", HEADER.format(cls="volSymmTensorField", obj="nn") + f"""
+dimensions [0 0 0 0 0 0 0];
+internalField uniform {NN_STEADY};
+boundaryField
+{{
+    "(bottom|top)" {{ type zeroGradient; }}
+{cyc}}}
+""")
+    if model == "Maxwell":
+        write(zero / "sigma", HEADER.format(cls="volSymmTensorField", obj="sigma") + f"""
+dimensions [0 2 -2 0 0 0 0];
+internalField uniform (0 0 0 0 0 0);
+boundaryField
+{{
+    "(bottom|top)" {{ type zeroGradient; }}
+{cyc}}}
+""")
+    env = foam_env()
+    with open(case / "log.blockMesh", "w") as log:
+        subprocess.run(["blockMesh", "-case", str(case)], stdout=log,
+                       stderr=subprocess.STDOUT, check=True, env=env)
+
+
+def run_case(case):
+    env = foam_env()
+    t0 = time.perf_counter()
+    with open(case / "log.pimpleFoam", "w") as log:
+        r = subprocess.run(["pimpleFoam", "-case", str(case)], stdout=log,
+                           stderr=subprocess.STDOUT, env=env)
+    wall = time.perf_counter() - t0
+    text = (case / "log.pimpleFoam").read_text()
+    if r.returncode != 0 or "\nEnd" not in text:
+        sys.exit(f"bench_cost: pimpleFoam failed in {case}:\n"
+                 + "\n".join(text.splitlines()[-15:]))
+    cpu = [float(x) for x in re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", text)]
+    steps = len(re.findall(r"^Time = ", text, re.M))
+    return wall, cpu[-1], steps
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cells", type=int, nargs=3, default=[20, 20, 20])
+    ap.add_argument("--steps", type=int, default=40)
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--dt", type=float, default=0.005,
+                    help="time step (strain per step at gammaDot_r = 1)")
+    ap.add_argument("-o", "--output", default=str(ROOT / "output" / "bench_cost.csv"))
+    args = ap.parse_args()
+
+    lib = ROOT / "platforms" / "lib" / "libshearThickeningStress.so"
+    if not lib.exists():
+        sys.exit("bench_cost: build the library first (./Allwmake)")
+    ncell = args.cells[0]*args.cells[1]*args.cells[2]
+    work = ROOT / "output" / "bench_cost"
+    cases = {}
+    for name, model, coeffs in VARIANTS:
+        case = work / name.replace(" ", "_")
+        make_case(case, model, coeffs, args.cells, args.steps, args.dt,
+                  write_end="writeFields all" in name)
+        cases[name] = case
+
+    samples = {name: [] for name in cases}
+    for rep in range(args.repeat):          # interleaved: drift hits all
+        for name, case in cases.items():
+            for t in case.glob("[0-9]*"):
+                if t.name != "0":
+                    shutil.rmtree(t)
+            samples[name].append(run_case(case))
+            print(f"  run {rep + 1}/{args.repeat} {name:20s} "
+                  f"cpu {samples[name][-1][1]:.3f} s", file=sys.stderr)
+
+    rows = []
+    for name in cases:
+        wall = statistics.median(s[0] for s in samples[name])
+        cpu = statistics.median(s[1] for s in samples[name])
+        steps = samples[name][0][2]
+        rows.append(dict(variant=name, cells=ncell, steps=steps,
+                         solver_cpu_s=cpu, wall_s=wall,
+                         us_per_cell_step=1e6*cpu/(ncell*steps)))
+    ref = {r["variant"]: r for r in rows}
+    for r in rows:
+        r["ratio_vs_Maxwell"] = r["solver_cpu_s"]/ref["Maxwell"]["solver_cpu_s"]
+        r["ratio_vs_Newtonian"] = r["solver_cpu_s"]/ref["Newtonian"]["solver_cpu_s"]
+
+    out = Path(args.output)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+    print(f"pimpleFoam, {args.cells[0]}x{args.cells[1]}x{args.cells[2]} = "
+          f"{ncell} cells, {rows[0]['steps']} steps, dt {args.dt}, "
+          f"median of {args.repeat}")
+    print(f"{'variant':20s} {'solver CPU s':>12s} {'wall s':>8s} "
+          f"{'us/cell/step':>13s} {'/Maxwell':>9s} {'/Newtonian':>10s}")
+    for r in rows:
+        print(f"{r['variant']:20s} {r['solver_cpu_s']:12.3f} {r['wall_s']:8.3f} "
+              f"{r['us_per_cell_step']:13.3f} {r['ratio_vs_Maxwell']:9.2f} "
+              f"{r['ratio_vs_Newtonian']:10.2f}")
+    st = ref["ST exact"]["ratio_vs_Maxwell"]
+    print(f"goal: ST exact <= 1.5x Maxwell per step: {st:.2f}x "
+          f"({'met' if st <= 1.5 else 'NOT met'})")
+    print(f"CSV: {out}")
+
+
+if __name__ == "__main__":
+    main()
