@@ -2,8 +2,8 @@
 """Cost of the shearThickening laminar model against OpenFOAM's own models.
 
 Every variant runs stock pimpleFoam on the same 3D box (NX x NY x NZ cells,
-walls at y = 0 and y = 1 with the top one moving at U = 1, cyclic in x and
-z), from the same linear shear profile, with the same fvSchemes, fvSolution
+walls at y = 0 and y = 1 with the top one moving at U = gammaDot_r, cyclic
+in x and z), from the same linear shear profile, with the same fvSchemes, fvSolution
 and number of steps.  Only constant/turbulenceProperties (and the model's
 own initial field) differ:
 
@@ -85,7 +85,7 @@ def write(path, text):
     path.write_text(text)
 
 
-def make_case(case, model, coeffs, n, steps, dt, write_end):
+def make_case(case, model, coeffs, n, steps, dt, rate, write_end):
     nx, ny, nz = n
     if case.exists():
         shutil.rmtree(case)
@@ -126,7 +126,7 @@ snGradSchemes { default corrected; }
     write(sysd / "fvSolution", HEADER.format(cls="dictionary", obj="fvSolution") + """
 solvers
 {
-    p { solver GAMG; smoother GaussSeidel; tolerance 1e-8; relTol 0.01; }
+    p { solver GAMG; smoother GaussSeidel; tolerance 1e-10; relTol 0; }
     pFinal { $p; relTol 0; }
     "(U|nn|sigma)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-10; relTol 0; }
     "(U|nn|sigma)Final" { $U; }
@@ -145,7 +145,7 @@ PIMPLE { nOuterCorrectors 1; nCorrectors 2; nNonOrthogonalCorrectors 0;
     cyc = "".join(f"    {p} {{ type cyclic; }}\n"
                   for p in ("left", "right", "front", "back"))
     # linear shear profile U_x = y (cells ordered x fastest, then y, z)
-    ux = [(j + 0.5)/ny for k in range(nz) for j in range(ny) for i in range(nx)]
+    ux = [rate*(j + 0.5)/ny for k in range(nz) for j in range(ny) for i in range(nx)]
     ulist = "\n".join(f"({u!r} 0 0)" for u in ux)
     write(zero / "U", HEADER.format(cls="volVectorField", obj="U") + f"""
 dimensions [0 1 -1 0 0 0 0];
@@ -156,7 +156,7 @@ internalField nonuniform List<vector> {len(ux)}
 boundaryField
 {{
     bottom {{ type noSlip; }}
-    top {{ type fixedValue; value uniform (1 0 0); }}
+    top {{ type fixedValue; value uniform ({rate!r} 0 0); }}
 {cyc}}}
 """)
     write(zero / "p", HEADER.format(cls="volScalarField", obj="p") + f"""
@@ -212,8 +212,11 @@ def main():
     ap.add_argument("--cells", type=int, nargs=3, default=[20, 20, 20])
     ap.add_argument("--steps", type=int, default=40)
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--dt", type=float, default=0.005,
-                    help="time step (strain per step at gammaDot_r = 1)")
+    ap.add_argument("--rate", type=float, default=0.01,
+                    help="wall speed = gammaDot_r (nu = PiStar = 1, gap 1); "
+                    "the 3D box jams at gammaDot_r >= 0.1 (see the report)")
+    ap.add_argument("--strain-step", type=float, default=0.005,
+                    help="strain per time step")
     ap.add_argument("-o", "--output", default=str(ROOT / "output" / "bench_cost.csv"))
     args = ap.parse_args()
 
@@ -225,7 +228,8 @@ def main():
     cases = {}
     for name, model, coeffs in VARIANTS:
         case = work / name.replace(" ", "_")
-        make_case(case, model, coeffs, args.cells, args.steps, args.dt,
+        make_case(case, model, coeffs, args.cells, args.steps,
+                  args.strain_step/args.rate, args.rate,
                   write_end="writeFields all" in name)
         cases[name] = case
 
@@ -260,7 +264,8 @@ def main():
         w.writerows(rows)
 
     print(f"pimpleFoam, {args.cells[0]}x{args.cells[1]}x{args.cells[2]} = "
-          f"{ncell} cells, {rows[0]['steps']} steps, dt {args.dt}, "
+          f"{ncell} cells, {rows[0]['steps']} steps, gammaDot_r {args.rate}, "
+          f"strain/step {args.strain_step}, "
           f"median of {args.repeat}")
     print(f"{'variant':20s} {'solver CPU s':>12s} {'wall s':>8s} "
           f"{'us/cell/step':>13s} {'/Maxwell':>9s} {'/Newtonian':>10s}")
