@@ -91,3 +91,33 @@ def shearL(rate, plane=(0, 1)):
     L = np.zeros((3, 3))
     L[plane] = rate
     return L
+
+
+COUETTE = ROOT / "cases" / "couette"
+
+
+def couetteCase(dest, gammaDot_r, nCells=20, strainPerStep=0.005, strain=10.0, **settings):
+    """Plane Couette (gap 1, nu = PiStar = 1) from cases/couette in dest; settings go to caseSettings
+    (integration, advection, stabilisation, ...)."""
+    dest = Path(dest)
+    shutil.copytree(COUETTE, dest, ignore=shutil.ignore_patterns("0", "[1-9]*", "log.*", "postProcessing"))
+    shutil.copytree(dest / "0.orig", dest / "0")
+    s = dict(Uwall=gammaDot_r, nCells=nCells, endTime=strain / gammaDot_r, deltaT=strainPerStep / gammaDot_r,
+             writeInterval=strain / gammaDot_r, integration="exact", advection="on", stabilisation=1)
+    s.update(settings)
+    (dest / "system" / "caseSettings").write_text("".join(f"{k} {v};\n" for k, v in s.items()))
+    return dest
+
+
+def wallShearStress(case):
+    """{patch: (times, traction vectors)} from the wallShearStress function object."""
+    out = {}
+    for line in (Path(case) / "postProcessing" / "wallShearStress" / "0" / "wallShearStress.dat").read_text().splitlines():
+        if line.startswith("#") or not line.strip():
+            continue
+        w = line.replace("(", " ").replace(")", " ").split()
+        t, patch, vmin = float(w[0]), w[1], [float(x) for x in w[2:5]]
+        out.setdefault(patch, ([], []))
+        out[patch][0].append(t)
+        out[patch][1].append(vmin)
+    return {k: (np.array(a), np.array(b)) for k, (a, b) in out.items()}
