@@ -1,0 +1,189 @@
+"""Spatial flows for the main job's showcase (scripts/showcase.py calls run).
+
+Plane Couette start-up + reversal against the homogeneous reference, the
+steady Couette wall stress against the flow curve (a PyFoam-driven rate
+sweep), the channel's steady profile against the inverted flow curve,
+Newtonian twins for cost, the jamming Couette at phi = 0.58 and the wide-gap
+annulus (reported as it stands).  PNGs go to OUT/spatial/, runs to
+RUNS/spatial/.  About 2 minutes on 2 cores.
+
+    .venv/bin/python scripts/showcase_spatial.py     # standalone: output/spatial/
+"""
+import re
+import sys
+import time
+import traceback
+from pathlib import Path
+
+import numpy as np
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE / "spatial"))
+import foamio  # noqa: E402
+import reference as ref  # noqa: E402
+import couette_check  # noqa: E402
+import channel_check  # noqa: E402
+
+ROOT = foamio.ROOT
+
+
+def rel(p, OUT):
+    try:
+        return str(Path(p).relative_to(OUT.parent))
+    except ValueError:
+        return str(p)
+
+
+def couette(OUT, RUNS, md):
+    md.append("### Plane Couette: start-up from rest, reversal at strain 1 (h = 0.1, 10 cells, 200 steps per strain)\n")
+    md.append("| gammaDot_r | max rel. error start-up (strain > 0.2) | after reversal | eta_r steady | "
+              "run time (solver) | Newtonian twin | ratio |\n|---|---|---|---|---|---|---|")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    p = ref.params()
+    for gr in (0.01, 0.1, 1.0):
+        args = (f"gr={gr}", "strain1=1", "strain2=1", "n=10")
+        case, ts, _ = foamio.runCase("couetteTransient", RUNS / f"couette_gr{gr}", *args)
+        c = couette_check.compare(case, gr, 1, 1)
+        nuN = 1 + ref.flowCurve(p, [gr])[0]   # same steady wall stress
+        _, tn, _ = foamio.runCase("couetteTransient", RUNS / f"couetteNewt_gr{gr}", *args,
+                                  "model=Stokes", f"nu={nuN}")
+        md.append(f"| {gr:g} | {c['errStart']:.1e} | {c['errRev']:.1e} | {nuN - 1:.1f} | {ts:.2f} s "
+                  f"| {tn:.2f} s | {ts / tn:.2f} |")
+        line, = ax.semilogy(c["strain"], np.abs(c["ref"]) / gr - 1, lw=1)
+        ax.semilogy(c["strain"][::10], np.abs(c["tau"][::10]) / gr - 1, "o", ms=3,
+                    color=line.get_color(), label=rf"$\dot\gamma_r$ = {gr:g}")
+    ax.set(xlabel="strain (reversal at 1)", ylabel=r"$\eta_r$ from the wall stress",
+           title="Couette: pimpleFoam (points) vs homogeneous reference (lines)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    png = OUT / "couette_startup_reversal.png"
+    fig.savefig(png, dpi=130)
+    plt.close(fig)
+    md.append(f"\nThe twin is `model=Stokes` with nu = 1 + eta_r(gammaDot_r) on the same case. "
+              f"Plot: `{rel(png, OUT)}`.\n")
+    return RUNS / "couette_gr0.1"
+
+
+def couetteSweep(OUT, RUNS, md):
+    import sweep
+    rows, png = sweep.couetteRates(RUNS / "sweep", OUT / "couette_rate_sweep.png", quiet=True)
+    md.append("### Couette rate sweep (PyFoam ParsedParameterFile + BasicRunner), steady wall stress vs flow curve\n")
+    md.append("| gammaDot_r | eta_r OpenFOAM | eta_r reference | rel. error | run time |\n|---|---|---|---|---|")
+    for r in rows:
+        md.append(f"| {r['gr']:g} | {r['eta']:.4f} | {r['etaRef']:.4f} | {r['err']:.1e} | {r['time']:.2f} s |")
+    md.append(f"\nPlot: `{rel(png, OUT)}`; command: `.venv/bin/python scripts/spatial/sweep.py couette`.\n")
+
+
+def channel(OUT, RUNS, md):
+    md.append("### Channel: steady profile against the inverted flow curve (40 cells across 2h)\n")
+    md.append("| G | wall rate | Q OpenFOAM | Q reference | rel. error Q | max error u / u_c | run time "
+              "| Newtonian twin (same Q) | ratio |\n|---|---|---|---|---|---|---|---|---|")
+    fig, ax = plt.subplots(figsize=(5, 4))
+    p = ref.params()
+    for G in (0.1, 0.3, 1.0):
+        case, ts, _ = foamio.runCase("channel", RUNS / f"channel_G{G}", f"G={G}", "n=40")
+        c = channel_check.compare(case, G)
+        nuApp = 2 * G / (3 * c["Q"])   # Newtonian Q = 2 G h^3 / (3 nu), h = 1
+        _, tn, _ = foamio.runCase("channel", RUNS / f"channelNewt_G{G}", f"G={G}", "n=40",
+                                  "model=Stokes", f"nu={nuApp}")
+        sol = ref.channelSteady(p, G, 1.0)
+        md.append(f"| {G:g} | {sol['gdot'][0]:.3g} | {c['Q']:.5e} | {c['Qref']:.5e} | {c['errQ']:.1e} "
+                  f"| {c['errU']:.1e} | {ts:.2f} s | {tn:.2f} s | {ts / tn:.2f} |")
+        line, = ax.plot(sol["u"] / sol["u"].max(), sol["y"], lw=1)
+        ax.plot(sol["u"] / sol["u"].max(), 2 - sol["y"], lw=1, color=line.get_color())
+        ax.plot(c["U"] / sol["u"].max(), c["y"], "o", ms=3, color=line.get_color(), label=f"G = {G:g}")
+    ax.set(xlabel="u / u_centre (reference)", ylabel="y", title="channel: pimpleFoam vs reference")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    png = OUT / "channel_profiles.png"
+    fig.savefig(png, dpi=130)
+    plt.close(fig)
+    md.append(f"\nThe error is the mesh's (second order, see `scripts/spatial/convergence.py`). "
+              f"Plot: `{rel(png, OUT)}`.\n")
+    return RUNS / "channel_G1.0"
+
+
+def jamming(OUT, RUNS, md):
+    J = ("phi=0.58", "jamming=limit", "chiMax=1e4")
+    case, ts, _ = foamio.runCase("couetteTransient", RUNS / "jamming_couette", "gr=0.1", "strain1=1",
+                                 "strain2=1", "n=10", *J)
+    c = couette_check.compare(case, 0.1, 1, 1, phi=0.58, jamming="limit", chiMax=1e4)
+    text = "".join(q.read_text() for q in sorted(case.glob("log.pimpleFoam*")))
+    n = np.array([int(x) for x in re.findall(r"chi limited to chiMax in (\d+) cells", text)])
+    md.append("### Jamming: Couette at phi = 0.58 (above frictional jamming 0.5732), `jamming limit; chiMax 1e4`\n")
+    md.append(f"Start-up + reversal at gammaDot_r = 0.1, 10 cells: {np.count_nonzero(n)} of {n.size} steps "
+              f"had capped cells (at most {n.max()} of 10); error against the reference with the same cap: "
+              f"start-up {c['errStart']:.1e}, after reversal {c['errRev']:.1e}; steady eta_r "
+              f"{np.abs(c['tau'][np.argmin(np.abs(c['strain'] - 1))]) / 0.1 - 1:.0f} before the reversal; "
+              f"run time {ts:.2f} s.\n")
+
+
+def wideGap(OUT, RUNS, md):
+    md.append("### Wide-gap cylindrical Couette (R2/R1 = 2, Omega = 0.1)\n")
+    try:
+        case, ts, _ = foamio.runCase("wideGapCouette", RUNS / "widegap", "Omega=0.1", "t1=2", timeout=300)
+    except RuntimeError as e:
+        last = [ln for ln in str(e).splitlines() if ln.strip()][-3:]
+        md.append("Does not run to the end yet (the 2D coupling instability, see "
+                  "`pytests/test_spatial_widegap.py`): " + " / ".join(x.strip()[:160] for x in last) + "\n")
+        return None
+    import widegap_check
+    c = widegap_check.compare(case)
+    md.append(f"Inner-wall stress from the torque {c['tau1']:.5g}, reference {c['tau1Ref']:.5g} "
+              f"(rel. error {c['errTau']:.1e}); max velocity error {c['errU']:.1e} of Omega R1; run time {ts:.2f} s.\n")
+    return case
+
+
+def renderings(OUT, md, cases):
+    import render
+    import export
+    md.append("### Renderings (pyvista, offscreen) and export (meshio)\n")
+    for name, case, title in cases:
+        if case is None:
+            continue
+        png = render.render(case, OUT / f"render_{name}.png", title)
+        md.append(f"- {title}: `{rel(png, OUT)}`")
+    ch = next((c for n, c, _ in cases if n == "channel" and c is not None), None)
+    if ch is not None:
+        r = export.export(ch, OUT / "export")
+        md.append(f"- channel exported to `{rel(r['xdmf'], OUT)}` (+ `.h5`) and {len(r['vtu'])} VTU file(s); "
+                  f"largest relative difference to the OpenFOAM fields {r['check']:.1e} (foamToVTK's 32-bit floats)")
+    md.append("")
+
+
+def run(OUT, RUNS):
+    OUT = Path(OUT) / "spatial"
+    RUNS = Path(RUNS) / "spatial"
+    OUT.mkdir(parents=True, exist_ok=True)
+    RUNS.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    md = ["Spatial cases with pimpleFoam and the library against answers of the Python "
+          "reference (reduced units nu = PiStar = 1, phi = 0.56 unless stated). Run times are "
+          "pimpleFoam's wall time on this machine.\n"]
+    cases = {}
+    for name, fn in (("couette", couette), ("sweep", couetteSweep), ("channel", channel),
+                     ("jamming", jamming), ("widegap", wideGap)):
+        t = time.perf_counter()
+        try:
+            cases[name] = fn(OUT, RUNS, md)
+        except Exception:  # one broken part must not hide the others
+            md.append(f"**{name} failed:**\n```\n{traceback.format_exc()[-1500:]}\n```\n")
+        print(f"   spatial/{name}: {time.perf_counter() - t:.1f} s", flush=True)
+    try:
+        renderings(OUT, md, [("couette", cases.get("couette"), "Couette gammaDot_r = 0.1 after reversal"),
+                             ("channel", cases.get("channel"), "channel G = 1"),
+                             ("widegap", cases.get("widegap"), "wide gap Omega = 0.1")])
+    except Exception:
+        md.append(f"**renderings failed:**\n```\n{traceback.format_exc()[-1500:]}\n```\n")
+    md.append(f"Spatial section: {time.perf_counter() - t0:.0f} s.")
+    return "\n".join(md)
+
+
+if __name__ == "__main__":
+    out = ROOT / "output"
+    text = run(out, out / "runs")
+    (out / "spatial" / "summary_spatial.md").write_text(text)
+    print(text)
