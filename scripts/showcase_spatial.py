@@ -37,10 +37,19 @@ def rel(p, OUT):
         return str(p)
 
 
+def stepCost(case):
+    """CPU seconds per time step from pimpleFoam's ExecutionTime lines (start-up excluded)."""
+    t = []
+    for log in sorted(Path(case).glob("log.pimpleFoam*")):
+        t.append([float(x) for x in re.findall(r"^ExecutionTime = ([0-9.eE+-]+) s", log.read_text(), re.M)])
+    steps = sum(len(x) - 1 for x in t)
+    return sum(x[-1] - x[0] for x in t) / max(steps, 1)
+
+
 def couette(OUT, RUNS, md):
     md.append("### Plane Couette: start-up from rest, reversal at strain 1 (h = 0.1, 10 cells, 200 steps per strain)\n")
     md.append("| gammaDot_r | max rel. error start-up (strain > 0.2) | after reversal | eta_r steady | "
-              "run time (solver) | Newtonian twin | ratio |\n|---|---|---|---|---|---|---|")
+              "run time (solver) | CPU per step | Newtonian twin per step | ratio |\n|---|---|---|---|---|---|---|---|")
     fig, ax = plt.subplots(figsize=(6, 4))
     p = ref.params()
     for gr in (0.01, 0.1, 1.0):
@@ -48,10 +57,11 @@ def couette(OUT, RUNS, md):
         case, ts, _ = foamio.runCase("couetteTransient", RUNS / f"couette_gr{gr}", *args)
         c = couette_check.compare(case, gr, 1, 1)
         nuN = 1 + ref.flowCurve(p, [gr])[0]   # same steady wall stress
-        _, tn, _ = foamio.runCase("couetteTransient", RUNS / f"couetteNewt_gr{gr}", *args,
-                                  "model=Stokes", f"nu={nuN}")
+        nc, tn, _ = foamio.runCase("couetteTransient", RUNS / f"couetteNewt_gr{gr}", *args,
+                                   "model=Stokes", f"nu={nuN}")
+        cs, cn = stepCost(case), stepCost(nc)
         md.append(f"| {gr:g} | {c['errStart']:.1e} | {c['errRev']:.1e} | {nuN - 1:.1f} | {ts:.2f} s "
-                  f"| {tn:.2f} s | {ts / tn:.2f} |")
+                  f"| {1e3 * cs:.2f} ms | {1e3 * cn:.2f} ms | {cs / max(cn, 1e-12):.2f} |")
         line, = ax.semilogy(c["strain"], np.abs(c["ref"]) / gr - 1, lw=1)
         ax.semilogy(c["strain"][::10], np.abs(c["tau"][::10]) / gr - 1, "o", ms=3,
                     color=line.get_color(), label=rf"$\dot\gamma_r$ = {gr:g}")
@@ -62,7 +72,8 @@ def couette(OUT, RUNS, md):
     png = OUT / "couette_startup_reversal.png"
     fig.savefig(png, dpi=130)
     plt.close(fig)
-    md.append(f"\nThe twin is `model=Stokes` with nu = 1 + eta_r(gammaDot_r) on the same case. "
+    md.append(f"\nThe twin is `model=Stokes` with nu = 1 + eta_r(gammaDot_r) on the same case; cost per step "
+              f"from pimpleFoam's ExecutionTime (CPU, first step excluded), on 10 cells mostly solver overhead. "
               f"Plot: `{rel(png, OUT)}`.\n")
     return RUNS / "couette_gr0.1"
 
@@ -80,18 +91,19 @@ def couetteSweep(OUT, RUNS, md):
 def channel(OUT, RUNS, md):
     md.append("### Channel: steady profile against the inverted flow curve (40 cells across 2h)\n")
     md.append("| G | wall rate | Q OpenFOAM | Q reference | rel. error Q | max error u / u_c | run time "
-              "| Newtonian twin (same Q) | ratio |\n|---|---|---|---|---|---|---|---|---|")
+              "| CPU per step | Newtonian twin (same Q) per step | ratio |\n|---|---|---|---|---|---|---|---|---|---|")
     fig, ax = plt.subplots(figsize=(5, 4))
     p = ref.params()
     for G in (0.1, 0.3, 1.0):
         case, ts, _ = foamio.runCase("channel", RUNS / f"channel_G{G}", f"G={G}", "n=40")
         c = channel_check.compare(case, G)
         nuApp = 2 * G / (3 * c["Q"])   # Newtonian Q = 2 G h^3 / (3 nu), h = 1
-        _, tn, _ = foamio.runCase("channel", RUNS / f"channelNewt_G{G}", f"G={G}", "n=40",
-                                  "model=Stokes", f"nu={nuApp}")
+        nc, tn, _ = foamio.runCase("channel", RUNS / f"channelNewt_G{G}", f"G={G}", "n=40",
+                                   "model=Stokes", f"nu={nuApp}")
+        cs, cn = stepCost(case), stepCost(nc)
         sol = ref.channelSteady(p, G, 1.0)
         md.append(f"| {G:g} | {sol['gdot'][0]:.3g} | {c['Q']:.5e} | {c['Qref']:.5e} | {c['errQ']:.1e} "
-                  f"| {c['errU']:.1e} | {ts:.2f} s | {tn:.2f} s | {ts / tn:.2f} |")
+                  f"| {c['errU']:.1e} | {ts:.2f} s | {1e3 * cs:.2f} ms | {1e3 * cn:.2f} ms | {cs / max(cn, 1e-12):.2f} |")
         line, = ax.plot(sol["u"] / sol["u"].max(), sol["y"], lw=1)
         ax.plot(sol["u"] / sol["u"].max(), 2 - sol["y"], lw=1, color=line.get_color())
         ax.plot(c["U"] / sol["u"].max(), c["y"], "o", ms=3, color=line.get_color(), label=f"G = {G:g}")
@@ -126,14 +138,18 @@ def wideGap(OUT, RUNS, md):
     try:
         case, ts, _ = foamio.runCase("wideGapCouette", RUNS / "widegap", "Omega=0.1", "t1=2", timeout=300)
     except RuntimeError as e:
-        last = [ln for ln in str(e).splitlines() if ln.strip()][-3:]
+        lines = str(e).splitlines()
+        i = next((k for k, ln in enumerate(lines) if "FATAL" in ln), len(lines) - 2)
+        why = " ".join(ln.strip() for ln in lines[i + 1:i + 2])[:300]
         md.append("Does not run to the end yet (the 2D coupling instability, see "
-                  "`pytests/test_spatial_widegap.py`): " + " / ".join(x.strip()[:160] for x in last) + "\n")
+                  f"`pytests/test_spatial_widegap.py`): `{why}`\n")
         return None
     import widegap_check
     c = widegap_check.compare(case)
-    md.append(f"Inner-wall stress from the torque {c['tau1']:.5g}, reference {c['tau1Ref']:.5g} "
-              f"(rel. error {c['errTau']:.1e}); max velocity error {c['errU']:.1e} of Omega R1; run time {ts:.2f} s.\n")
+    md.append(f"Started from the reference's steady state and run for t1 = 2/Omega: inner-wall stress from "
+              f"the torque {c['tau1']:.5g}, reference {c['tau1Ref']:.5g} (rel. error {c['errTau']:.1e}); "
+              f"outer/inner torque balance {c['torqueBalance']:.1e}; max error of u_theta {c['errU']:.1e} and "
+              f"largest radial velocity {c['urMax']:.1e} (both of Omega R1); run time {ts:.2f} s.\n")
     return case
 
 

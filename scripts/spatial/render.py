@@ -33,9 +33,9 @@ def loadLatest(case):
     return t, g
 
 
-def tile(g, n):
-    """n copies of a one-cell-wide periodic strip side by side along x."""
-    w = g.bounds[1] - g.bounds[0]
+def tile(g, n, w=None):
+    """n copies of a one-cell-wide periodic strip (width w) side by side along x."""
+    w = w or g.bounds[1] - g.bounds[0]
     return pv.merge([g.translate((k * w, 0, 0), inplace=False) for k in range(n)])
 
 
@@ -70,8 +70,20 @@ def render(case, png, title="", tiles=None, window=(1500, 640)):
     t, g = loadLatest(case)
     b = g.bounds
     plane = (b[1] - b[0]) < 0.2 * (b[3] - b[2])
+    maxEig = float(np.max(np.linalg.eigvalsh(g.cell_data["nn"].reshape(-1, 3, 3))))
     if plane:
-        g = tile(g, tiles or max(1, int(round(0.6 * (b[3] - b[2]) / (b[1] - b[0])))))
+        w = b[1] - b[0]
+        nt = tiles or max(1, int(round(0.6 * (b[3] - b[2]) / w)))
+        stride = int(np.ceil(g.n_cells / 16))          # at most 16 ellipsoids across the gap
+        order = np.argsort(g.cell_centers().points[:, 1])
+        sub = g.extract_cells(order[::stride])
+        dy = stride * (b[3] - b[2]) / g.n_cells
+        glyphs = tile(tensorGlyphs(sub, 0.45 * min(w, dy) / np.sqrt(maxEig)), nt, w)
+        g = tile(g, nt)
+    else:
+        every = int(np.ceil(g.n_cells / 300))
+        area = (b[1] - b[0]) * (b[3] - b[2]) * 0.6
+        glyphs = tensorGlyphs(g, 0.45 * np.sqrt(area * every / g.n_cells) / np.sqrt(maxEig), every)
     g.cell_data["Sigma_xy"] = g.cell_data["Sigma"][:, 1]
     g.cell_data["nn_xy"] = g.cell_data["nn"][:, 1]
     g.cell_data["|U|"] = np.linalg.norm(g.cell_data["U"], axis=1)
@@ -82,10 +94,7 @@ def render(case, png, title="", tiles=None, window=(1500, 640)):
     # 1: microstructure
     p.subplot(0, 0)
     p.add_mesh(g.outline(), color="black")
-    nc = g.n_cells
-    every = max(1, nc // 300)
-    h = L / np.sqrt(nc / (1.0 if not plane else 1.0)) * (0.9 if not plane else 0.6)
-    p.add_mesh(tensorGlyphs(g, h / 1.5, every), scalars="nn_xy", cmap="coolwarm", clim=clim(g.cell_data["nn_xy"]),
+    p.add_mesh(glyphs, scalars="nn_xy", cmap="coolwarm", clim=clim(g.cell_data["nn_xy"]),
                scalar_bar_args=dict(title="nn_xy (ellipsoids: <nn>)", **sb))
     # 2: particle shear stress
     p.subplot(0, 1)

@@ -1,0 +1,163 @@
+"""Convergence studies of the spatial cases (writes output/spatial/convergence/).
+
+    .venv/bin/python scripts/spatial/convergence.py [couetteDt] [couetteMesh] [channelMesh] [channelDt]
+
+couetteDt   plane Couette (h = 0.1, 10 cells), start-up + reversal at
+            gammaDot_r = 0.1: largest relative error of the wall stress
+            against the homogeneous reference (start-up from strain 0.2, and
+            after the reversal) against the strain per step.
+couetteMesh inertial gap (h = 30, gammaDot_r = 1, Re ~ 2 on the thickened
+            viscosity): the top-wall stress at strain 1, while momentum is
+            still crossing the gap, against the number of cells; the
+            reference is the Richardson extrapolation of the two finest.
+channelMesh steady channel, G = 1: error of Q against the inverted flow curve.
+channelDt   channel, G = 1, 40 cells: Q at one diffusion time (transient,
+            against the finest step) and at the end (steady) against dt.
+
+Each prints a table with the observed order log2(e_h / e_h/2) and run time,
+saves a CSV and a PNG (error against resolution and against run time).
+"""
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import foamio  # noqa: E402
+import reference as ref  # noqa: E402
+import couette_check  # noqa: E402
+import channel_check  # noqa: E402
+
+OUT = foamio.ROOT / "output" / "spatial" / "convergence"
+
+
+def orders(x, e):
+    """Observed order between successive rows: log(e_i/e_{i+1}) / log(x_i/x_{i+1})."""
+    return [np.nan] + [np.log(e[i] / e[i + 1]) / np.log(x[i] / x[i + 1]) if e[i] > 0 and e[i + 1] > 0
+                       else np.nan for i in range(len(e) - 1)]
+
+
+def save(name, header, rows, plots, xlabel):
+    OUT.mkdir(parents=True, exist_ok=True)
+    with open(OUT / f"{name}.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.6))
+    for label, x, e, t in plots:
+        a.loglog(x, e, "o-", label=label)
+        b.loglog(t, e, "o-", label=label)
+    a.set(xlabel=xlabel, ylabel="relative error")
+    b.set(xlabel="pimpleFoam run time [s]", ylabel="relative error")
+    a.legend(fontsize=8)
+    fig.suptitle(name)
+    fig.tight_layout()
+    fig.savefig(OUT / f"{name}.png", dpi=120)
+    plt.close(fig)
+    print(f"-> {OUT / name}.csv, .png")
+
+
+def table(header, rows):
+    print(" | ".join(header))
+    for r in rows:
+        print(" | ".join(f"{v:.3g}" if isinstance(v, float) else str(v) for v in r))
+
+
+def couetteDt(runs):
+    gr, rows = 0.1, []
+    for sps in (10, 20, 50, 100, 200, 400, 800):  # integer steps to the reversal
+        case, ts, _ = foamio.runCase("couetteTransient", runs / f"cdt{sps:g}", f"gr={gr}", "strain1=1",
+                                     "strain2=1", "n=10", f"stepsPerStrain={sps}")
+        c = couette_check.compare(case, gr, 1, 1)
+        rows.append([1 / sps, c["errStart"], c["errRev"], ts])
+    ds = [r[0] for r in rows]
+    o1, o2 = orders(ds, [r[1] for r in rows]), orders(ds, [r[2] for r in rows])
+    rows = [r[:3] + [a, b, r[3]] for r, a, b in zip(rows, o1, o2)]
+    h = ["strain per step", "err start-up", "err reversal", "order start-up", "order reversal", "time s"]
+    table(h, rows)
+    save("couette_timestep", h, rows, [("start-up (strain > 0.2)", ds, [r[1] for r in rows], [r[5] for r in rows]),
+                                       ("after reversal", ds, [r[2] for r in rows], [r[5] for r in rows])],
+         "strain per step")
+    return rows
+
+
+def couetteMesh(runs):
+    gr, h, rows, tau = 1.0, 30.0, [], []
+    ns = (5, 10, 20, 40, 80)
+    for n in ns:
+        case, ts, _ = foamio.runCase("couetteTransient", runs / f"cmesh{n}", f"gr={gr}", f"h={h}", f"n={n}",
+                                     "strain1=1", "stepsPerStrain=200")
+        d = foamio.readSeries(case, "tauTop", "surfaceFieldValue.dat")
+        tau.append(d[-1, 1])
+        rows.append([n, d[-1, 1], ts])
+    p = np.log2((tau[-3] - tau[-2]) / (tau[-2] - tau[-1]))
+    exact = tau[-1] + (tau[-1] - tau[-2]) / (2 ** p - 1)
+    err = [abs(t / exact - 1) for t in tau]
+    o = orders([1 / n for n in ns], err)
+    rows = [[r[0], r[1], e, q, r[2]] for r, e, q in zip(rows, err, o)]
+    hd = ["cells", "tau top at strain 1", "err vs Richardson", "order", "time s"]
+    table(hd, rows)
+    print(f"Richardson order from the three finest {p:.3f}, extrapolated tau {exact:.8g}; "
+          f"steady flow-curve value {1 + ref.flowCurve(ref.params(), [gr])[0]:.6g}")
+    try:  # one finer mesh: shear-jams at strain 0.135 with the cell-centred gradient before the coupling fix
+        foamio.runCase("couetteTransient", runs / "cmesh160", f"gr={gr}", f"h={h}", "n=160",
+                       "strain1=1", "stepsPerStrain=200")
+        print("160 cells: runs")
+    except RuntimeError as e:
+        print("160 cells: fails: " + next((ln for ln in str(e).splitlines() if "jammed" in ln or "FATAL" in ln), "?"))
+    save("couette_mesh", hd, rows, [("top-wall stress, strain 1", [1 / n for n in ns][:-1], err[:-1],
+                                     [r[4] for r in rows][:-1])], "cell size / gap")
+    return rows
+
+
+def channelMesh(runs, G=1.0):
+    rows = []
+    for n in (10, 20, 40, 80):
+        case, ts, _ = foamio.runCase("channel", runs / f"chmesh{n}", f"G={G}", f"n={n}")
+        c = channel_check.compare(case, G)
+        rows.append([n, c["errQ"], c["errU"], ts])
+    o = orders([1 / r[0] for r in rows], [r[1] for r in rows])
+    rows = [r[:3] + [q, r[3]] for r, q in zip(rows, o)]
+    hd = ["cells", "err Q", "err u", "order Q", "time s"]
+    table(hd, rows)
+    save("channel_mesh", hd, rows, [("Q", [1 / r[0] for r in rows], [r[1] for r in rows], [r[4] for r in rows]),
+                                    ("u profile", [1 / r[0] for r in rows], [r[2] for r in rows],
+                                     [r[4] for r in rows])], "cell size / 2h")
+    return rows
+
+
+def channelDt(runs, G=1.0):
+    spd = (5, 10, 20, 40, 80, 320)
+    qT, qEnd, times, errSteady = [], [], [], []
+    for s in spd:
+        case, ts, _ = foamio.runCase("channel", runs / f"chdt{s}", f"G={G}", "n=40", f"stepsPerDiff={s}")
+        m = foamio.readSeries(case, "meanU", "volFieldValue.dat")
+        tEnd = m[-1, 0]
+        tau = tEnd / 12.0                      # nDiff = 12 diffusion times (casesetup default)
+        i = np.argmin(np.abs(m[:, 0] - tau))
+        qT.append(m[i, 1])
+        errSteady.append(channel_check.compare(case, G)["errQ"])
+        times.append(ts)
+    err = [abs(q / qT[-1] - 1) for q in qT[:-1]]
+    dts = [1 / s for s in spd[:-1]]
+    o = orders(dts, err)
+    rows = [[d, e, q, es, t] for d, e, q, es, t in zip(dts, err, o, errSteady, times)]
+    hd = ["dt / tau", "err Q(tau) vs finest", "order", "steady err Q vs reference", "time s"]
+    table(hd, rows)
+    print(f"finest: {spd[-1]} steps per diffusion time, steady err Q {errSteady[-1]:.3g}")
+    save("channel_timestep", hd, rows, [("Q at one diffusion time", dts, err, times[:-1]),
+                                        ("steady Q (mesh error)", dts, errSteady[:-1], times[:-1])],
+         "dt / diffusion time")
+    return rows
+
+
+if __name__ == "__main__":
+    which = sys.argv[1:] or ["couetteDt", "couetteMesh", "channelMesh", "channelDt"]
+    runs = OUT / "runs"
+    for w in which:
+        print(f"== {w}")
+        globals()[w](runs)
