@@ -19,7 +19,12 @@ def run(cmd, cwd, check=True, timeout=900):
 
 
 def readCsv(path):
-    data = np.genfromtxt(path, delimiter=",", names=True)
+    """Columns of a CSV with a header row; a last line cut short (a run stopped mid-write) is dropped."""
+    lines = Path(path).read_text().splitlines()
+    n = lines[0].count(",")
+    while len(lines) > 1 and lines[-1].count(",") != n:
+        lines.pop()
+    data = np.genfromtxt(lines, delimiter=",", names=True)
     return {k: np.atleast_1d(data[k]) for k in data.dtype.names}
 
 

@@ -1,0 +1,30 @@
+"""Regression subset of the stability map (scripts/stability_map.py --quick), run for real.
+
+beta in {3.5, 500}, phi in {0.40, 0.56, 0.60}, gammaDot_r in {0.01, 1},
+strain per step in {0.01, 1, 10}, start-up and reversal, both integrations:
+every run must finish, or stop with the jamming message exactly where the
+reference jams too; no NaN or inf anywhere; the exact integration is exact
+(piecewise-constant L) whatever the step.
+"""
+import importlib.util
+import numpy as np
+from shearthickening.foamcase import ROOT
+
+spec = importlib.util.spec_from_file_location("stability_map", ROOT / "scripts" / "stability_map.py")
+smap = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(smap)
+
+
+def test_quick_stability_map():
+    rows = smap.sweep(smap.QUICK, jobs=2, progress=False)
+    assert len(rows) == 144
+    kinds = [smap.classify(r) for r in rows]
+    assert set(kinds) <= {"finished", "clear stop"}, [r for r, k in zip(rows, kinds) if k not in
+                                                       ("finished", "clear stop")]
+    for r in rows:
+        if not r["finished"]:
+            assert r["message"].startswith("Shear jammed at cell 0") and r["reference"] == "jams"
+        elif r["integration"] == "exact":
+            assert r["error"] < 1e-9, r
+        assert r["min_eig_nn"] > 0 or not r["finished"], r  # nn stays positive definite
+    assert any(not r["finished"] for r in rows) and any(r["finished"] for r in rows)
