@@ -160,7 +160,9 @@ int main(int argc, char *argv[])
 
     turbulence->validate();
 
-    // U = L.x: the Gauss gradient of a linear field is exact
+    // U = L.x: the Gauss gradient of a linear field is exact, and so is
+    // its linear-interpolated flux (the model's fluxConsistent gradient
+    // takes the face-normal velocity from phi)
     auto setVelocity = [&](const tensor& L)
     {
         U.primitiveFieldRef() = (L & mesh.C().primitiveField());
@@ -169,6 +171,7 @@ int main(int argc, char *argv[])
             U.boundaryFieldRef()[patchi] ==
                 (L & mesh.C().boundaryField()[patchi]);
         }
+        phi = fvc::flux(U);
     };
     auto writeRow = [&](const tensor& L)
     {

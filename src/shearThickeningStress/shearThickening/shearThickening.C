@@ -2,6 +2,7 @@
 #include "fvc.H"
 #include "fvm.H"
 #include "wordRes.H"
+#include "gaussGrad.H"
 
 namespace Foam
 {
@@ -32,6 +33,22 @@ shearThickening<BasicTurbulenceModel>::tangentTypeNames
     { tangentType::consistent, "consistent" },
 });
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::velocityGradientType>
+shearThickening<BasicTurbulenceModel>::velocityGradientTypeNames
+({
+    { velocityGradientType::fluxConsistent, "fluxConsistent" },
+    { velocityGradientType::cellCentred, "cellCentred" },
+});
+
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::stabilisationStencil>
+shearThickening<BasicTurbulenceModel>::stabilisationStencilNames
+({
+    { stabilisationStencil::wide, "wide" },
+    { stabilisationStencil::compact, "compact" },
+});
+
 
 namespace
 {
@@ -59,6 +76,67 @@ inline scalar readChecked
             << exit(FatalIOError);
     }
     return v;
+}
+
+// "a b c" for error messages (Enum's own output is "3(a b c)")
+inline string joinWords(const UList<word>& words)
+{
+    string out;
+    for (const word& w : words)
+    {
+        out += (out.empty() ? "" : " ") + w;
+    }
+    return out;
+}
+
+// Read a word choice; OpenFOAM's Enum error does not name the entry, so
+// the word is read here and checked: "key word: unknown; allowed: ..."
+template<class EnumType>
+inline EnumType readChoice
+(
+    const dictionary& d,
+    const word& key,
+    const Enum<EnumType>& names,
+    const EnumType deflt,
+    const bool required
+)
+{
+    if (!d.found(key))
+    {
+        if (required)
+        {
+            FatalIOErrorInFunction(d)
+                << "Entry " << key << " missing; allowed: "
+                << joinWords(names.toc()) << exit(FatalIOError);
+        }
+        return deflt;
+    }
+    const word w(d.get<word>(key));
+    if (!names.found(w))
+    {
+        FatalIOErrorInFunction(d)
+            << key << ' ' << w << ": unknown; allowed: "
+            << joinWords(names.toc()) << exit(FatalIOError);
+    }
+    return names[w];
+}
+
+// Switch with the same kind of message
+inline Switch readSwitch(const dictionary& d, const word& key, const bool deflt)
+{
+    if (!d.found(key))
+    {
+        return Switch(deflt);
+    }
+    const word w(d.get<word>(key));
+    const Switch sw(w, true);
+    if (!sw.valid())
+    {
+        FatalIOErrorInFunction(d)
+            << key << ' ' << w << ": unknown; allowed: on off yes no"
+            << " true false" << exit(FatalIOError);
+    }
+    return sw;
 }
 
 const wordList diagnosticNames
@@ -112,18 +190,28 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     }
     if (byXi)
     {
+        p.xiJ1 = readChecked(d, "xiJ1", 0, false, VGREAT, true, "xiJ1 > 0");
         p.xiJ2 = readChecked(d, "xiJ2", 0, false, VGREAT, true, "xiJ2 > 0");
-        p.xiJ1 = readChecked
-        (
-            d, "xiJ1", p.xiJ2, false, VGREAT, true, "xiJ1 > xiJ2"
-        );
+        if (!(p.xiJ2 < p.xiJ1))
+        {
+            FatalIOErrorInFunction(d)
+                << "xiJ2 = " << p.xiJ2 << " must be < xiJ1 = " << p.xiJ1
+                << " (frictional jamming before frictionless)"
+                << exit(FatalIOError);
+        }
     }
     else
     {
         const scalar phiJ1 =
             readChecked(d, "phiJ1", 0, false, 1, false, "0 < phiJ1 < 1");
         const scalar phiJ2 =
-            readChecked(d, "phiJ2", 0, false, phiJ1, false, "0 < phiJ2 < phiJ1");
+            readChecked(d, "phiJ2", 0, false, 1, false, "0 < phiJ2 < 1");
+        if (!(phiJ2 < phiJ1))
+        {
+            FatalIOErrorInFunction(d)
+                << "phiJ2 = " << phiJ2 << " must be < phiJ1 = " << phiJ1
+                << exit(FatalIOError);
+        }
         // Steady simple-shear A is proportional to phi, so xi_inf(phiJ)
         // is one steady 6x6 solve per jamming point
         p.xiJ1 = shearThickeningLocal::steadyShearXi(p.beta, phiJ1);
@@ -132,7 +220,10 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
             << ", phiJ2 " << phiJ2 << " -> xiJ2 " << p.xiJ2 << endl;
     }
 
-    jamming_ = jammingPolicyNames.get("jamming", d);
+    jamming_ = readChoice
+    (
+        d, "jamming", jammingPolicyNames, jammingPolicy::stop, true
+    );
     p.limit = (jamming_ == jammingPolicy::limit);
     p.chiMax = VGREAT;
     if (p.limit)
@@ -143,11 +234,12 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         );
     }
 
-    integration_ = integrationMethodNames.getOrDefault
+    integration_ = readChoice
     (
-        "integration", d, integrationMethod::exact
+        d, "integration", integrationMethodNames, integrationMethod::exact,
+        false
     );
-    advection_ = d.getOrDefault<Switch>("advection", Switch(true));
+    advection_ = readSwitch(d, "advection", true);
     stabilisation_ = d.getOrDefault<scalar>("stabilisation", 1);
     if (!(stabilisation_ >= 0))
     {
@@ -164,9 +256,19 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
             << " is out of range; allowed: finite, >= 1"
             << exit(FatalIOError);
     }
-    tangent_ = tangentTypeNames.getOrDefault
+    tangent_ = readChoice
     (
-        "tangent", d, tangentType::consistent
+        d, "tangent", tangentTypeNames, tangentType::consistent, false
+    );
+    gradient_ = readChoice
+    (
+        d, "velocityGradient", velocityGradientTypeNames,
+        velocityGradientType::fluxConsistent, false
+    );
+    stencil_ = readChoice
+    (
+        d, "stabilisationStencil", stabilisationStencilNames,
+        stabilisationStencil::wide, false
     );
 
     const wordList wf(d.getOrDefault<wordList>("writeFields", wordList()));
@@ -273,6 +375,8 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     stabilisation_(1),
     maxTangentGain_(100),
     tangent_(tangentType::consistent),
+    gradient_(velocityGradientType::fluxConsistent),
+    stencil_(stabilisationStencil::wide),
     nn_
     (
         IOobject
@@ -337,6 +441,8 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " integration " << integrationMethodNames[integration_]
             << " advection " << advection_
             << " tangent " << tangentTypeNames[tangent_]
+            << " velocityGradient " << velocityGradientTypeNames[gradient_]
+            << " stabilisationStencil " << stabilisationStencilNames[stencil_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
     }
@@ -354,6 +460,51 @@ bool shearThickening<BasicTurbulenceModel>::read()
         return true;
     }
     return false;
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<volTensorField>
+shearThickening<BasicTurbulenceModel>::velocityGradient() const
+{
+    const volVectorField& U = this->U_;
+    if (gradient_ == velocityGradientType::cellCentred)
+    {
+        return fvc::grad(U);
+    }
+
+    // Face velocity: tangential part interpolated, normal part from phi
+    const fvMesh& mesh = this->mesh_;
+    const surfaceVectorField nf(mesh.Sf()/mesh.magSf());
+    surfaceVectorField Uf(fvc::interpolate(U));
+    Uf += nf*(this->phi_/mesh.magSf() - (nf & Uf));
+
+    tmp<volTensorField> tgrad
+    (
+        fv::gaussGrad<vector>::gradf(Uf, "grad(" + U.name() + ')')
+    );
+    volTensorField& grad = tgrad.ref();
+
+    // Boundary faces: as Gauss (snGrad for dU/dn) but for the tangential
+    // part only; d(U.n)/dn from snGrad would bring back the spurious
+    // normal component of the cell value
+    volTensorField::Boundary& gbf = grad.boundaryFieldRef();
+    forAll(gbf, patchi)
+    {
+        const fvPatchVectorField& Up = U.boundaryField()[patchi];
+        if (Up.coupled() || Up.empty())
+        {
+            continue;
+        }
+        const vectorField n
+        (
+            mesh.Sf().boundaryField()[patchi]/mesh.magSf().boundaryField()[patchi]
+        );
+        vectorField corr(Up.snGrad() - (n & gbf[patchi]));
+        corr -= n*(n & corr);
+        gbf[patchi] += n*corr;
+    }
+    return tgrad;
 }
 
 
@@ -401,14 +552,46 @@ shearThickening<BasicTurbulenceModel>::devRhoReff() const
 
 
 template<class BasicTurbulenceModel>
+tmp<volVectorField> shearThickening<BasicTurbulenceModel>::stabilisationExplicit
+(
+    const surfaceScalarField& nuPf,
+    const volVectorField& U
+) const
+{
+    if (stencil_ == stabilisationStencil::compact)
+    {
+        return fvc::laplacian(nuPf, U);
+    }
+
+    // wide: face-normal gradient interpolated from the cells' (the model's)
+    // gradient, the stencil the particle stress sees.  An odd-even mode of
+    // U has no cell gradient, so it is damped by the implicit side alone
+    // instead of being cancelled.  On non-coupled boundary faces the
+    // compact snGrad, so the pair cancels exactly at walls.
+    const fvMesh& mesh = this->mesh_;
+    surfaceVectorField SfGradU
+    (
+        mesh.Sf() & fvc::interpolate(velocityGradient())
+    );
+    surfaceVectorField::Boundary& bf = SfGradU.boundaryFieldRef();
+    forAll(bf, patchi)
+    {
+        const fvPatchVectorField& Up = U.boundaryField()[patchi];
+        if (!Up.coupled() && !Up.empty())
+        {
+            bf[patchi] = mesh.magSf().boundaryField()[patchi]*Up.snGrad();
+        }
+    }
+    return fvc::surfaceIntegrate(nuPf*SfGradU);
+}
+
+
+template<class BasicTurbulenceModel>
 tmp<fvVectorMatrix>
 shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
 {
-    // nuStab (times the stabilisation factor) implicit on one side and
-    // explicit on the other, with the same face values so that they cancel
-    // at convergence (Maxwell does this with nuM).  A wide-stencil explicit
-    // side (div(nuP grad U)) was tried and grew near-wall oscillations in
-    // Couette flow.
+    // nuStab (times the stabilisation factor) implicit on one side
+    // (compact) and explicit on the other (stabilisationStencil)
     const surfaceScalarField nuPf
     (
         stabilisation_*fvc::interpolate(this->alpha_*this->rho_*nuStab_)
@@ -419,7 +602,7 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
       - fvc::div((this->alpha_*this->rho_*this->nuEff())*dev2(T(fvc::grad(U))))
       - fvm::laplacian(this->alpha_*this->rho_*this->nuEff(), U)
       - fvm::laplacian(nuPf, U)
-      + fvc::laplacian(nuPf, U)
+      + stabilisationExplicit(nuPf, U)
     );
 }
 
@@ -442,7 +625,7 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff
       - fvc::div((this->alpha_*rho*this->nuEff())*dev2(T(fvc::grad(U))))
       - fvm::laplacian(this->alpha_*rho*this->nuEff(), U)
       - fvm::laplacian(nuPf, U)
-      + fvc::laplacian(nuPf, U)
+      + stabilisationExplicit(nuPf, U)
     );
 }
 
@@ -463,7 +646,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
     const bool havePrev = PiRead_ || runTime.timeIndex() > firstTimeIndex_;
     const scalar dt = runTime.deltaTValue();
 
-    tmp<volTensorField> tgradU(fvc::grad(this->U_));
+    tmp<volTensorField> tgradU(velocityGradient());
     const volTensorField& gradU = tgradU();
 
     // 1. Local microstructure update from the old state, L frozen
@@ -641,7 +824,7 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
 template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::updateStress()
 {
-    tmp<volTensorField> tgradU(fvc::grad(this->U_));
+    tmp<volTensorField> tgradU(velocityGradient());
     const DimensionedField<symmTensor, volMesh> frozen
     (
         IOobject("dnnds", this->runTime_.timeName(), this->mesh_),

@@ -33,7 +33,18 @@ Description
     of order 0.1 in Couette start-up; 'tangent frozen' keeps nn fixed (the
     instantaneous tangent, the same for small steps).  R() and devRhoReff() are the negative of
     the physical stress (OpenFOAM convention), so wallShearStress and forces
-    report true wall stresses.  fvSchemes needs div(Sigma) (e.g. Gauss
+    report true wall stresses.
+
+    velocityGradient fluxConsistent (default): L from face velocities whose
+    face-normal component is the solver's flux phi/|Sf| (tangential part
+    interpolated from U), Gauss-integrated, so tr(L) = div(phi) and in 1D
+    shear flows (Couette, channel) du_y/dy is exactly zero.  The cell-centred
+    U of the pressure-velocity coupling carries a small spurious normal
+    component; its extension, fed to a model whose tangent stiffness
+    against extension is strongly negative, grows.  On non-coupled patches
+    only the tangential part of dU/dn comes from snGrad(U); d(U.n)/dn
+    keeps the cell value.  cellCentred: plain fvc::grad(U) (gradSchemes).
+    fvSchemes needs div(Sigma) (e.g. Gauss
     linear), and div(phi,nn) with advection on.
     Only dev(Sigma) enters the momentum equation;
     the solver's p therefore contains the particle pressure.
@@ -56,6 +67,8 @@ Usage (constant/turbulenceProperties)
             advection   on;      // transport of nn (off: homogeneous flows)
             stabilisation 1;     // factor on nuStab (both-sides term)
             tangent     consistent;  // consistent | frozen (optional)
+            velocityGradient fluxConsistent; // | cellCentred (optional)
+            stabilisationStencil wide;       // | compact (optional)
             maxTangentGain 100;  // cap on the pressure gain in nu_d (fold
                                  // of an S-curve); optional, >= 1
             writeFields (Sigma xi f chi nuP nuStab jammed);   // optional
@@ -85,10 +98,14 @@ public:
     enum class jammingPolicy { stop, limit };
     enum class integrationMethod { exact, implicit };
     enum class tangentType { frozen, consistent };
+    enum class velocityGradientType { fluxConsistent, cellCentred };
+    enum class stabilisationStencil { wide, compact };
 
     static const Enum<jammingPolicy> jammingPolicyNames;
     static const Enum<integrationMethod> integrationMethodNames;
     static const Enum<tangentType> tangentTypeNames;
+    static const Enum<velocityGradientType> velocityGradientTypeNames;
+    static const Enum<stabilisationStencil> stabilisationStencilNames;
 
 protected:
 
@@ -100,6 +117,8 @@ protected:
     scalar stabilisation_;  // factor on nuStab in the both-sides term
     scalar maxTangentGain_; // bound of the pressure gain in nu_d
     tangentType tangent_;   // nn frozen in nu_d, or its response over dt
+    velocityGradientType gradient_;  // L seen by the model
+    stabilisationStencil stencil_;   // explicit side of the nuStab pair
 
     // State
     volSymmTensorField nn_;
@@ -118,6 +137,16 @@ protected:
 
     // Read and check the coefficients
     void readCoeffs();
+
+    // grad U for the model (transpose of L): fluxConsistent or cellCentred
+    tmp<volTensorField> velocityGradient() const;
+
+    // Explicit side of the stabilisation pair, div(nuPf grad U)
+    tmp<volVectorField> stabilisationExplicit
+    (
+        const surfaceScalarField& nuPf,
+        const volVectorField& U
+    ) const;
 
     // Evaluate the local model at one point; returns false if jammed
     bool evaluatePoint
