@@ -2,7 +2,8 @@
 """Stability and accuracy map of the homogeneous driver (issue: stress-test numerical stability).
 
 Sweeps beta, phi, gammaDot_r, strain per step, protocol (start-up, steady,
-reversal) and integration choice; every run is a one-cell OpenFOAM case
+reversal) and integration choice, with the jamming points given as phiJ1 = 0.65,
+phiJ2 = 0.57 (so phi = 0.575 and 0.6 lie above frictional jamming for every beta); every run is a one-cell OpenFOAM case
 compared with the Python reference. Records per run: finished or stopped
 (with the first line of the fatal message), NaN/inf in the output, the
 smallest eigenvalue of nn over the run, the largest relative error in eta_r
@@ -39,7 +40,8 @@ QUICK = dict(beta=(3.5, 500.0), phi=(0.40, 0.56, 0.60), gr=(1e-2, 1.0), ds=(1e-2
 def setup(cfg):
     """Segments, initial nn and steady flag of one configuration."""
     gr, ds = cfg["gr"], cfg["ds"]
-    p = st.Parameters(phi=cfg["phi"], beta=cfg["beta"])
+    # jamming points from volume fractions, so that they move with beta as in the paper
+    p = st.Parameters(phi=cfg["phi"], beta=cfg["beta"], phiJ1=0.65, phiJ2=0.57)
     if cfg["protocol"] == "startup":
         segs, A0, steady = [(max(5.0, ds) / gr, shearL(gr))], protocols.isotropicState(p), False
     elif cfg["protocol"] == "steady":
@@ -56,7 +58,8 @@ def one(cfg, tmp, mesh):
     dt = cfg["ds"] / cfg["gr"]
     case = homogeneousCase(Path(tmp) / f"c{cfg['id']}", segs, dt, cfg["integration"],
                            nn0=A0[[0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]], steady=steady,
-                           coeffs={"beta": cfg["beta"], "phi": cfg["phi"]})
+                           coeffs={"beta": cfg["beta"], "phi": cfg["phi"], "xiJ1": None, "xiJ2": None,
+                                   "phiJ1": 0.65, "phiJ2": 0.57})
     shutil.copytree(mesh, case / "constant" / "polyMesh")
     t0 = time.perf_counter()
     r = run("shearThickeningHomogeneousFoam > log.run 2>&1", case, check=False)

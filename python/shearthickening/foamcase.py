@@ -69,6 +69,9 @@ def homogeneousCase(dest, segments, deltaT, integration="exact", nn0=None, stead
         bm.write_text(bm.read_text().replace("(1 1 1) simpleGrading", f"({nCells} {nCells} {nCells}) simpleGrading"))
     tp = dest / "constant" / "turbulenceProperties"
     for k, v in (coeffs or {}).items():
+        if v is None:  # drop the entry
+            removeEntry(tp, k)
+            continue
         try:
             setEntry(tp, k, v)
         except KeyError:
