@@ -415,7 +415,14 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     chi_(diagnosticIO("chi", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
     nuP_(diagnosticIO("nuP", this->mesh_), this->mesh_, dimensionedScalar(dimViscosity, Zero)),
     nuStab_(diagnosticIO("nuStab", this->mesh_), this->mesh_, dimensionedScalar(dimViscosity, Zero)),
-    jammed_(diagnosticIO("jammed", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero))
+    jammed_(diagnosticIO("jammed", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
+    stabFlux_
+    (
+        diagnosticIO("stabFlux", this->mesh_),
+        this->mesh_,
+        dimensionedVector(dimVelocity*dimLength, Zero)
+    ),
+    stabFluxValid_(false)
 {
     PiRead_ = IOobject
     (
@@ -509,6 +516,16 @@ shearThickening<BasicTurbulenceModel>::velocityGradient() const
 
 
 template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::validate()
+{
+    laminarModel<BasicTurbulenceModel>::validate();
+    // Stress of the initial state, so that the first momentum solve (and
+    // the first after a restart) does not run with Sigma = 0
+    updateStress();
+}
+
+
+template<class BasicTurbulenceModel>
 tmp<volSymmTensorField> shearThickening<BasicTurbulenceModel>::R() const
 {
     return tmp<volSymmTensorField>
@@ -552,37 +569,58 @@ shearThickening<BasicTurbulenceModel>::devRhoReff() const
 
 
 template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::updateStabFlux
+(
+    const volTensorField& gradU
+)
+{
+    const fvMesh& mesh = this->mesh_;
+    const volVectorField& U = this->U_;
+    if (stencil_ == stabilisationStencil::compact)
+    {
+        stabFlux_ = mesh.magSf()*fvc::snGrad(U);
+    }
+    else
+    {
+        // wide: face-normal gradient interpolated from the model's cell
+        // gradient, the stencil the particle stress sees.  An odd-even
+        // mode of U has no cell gradient, so the implicit side damps it
+        // instead of cancelling it.  Non-coupled boundary faces: compact
+        // snGrad, so the pair cancels exactly there at convergence.
+        stabFlux_ = mesh.Sf() & fvc::interpolate(gradU);
+        surfaceVectorField::Boundary& bf = stabFlux_.boundaryFieldRef();
+        forAll(bf, patchi)
+        {
+            const fvPatchVectorField& Up = U.boundaryField()[patchi];
+            if (!Up.coupled() && !Up.empty())
+            {
+                bf[patchi] = mesh.magSf().boundaryField()[patchi]*Up.snGrad();
+            }
+        }
+    }
+    stabFluxValid_ = true;
+}
+
+
+template<class BasicTurbulenceModel>
 tmp<volVectorField> shearThickening<BasicTurbulenceModel>::stabilisationExplicit
 (
     const surfaceScalarField& nuPf,
     const volVectorField& U
 ) const
 {
-    if (stencil_ == stabilisationStencil::compact)
+    // From the state of the last stress update (U, its boundary values and
+    // gradient), like Sigma: the momentum equation then sees
+    // Sigma(U_old) + nuStab (grad U - grad U_old), a linearisation about
+    // the state the stress was evaluated at.  A wall velocity changed since
+    // (a reversal through a table) acts through the implicit side at once
+    // instead of being cancelled by a gradient that already contains it.
+    if (!stabFluxValid_)
     {
-        return fvc::laplacian(nuPf, U);
+        const_cast<shearThickening<BasicTurbulenceModel>&>(*this)
+            .updateStabFlux(velocityGradient());
     }
-
-    // wide: face-normal gradient interpolated from the cells' (the model's)
-    // gradient, the stencil the particle stress sees.  An odd-even mode of
-    // U has no cell gradient, so it is damped by the implicit side alone
-    // instead of being cancelled.  On non-coupled boundary faces the
-    // compact snGrad, so the pair cancels exactly at walls.
-    const fvMesh& mesh = this->mesh_;
-    surfaceVectorField SfGradU
-    (
-        mesh.Sf() & fvc::interpolate(velocityGradient())
-    );
-    surfaceVectorField::Boundary& bf = SfGradU.boundaryFieldRef();
-    forAll(bf, patchi)
-    {
-        const fvPatchVectorField& Up = U.boundaryField()[patchi];
-        if (!Up.coupled() && !Up.empty())
-        {
-            bf[patchi] = mesh.magSf().boundaryField()[patchi]*Up.snGrad();
-        }
-    }
-    return fvc::surfaceIntegrate(nuPf*SfGradU);
+    return fvc::surfaceIntegrate(nuPf*stabFlux_);
 }
 
 
@@ -811,6 +849,8 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
     nuP_.correctBoundaryConditions();
     nuStab_.correctBoundaryConditions();
     jammed_.correctBoundaryConditions();
+
+    updateStabFlux(gradU);
 
     if (params_.limit)
     {

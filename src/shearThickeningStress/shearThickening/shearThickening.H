@@ -135,6 +135,13 @@ protected:
     volScalarField nuStab_;   // max(nuP, nu_d), before the factor
     volScalarField jammed_;
 
+    // Explicit side of the nuStab pair, |Sf| dU/dn at the faces, from the
+    // state of the last stress update
+    surfaceVectorField stabFlux_;
+    bool stabFluxValid_;
+
+    void updateStabFlux(const volTensorField& gradU);
+
     // Read and check the coefficients
     void readCoeffs();
 
@@ -199,6 +206,9 @@ public:
     virtual ~shearThickening() = default;
 
     virtual bool read();
+
+    //- Evaluate the stress of the initial state
+    virtual void validate();
 
     const shearThickeningLocal::parameters& parameters() const
     {
