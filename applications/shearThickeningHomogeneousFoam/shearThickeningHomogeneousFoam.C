@@ -61,6 +61,7 @@ int main(int argc, char *argv[])
         dimensionedScalar(dimVelocity*dimArea, Zero)
     );
 
+    phi = fvc::flux(U);   // oriented, and consistent with U from the start
     singlePhaseTransportModel laminarTransport(U, phi);
     autoPtr<incompressible::turbulenceModel> turbulence
     (

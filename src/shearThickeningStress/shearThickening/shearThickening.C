@@ -484,7 +484,9 @@ shearThickening<BasicTurbulenceModel>::velocityGradient() const
     const fvMesh& mesh = this->mesh_;
     const surfaceVectorField nf(mesh.Sf()/mesh.magSf());
     surfaceVectorField Uf(fvc::interpolate(U));
-    Uf += nf*(this->phi_/mesh.magSf() - (nf & Uf));
+    surfaceScalarField Un(this->phi_/mesh.magSf());
+    Un.setOriented();   // a driver's phi may be built unoriented
+    Uf += nf*(Un - (nf & Uf));
 
     tmp<volTensorField> tgrad
     (
