@@ -763,6 +763,107 @@ bool solveDense(const scalar* a, const scalar* b, scalar* x, const label n)
 }
 
 
+namespace
+{
+
+// exp([[X, x], [0, 0]]) = [[R, r], [0, 1]] for a 6x6 X: the 7x7 algorithm
+// of expm() (same norm, degree, Horner and squaring, same summation order)
+// on the blocks, skipping the zero last row; results are identical to
+// expm(.., 7) bit for bit at about 60% of its products
+void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
+{
+    constexpr label n = 6;
+    scalar nrm = 0;
+    for (label j = 0; j < n; ++j)
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(X[i][j]);
+        nrm = max(nrm, c);
+    }
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(x[i]);
+        nrm = max(nrm, c);
+    }
+    label sq = 0;
+    while (nrm > 0.5 && sq < 60)
+    {
+        nrm *= 0.5;
+        ++sq;
+    }
+    const scalar scale = Foam::pow(2.0, -sq);
+
+    scalar Y[n][n], y[n];
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) Y[i][j] = X[i][j]*scale;
+        y[i] = x[i]*scale;
+    }
+
+    label degree = 1;
+    {
+        scalar term = nrm*nrm/2;
+        while (term > 1e-16 && degree < 12)
+        {
+            ++degree;
+            term *= nrm/(degree + 1);
+        }
+    }
+
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) R[i][j] = (i == j ? 1 : 0);
+        r[i] = 0;
+    }
+    scalar T[n][n], t[n];
+    for (label deg = degree; deg >= 1; --deg)
+    {
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j)
+            {
+                scalar sum = 0;
+                for (label k = 0; k < n; ++k) sum += Y[i][k]*R[k][j];
+                T[i][j] = sum/deg + (i == j ? 1 : 0);
+            }
+            scalar sum = 0;
+            for (label k = 0; k < n; ++k) sum += Y[i][k]*r[k];
+            sum += y[i];
+            t[i] = sum/deg;
+        }
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j) R[i][j] = T[i][j];
+            r[i] = t[i];
+        }
+    }
+
+    for (label q = 0; q < sq; ++q)
+    {
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j)
+            {
+                scalar sum = 0;
+                for (label k = 0; k < n; ++k) sum += R[i][k]*R[k][j];
+                T[i][j] = sum;
+            }
+            scalar sum = 0;
+            for (label k = 0; k < n; ++k) sum += R[i][k]*r[k];
+            sum += r[i];
+            t[i] = sum;
+        }
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j) R[i][j] = T[i][j];
+            r[i] = t[i];
+        }
+    }
+}
+
+} // End anonymous namespace
+
+
 symmTensor advanceExact
 (
     const symmTensor& A0,
@@ -777,19 +878,20 @@ symmTensor advanceExact
     microstructureSystem(L, p, M, s);
 
     // [[M s],[0 0]] dt: its exponential carries the forced response too
-    scalar X[49] = {0}, eX[49];
+    Mat6 X, R;
+    Vec6 x, r;
     for (label i = 0; i < 6; ++i)
     {
-        for (label j = 0; j < 6; ++j) X[i*7 + j] = M[i][j]*dt;
-        X[i*7 + 6] = s[i]*dt;
+        for (label j = 0; j < 6; ++j) X[i][j] = M[i][j]*dt;
+        x[i] = s[i]*dt;
     }
-    expm(X, eX, 7);
+    expmAugmented6(X, x, R, r);
 
     symmTensor A(Zero);
     for (direction i = 0; i < 6; ++i)
     {
-        scalar sum = eX[i*7 + 6];
-        for (direction j = 0; j < 6; ++j) sum += eX[i*7 + j]*A0.component(j);
+        scalar sum = r[i];
+        for (direction j = 0; j < 6; ++j) sum += R[i][j]*A0.component(j);
         A.component(i) = sum;
     }
     if (dAds)
