@@ -1,11 +1,14 @@
 """Pressure-driven channel (body force G, cyclic along x) against the profile
 from inverting the reference flow curve with tau(y) = G (h - y).
 
-The error is the mesh's: second order, measured errQ = 2.3e-2, 5.5e-3,
-1.3e-3 at n = 10, 20, 40 (order 2.0) for G = 0.1, 0.3, 1 (wall rates 0.004 to
-0.023, up to the onset of thickening); the time step does not enter the
-steady state.  Tolerances at n = 20: 8e-3 on Q, 6e-3 on the profile (scaled
-by the centre speed).
+The error is the mesh's: second order (scripts/spatial/convergence.py
+channelMesh).  With the library's flux-consistent gradient and wide
+stabilisation stencil at stabilisation 1 (b3f16a1), n = 20, measured errQ
+5.0e-3, 4.3e-3, 1.1e-3, 3.7e-4 and profile errors 2.5e-3, 2.2e-3, 7.9e-4,
+3.6e-3 for G = 0.1, 0.3, 1, 3 (wall rates 0.004 to 0.029, into the steep
+part of the flow curve); the time step does not enter the steady state.
+Tolerances at n = 20: 8e-3 on Q, 6e-3 on the profile (scaled by the centre
+speed).
 """
 import sys
 from pathlib import Path
@@ -19,7 +22,7 @@ import foamio  # noqa: E402
 import channel_check  # noqa: E402
 
 
-@pytest.mark.parametrize("G", [0.3, 1.0])
+@pytest.mark.parametrize("G", [0.3, 1.0, 3.0])
 def test_channel_steady_profile_and_flow_rate(tmp_path, G):
     case, _, _ = foamio.runCase("channel", tmp_path / "c", f"G={G}", "n=20")
     c = channel_check.compare(case, G)
@@ -39,9 +42,10 @@ def test_channel_parallel_matches_serial(tmp_path):
     assert np.max(np.abs(us - up)) / us.max() < 1e-8
 
 
-@pytest.mark.xfail(reason="G = 10 (wall rate 0.04, steep thickening): the explicit stress coupling "
-                          "grows odd-even oscillations in a few steps (any stabilisation 1-20); "
-                          "waiting for the momentum-coupling fix", strict=False)
+@pytest.mark.xfail(reason="G = 10 (wall rate 0.04, steep thickening): still unstable with the "
+                          "flux-consistent gradient (b3f16a1): at stabilisation 1 the run ends with a "
+                          "cell-centred wall-normal velocity of 1e7 and Q off by 100 %, at 3 and 6 "
+                          "it shear-jams (wide or compact stencil)", strict=False)
 def test_channel_thickening_range(tmp_path):
     case, _, _ = foamio.runCase("channel", tmp_path / "c", "G=10", "n=20")
     c = channel_check.compare(case, 10.0)

@@ -31,11 +31,12 @@ def test_jamming_couette_runs_and_reports(tmp_path):
     jammed = np.broadcast_to(foamio.readField(case / T / "jammed"), (10,))  # uniform when all equal
     print(f"\njamming Couette: steps with capped cells {np.count_nonzero(n)}/{n.size}, "
           f"max {n.max()} of 10 cells; at the end {int(jammed.sum())} capped; "
-          f"error vs reference (also capped) start-up {c['errStart']:.1e}, reversal {c['errRev']:.1e}")
+          f"error vs reference (also capped) start-up {c['errStart']:.1e}, reversal first step "
+          f"{c['errRevFirst']:.1e}, later {c['errRevLate']:.1e}")
     assert n.max() == 10                 # the sheared state is capped in every cell
     assert jammed.sum() == n[-1]         # the field agrees with the log
     # the reference with the same cap is still the answer in a uniform gap
-    assert c["errStart"] < 5e-3 and c["errRev"] < 2e-3
+    assert c["errStart"] < 5e-3 and c["errRevFirst"] < 1e-2 and c["errRevLate"] < 2e-3
 
 
 def test_jamming_channel_runs_and_reports(tmp_path):

@@ -1,12 +1,16 @@
 """Wide-gap cylindrical Couette (R2/R1 = 2) against the profile from
 inverting the reference flow curve with tau = T/(2 pi r^2 L).
 
-Known to fail today: started from the reference's own steady U and <nn>, the
-torque is within 2 % at the first step (n = 20, 96 cells around) but an
-instability grows by a factor ~3 per step whatever the time step (0.05 to
-5e-4/Omega), the stabilisation factor (1-30), the nn scheme or advection,
-and the run ends shear-jammed after ~30 steps.  Kept as xfail so that the
-coupling fix shows up as XPASS.
+Known to fail today.  Before the flux-consistent gradient: an instability
+grew by ~3x per step from the first step, whatever the time step,
+stabilisation, nn scheme or advection.  With it (b3f16a1), started from the
+reference's steady U and <nn> (n = 20, 96 cells around, 200 steps per
+1/Omega), the torque stays at -75.00 against the reference's -75.16 (0.2 %)
+for ~25 steps, then a late instability shear-jams the run at t = 1.35/Omega
+(stabilisation 1 or 6, wide or compact stencil; also at 1000 steps per
+1/Omega, with 5 outer correctors, implicit integration; cellCentred
+oscillates from the start, advection off blows up).  Kept as xfail so that
+a further fix shows up as XPASS.
 """
 import math
 import sys
@@ -21,7 +25,7 @@ import foamio  # noqa: E402
 import reference as ref  # noqa: E402
 
 
-@pytest.mark.xfail(reason="2D coupling instability (grows ~3x per step); see module docstring",
+@pytest.mark.xfail(reason="late 2D coupling instability (shear-jams at t = 1.35/Omega); see module docstring",
                    raises=RuntimeError, strict=False)
 def test_widegap_steady_torque(tmp_path):
     case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "c", "Omega=0.1", "t1=2")

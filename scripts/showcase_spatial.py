@@ -47,9 +47,10 @@ def stepCost(case):
 
 
 def couette(OUT, RUNS, md):
-    md.append("### Plane Couette: start-up from rest, reversal at strain 1 (h = 0.1, 10 cells, 200 steps per strain)\n")
-    md.append("| gammaDot_r | max rel. error start-up (strain > 0.2) | after reversal | eta_r steady | "
-              "run time (solver) | CPU per step | Newtonian twin per step | ratio |\n|---|---|---|---|---|---|---|---|")
+    md.append("### Plane Couette: start-up from rest, reversal of the wall speed at strain 1 "
+              "(h = 0.1, 10 cells, 200 steps per strain, stabilisation 1)\n")
+    md.append("| gammaDot_r | max rel. error start-up (strain > 0.2) | first step after reversal | later | eta_r steady | "
+              "run time (solver) | CPU per step | Newtonian twin per step | ratio |\n|---|---|---|---|---|---|---|---|---|")
     fig, ax = plt.subplots(figsize=(6, 4))
     p = ref.params()
     for gr in (0.01, 0.1, 1.0):
@@ -60,7 +61,7 @@ def couette(OUT, RUNS, md):
         nc, tn, _ = foamio.runCase("couetteTransient", RUNS / f"couetteNewt_gr{gr}", *args,
                                    "model=Stokes", f"nu={nuN}")
         cs, cn = stepCost(case), stepCost(nc)
-        md.append(f"| {gr:g} | {c['errStart']:.1e} | {c['errRev']:.1e} | {nuN - 1:.1f} | {ts:.2f} s "
+        md.append(f"| {gr:g} | {c['errStart']:.1e} | {c['errRevFirst']:.1e} | {c['errRevLate']:.1e} | {nuN - 1:.1f} | {ts:.2f} s "
                   f"| {1e3 * cs:.2f} ms | {1e3 * cn:.2f} ms | {cs / max(cn, 1e-12):.2f} |")
         line, = ax.semilogy(c["strain"], np.abs(c["ref"]) / gr - 1, lw=1)
         ax.semilogy(c["strain"][::10], np.abs(c["tau"][::10]) / gr - 1, "o", ms=3,
@@ -128,7 +129,8 @@ def jamming(OUT, RUNS, md):
     md.append("### Jamming: Couette at phi = 0.58 (above frictional jamming 0.5732), `jamming limit; chiMax 1e4`\n")
     md.append(f"Start-up + reversal at gammaDot_r = 0.1, 10 cells: {np.count_nonzero(n)} of {n.size} steps "
               f"had capped cells (at most {n.max()} of 10); error against the reference with the same cap: "
-              f"start-up {c['errStart']:.1e}, after reversal {c['errRev']:.1e}; steady eta_r "
+              f"start-up {c['errStart']:.1e}, after reversal {c['errRevFirst']:.1e} (first step) and "
+              f"{c['errRevLate']:.1e} (later); steady eta_r "
               f"{np.abs(c['tau'][np.argmin(np.abs(c['strain'] - 1))]) / 0.1 - 1:.0f} before the reversal; "
               f"run time {ts:.2f} s.\n")
 

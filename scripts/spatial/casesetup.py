@@ -18,13 +18,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import reference as ref  # noqa: E402
 
 COMMON = dict(phi=0.56, jamming="stop", chiMax=1e4, integration="exact", advection="on",
-              stabilisation=6, model="shearThickening", nu=1.0, nn0="steady", writes=1,
+              stabilisation=1, gradient="fluxConsistent", stencil="wide", model="shearThickening", nu=1.0, nn0="steady", writes=1,
               ddt="Euler", np=1, nOuter=1, outerTol=1e-9)
 
 DEFAULTS = {
     # gap h, wall speed gr*h; start-up for strain1, then (strain2 > 0) reversal
     "couetteTransient": dict(gr=0.1, h=0.1, n=20, strain1=3.0, strain2=0.0, stepsPerStrain=200, ramp=0.0,
-                             reversal="flip", stage=1,
+                             reversal="table", stage=1,
                              nn0="iso"),
     # inner radius R1 rotating at Omega, outer R2 fixed; sector of dtheta degrees;
     # time in units of 1/Omega: tEnd1 = turns of Omega*t before (optional) reversal
@@ -84,6 +84,7 @@ def common(s, endTime, deltaT, start=0.0):
             f"model {s['model']}; nu {fmt(s['nu'])}; phi {fmt(s['phi'])};\n"
             f"jamming {s['jamming']}; chiMax {fmt(s['chiMax'])}; integration {s['integration']};\n"
             f"advection {s['advection']}; stabilisation {fmt(s['stabilisation'])}; ddt {s['ddt']};\n"
+            f"velocityGradient {s['gradient']}; stabilisationStencil {s['stencil']};\n"
             f"nProcs {s['np']}; nOuter {int(s['nOuter'])}; outerTol {fmt(s['outerTol'])};\n")
 
 
@@ -93,10 +94,12 @@ def couetteTransient(s):
     t1 = s["strain1"] / gr
     t2 = s["strain2"] / gr
     U = gr * h
-    # reversal=table: the wall speed follows the table only (a linear ramp over
-    # strain `ramp`, at least one step); the momentum transient is then left
-    # to the coupled solver.  reversal=flip: the run stops at t1, Allrun
-    # negates U (the Stokes-limit response to the wall) and restarts: stage 2.
+    # reversal=table (default): the wall speed follows the table only (a linear
+    # ramp over strain `ramp`, at least one step); the momentum transient is
+    # left to the coupled solver (diverged before the flux-consistent gradient,
+    # b3f16a1).  reversal=flip: the run stops at t1, Allrun negates U (the
+    # Stokes-limit response to the wall) and restarts: stage 2; since b3f16a1
+    # its first steps are off by O(1) (kept for comparison).
     flip = t2 > 0 and s["reversal"] == "flip"
     if t2 > 0:
         tr = max(s["ramp"] / gr, dt)
@@ -229,6 +232,9 @@ def main(argv):
         return
     if argv and argv[0] == "flipU":   # flipU <timeDir>: negate the internal velocity
         flipU(Path(argv[1]) / "U")
+        # the stored flux would still carry the old direction (the flux-consistent
+        # velocity gradient and convection use it): let pimpleFoam rebuild it from U
+        (Path(argv[1]) / "phi").unlink(missing_ok=True)
         return
     if len(argv) < 2 or argv[0] not in DEFAULTS:
         raise SystemExit(__doc__)

@@ -12,7 +12,9 @@ couetteMesh inertial gap (h = 30, gammaDot_r = 1, Re ~ 2 on the thickened
             reference is the Richardson extrapolation of the two finest.
 channelMesh steady channel, G = 1: error of Q against the inverted flow curve.
 channelDt   channel, G = 1, 40 cells: Q at one diffusion time (transient,
-            against the finest step) and at the end (steady) against dt.
+            against the finest step) and at the end (12 diffusion times of
+            the zero-rate viscosity) against dt; the end value is the steady
+            one only where its drift per step is small.
 
 Each prints a table with the observed order log2(e_h / e_h/2) and run time,
 saves a CSV and a PNG (error against resolution and against run time).
@@ -132,7 +134,7 @@ def channelMesh(runs, G=1.0):
 
 def channelDt(runs, G=1.0):
     spd = (5, 10, 20, 40, 80, 320)
-    qT, qEnd, times, errSteady = [], [], [], []
+    qT, drift, times, errSteady = [], [], [], []
     for s in spd:
         case, ts, _ = foamio.runCase("channel", runs / f"chdt{s}", f"G={G}", "n=40", f"stepsPerDiff={s}")
         m = foamio.readSeries(case, "meanU", "volFieldValue.dat")
@@ -140,13 +142,15 @@ def channelDt(runs, G=1.0):
         tau = tEnd / 12.0                      # nDiff = 12 diffusion times (casesetup default)
         i = np.argmin(np.abs(m[:, 0] - tau))
         qT.append(m[i, 1])
-        errSteady.append(channel_check.compare(case, G)["errQ"])
+        c = channel_check.compare(case, G)
+        errSteady.append(c["errQ"])
+        drift.append(c["drift"])   # per-step change of Q at the end: not steady yet if large
         times.append(ts)
     err = [abs(q / qT[-1] - 1) for q in qT[:-1]]
     dts = [1 / s for s in spd[:-1]]
     o = orders(dts, err)
-    rows = [[d, e, q, es, t] for d, e, q, es, t in zip(dts, err, o, errSteady, times)]
-    hd = ["dt / tau", "err Q(tau) vs finest", "order", "steady err Q vs reference", "time s"]
+    rows = [[d, e, q, es, dr, t] for d, e, q, es, dr, t in zip(dts, err, o, errSteady, drift, times)]
+    hd = ["dt / tau", "err Q(tau) vs finest", "order", "end err Q vs reference", "end drift per step", "time s"]
     table(hd, rows)
     print(f"finest: {spd[-1]} steps per diffusion time, steady err Q {errSteady[-1]:.3g}")
     save("channel_timestep", hd, rows, [("Q at one diffusion time", dts, err, times[:-1]),

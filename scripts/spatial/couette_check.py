@@ -15,7 +15,8 @@ def compare(case, gr, strain1, strain2, phi=0.56, skip=0.2, **kw):
     errStart: strain skip..strain1 of the start-up from rest (the lagged
     coupling needs ~10 steps to set up the linear profile, and the wall cells
     remember the extra strain for a while); errRev: every step after the
-    flip (no momentum transient there)."""
+    reversal; errRevFirst / errRevLate: its first step (where the table
+    reversal ramps the wall speed) and every later one."""
     p = ref.params(phi, kw.get("jamming", "stop"), kw.get("chiMax", 1e4))
     d = foamio.readSeries(case, "tauTop", "surfaceFieldValue.dat")
     b = foamio.readSeries(case, "tauBottom", "surfaceFieldValue.dat")
@@ -28,6 +29,8 @@ def compare(case, gr, strain1, strain2, phi=0.56, skip=0.2, **kw):
             "err": err, "maxErr": float(err[~st1 | (since > skip)].max()),
             "errStart": float(err[st1 & (since > skip)].max()),
             "errRev": float(err[~st1].max()) if (~st1).any() else 0.0,
+            "errRevFirst": float(err[~st1][0]) if (~st1).any() else 0.0,
+            "errRevLate": float(err[~st1][1:].max()) if (~st1).sum() > 1 else 0.0,
             "topBottom": float(np.max(np.abs(d[:, 1] + b[:, 1]) / np.abs(exp)))}
 
 
@@ -36,5 +39,6 @@ if __name__ == "__main__":
     for gr in (0.01, 0.1, 1):
         case, tsolve, _ = foamio.runCase("couetteTransient", out / f"gr{gr}", f"gr={gr}", "strain1=1", "strain2=1", "n=10")
         c = compare(case, gr, 1, 1)
-        print(f"gr={gr}: max rel. error start-up (strain>0.2) {c['errStart']:.2e}, after reversal {c['errRev']:.2e}, "
+        print(f"gr={gr}: max rel. error start-up (strain>0.2) {c['errStart']:.2e}, first step after reversal "
+              f"{c['errRevFirst']:.2e}, later {c['errRevLate']:.2e}, "
               f"top/bottom {c['topBottom']:.1e}, first-step error {c['err'][0]:.2e}, solver {tsolve:.2f} s")
