@@ -44,6 +44,14 @@ Description
     against extension is strongly negative, grows.  On non-coupled patches
     only the tangential part of dU/dn comes from snGrad(U); d(U.n)/dn
     keeps the cell value.  cellCentred: plain fvc::grad(U) (gradSchemes).
+
+    stabilisationStencil wide (default): the explicit side of the nuStab
+    pair is div(nuStab grad U) with the face gradient interpolated from the
+    model's cell gradient (compact snGrad on walls), so an odd-even mode of
+    U, invisible to the cell-gradient stress, is damped rather than
+    cancelled; compact: the old exactly cancelling laplacian pair.  Either
+    way the explicit side is taken from the state of the last stress
+    update (U and wall values then), as Sigma is.
     fvSchemes needs div(Sigma) (e.g. Gauss
     linear), and div(phi,nn) with advection on.
     Only dev(Sigma) enters the momentum equation;
