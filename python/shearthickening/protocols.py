@@ -44,7 +44,8 @@ def evaluate(A, L, Pi, p, flow=None):
         sxy = S[..., i, j]
         out["N1_ratio"] = (S[..., i, i] - S[..., j, j]) / sxy
         out["N2_ratio"] = (S[..., j, j] - S[..., k, k]) / sxy
-        out["A_xy_over_trA"] = Af[..., i, j] / trace(Af)
+        trA = trace(Af)  # zero only for an empty microstructure, whose anisotropy is reported as 0
+        out["A_xy_over_trA"] = np.divide(Af[..., i, j], trA, out=np.zeros_like(trA), where=trA != 0)
     return out
 
 
