@@ -2,14 +2,16 @@
 
     .venv/bin/python scripts/spatial/convergence.py [couetteDt] [couetteMesh] [channelMesh] [channelDt]
 
-couetteDt   plane Couette (h = 0.1, 10 cells), start-up + reversal at
+couetteDt   plane Couette (h = 0.1, 10 cells), start-up + table reversal at
             gammaDot_r = 0.1: largest relative error of the wall stress
-            against the homogeneous reference (start-up from strain 0.2, and
-            after the reversal) against the strain per step.
+            against the homogeneous reference (start-up from strain 0.2; the
+            first step after the reversal, where the wall speed ramps; every
+            later step) against the strain per step.
 couetteMesh inertial gap (h = 30, gammaDot_r = 1, Re ~ 2 on the thickened
             viscosity): the top-wall stress at strain 1, while momentum is
             still crossing the gap, against the number of cells; the
-            reference is the Richardson extrapolation of the two finest.
+            reference is the Richardson extrapolation of the three finest
+            (or the finest when the differences are not asymptotic).
 channelMesh steady channel, G = 1: error of Q against the inverted flow curve.
 channelDt   channel, G = 1, 40 cells: Q at one diffusion time (transient,
             against the finest step) and at the end (12 diffusion times of
@@ -75,44 +77,54 @@ def couetteDt(runs):
         case, ts, _ = foamio.runCase("couetteTransient", runs / f"cdt{sps:g}", f"gr={gr}", "strain1=1",
                                      "strain2=1", "n=10", f"stepsPerStrain={sps}")
         c = couette_check.compare(case, gr, 1, 1)
-        rows.append([1 / sps, c["errStart"], c["errRev"], ts])
+        rows.append([1 / sps, c["errStart"], c["errRevFirst"], c["errRevLate"], ts])
     ds = [r[0] for r in rows]
-    o1, o2 = orders(ds, [r[1] for r in rows]), orders(ds, [r[2] for r in rows])
-    rows = [r[:3] + [a, b, r[3]] for r, a, b in zip(rows, o1, o2)]
-    h = ["strain per step", "err start-up", "err reversal", "order start-up", "order reversal", "time s"]
+    o1, o2 = orders(ds, [r[1] for r in rows]), orders(ds, [r[3] for r in rows])
+    rows = [r[:4] + [a, b, r[4]] for r, a, b in zip(rows, o1, o2)]
+    h = ["strain per step", "err start-up", "err 1st step after reversal", "err later", "order start-up",
+         "order later", "time s"]
     table(h, rows)
-    save("couette_timestep", h, rows, [("start-up (strain > 0.2)", ds, [r[1] for r in rows], [r[5] for r in rows]),
-                                       ("after reversal", ds, [r[2] for r in rows], [r[5] for r in rows])],
+    save("couette_timestep", h, rows, [("start-up (strain > 0.2)", ds, [r[1] for r in rows], [r[6] for r in rows]),
+                                       ("first step after reversal", ds, [r[2] for r in rows], [r[6] for r in rows]),
+                                       ("later steps after reversal", ds, [r[3] for r in rows], [r[6] for r in rows])],
          "strain per step")
     return rows
 
 
 def couetteMesh(runs):
     gr, h, rows, tau = 1.0, 30.0, [], []
-    ns = (5, 10, 20, 40, 80)
+    ns = (5, 10, 20, 40, 80, 160)
     for n in ns:
-        case, ts, _ = foamio.runCase("couetteTransient", runs / f"cmesh{n}", f"gr={gr}", f"h={h}", f"n={n}",
-                                     "strain1=1", "stepsPerStrain=200")
+        try:
+            case, ts, _ = foamio.runCase("couetteTransient", runs / f"cmesh{n}", f"gr={gr}", f"h={h}",
+                                         f"n={n}", "strain1=1", "stepsPerStrain=200")
+        except RuntimeError as e:   # 160 cells shear-jammed with the cell-centred gradient
+            print(f"{n} cells: fails: " + next((ln for ln in str(e).splitlines() if "jammed" in ln), "?"))
+            break
         d = foamio.readSeries(case, "tauTop", "surfaceFieldValue.dat")
         tau.append(d[-1, 1])
         rows.append([n, d[-1, 1], ts])
-    p = np.log2((tau[-3] - tau[-2]) / (tau[-2] - tau[-1]))
-    exact = tau[-1] + (tau[-1] - tau[-2]) / (2 ** p - 1)
+    ns = ns[:len(tau)]
+    d1, d2 = tau[-3] - tau[-2], tau[-2] - tau[-1]
+    if d1 * d2 > 0 and abs(d2) < abs(d1):   # asymptotic: Richardson from the three finest
+        p = np.log2(d1 / d2)
+        exact = tau[-1] + d2 / (2 ** p - 1)
+        how = f"Richardson from the three finest (order {p:.3f})"
+    else:
+        exact, how = tau[-1], "finest mesh (differences not monotone: Richardson not applicable)"
     err = [abs(t / exact - 1) for t in tau]
     o = orders([1 / n for n in ns], err)
-    rows = [[r[0], r[1], e, q, r[2]] for r, e, q in zip(rows, err, o)]
-    hd = ["cells", "tau top at strain 1", "err vs Richardson", "order", "time s"]
-    table(hd, rows)
-    print(f"Richardson order from the three finest {p:.3f}, extrapolated tau {exact:.8g}; "
-          f"steady flow-curve value {1 + ref.flowCurve(ref.params(), [gr])[0]:.6g}")
-    try:  # one finer mesh: shear-jams at strain 0.135 with the cell-centred gradient before the coupling fix
-        foamio.runCase("couetteTransient", runs / "cmesh160", f"gr={gr}", f"h={h}", "n=160",
-                       "strain1=1", "stepsPerStrain=200")
-        print("160 cells: runs")
-    except RuntimeError as e:
-        print("160 cells: fails: " + next((ln for ln in str(e).splitlines() if "jammed" in ln or "FATAL" in ln), "?"))
-    save("couette_mesh", hd, rows, [("top-wall stress, strain 1", [1 / n for n in ns][:-1], err[:-1],
-                                     [r[4] for r in rows][:-1])], "cell size / gap")
+    rows = [[r[0], float(r[1]), e, q, r[2]] for r, e, q in zip(rows, err, o)]
+    hd = ["cells", "tau top at strain 1", "err vs reference", "order", "time s"]
+    print(" | ".join(hd))
+    for r in rows:
+        print(f"{r[0]} | {r[1]:.10g} | {r[2]:.3g} | {r[3]:.3g} | {r[4]:.3g}")
+    print(f"reference: {how}, tau {exact:.10g}; steady flow-curve value "
+          f"{1 + ref.flowCurve(ref.params(), [gr])[0]:.6g}")
+    m = [e > 0 for e in err]
+    save("couette_mesh", hd, rows, [("top-wall stress, strain 1", [1 / n for n, k in zip(ns, m) if k],
+                                     [e for e, k in zip(err, m) if k], [r[4] for r, k in zip(rows, m) if k])],
+         "cell size / gap")
     return rows
 
 
