@@ -4,8 +4,8 @@ Plane Couette start-up + reversal against the homogeneous reference, the
 steady Couette wall stress against the flow curve (a PyFoam-driven rate
 sweep), the channel's steady profile against the inverted flow curve,
 Newtonian twins for cost, the jamming Couette at phi = 0.58 and the wide-gap
-annulus (reported as it stands).  PNGs go to OUT/spatial/, runs to
-RUNS/spatial/.  About 2 minutes on 2 cores.
+annulus (reported as it stands), convergence in dt and mesh.  PNGs go to
+OUT/spatial/, runs to RUNS/spatial/.  About 1 minute on 2 cores.
 
     .venv/bin/python scripts/showcase_spatial.py     # standalone: output/spatial/
 """
@@ -87,6 +87,39 @@ def couetteSweep(OUT, RUNS, md):
     for r in rows:
         md.append(f"| {r['gr']:g} | {r['eta']:.4f} | {r['etaRef']:.4f} | {r['err']:.1e} | {r['time']:.2f} s |")
     md.append(f"\nPlot: `{rel(png, OUT)}`; command: `.venv/bin/python scripts/spatial/sweep.py couette`.\n")
+
+
+def channelSeries(OUT, RUNS, md):
+    import sweep
+    rows, png = sweep.channelForces(RUNS / "sweep_channel", OUT / "channel_Q_vs_G.png", quiet=True)
+    md.append("### Channel flow rate against the driving force (PyFoam series, 20 cells)\n")
+    md.append("| G | wall rate | Q OpenFOAM | Q reference | rel. error | run time |\n|---|---|---|---|---|---|")
+    for r in rows:
+        q = f"{r['Q']:.5e} | {r['Qref']:.5e} | {r['errQ']:.1e} | {r['time']:.2f} s" if r["ok"] and r["errQ"] < 0.05 \
+            else f"unstable (diverges or Q off by > 5 %) | {r['Qref']:.5e} | - | -"
+        md.append(f"| {r['G']:g} | {r['gw']:.3g} | {q} |")
+    md.append(f"\nG = 10 (wall rate 0.04, steepest part of the flow curve) is not stable yet. Plot: `{rel(png, OUT)}`; "
+              "command: `.venv/bin/python scripts/spatial/sweep.py channel`.\n")
+
+
+def convergence(OUT, RUNS, md):
+    import convergence as cv
+    cv.OUT = OUT / "convergence"
+    runs = RUNS / "convergence"
+    dt = cv.couetteDt(runs)
+    mesh = cv.channelMesh(runs)
+    md.append("### Convergence (scripts/spatial/convergence.py)\n")
+    md.append("Couette start-up + table reversal at gammaDot_r = 0.1, 10 cells:\n")
+    md.append("| strain per step | start-up error | first step after reversal | later | run time |\n|---|---|---|---|---|")
+    for r in dt:
+        md.append(f"| {r[0]:g} | {r[1]:.2e} | {r[2]:.2e} | {r[3]:.2e} | {r[6]:.2f} s |")
+    md.append("\nChannel G = 1, steady:\n")
+    md.append("| cells | error Q | error u | observed order (Q) | run time |\n|---|---|---|---|---|")
+    for r in mesh:
+        md.append(f"| {r[0]} | {r[1]:.2e} | {r[2]:.2e} | {r[3]:.2f} | {r[4]:.2f} s |")
+    md.append(f"\nPlots: `{rel(cv.OUT / 'couette_timestep.png', OUT)}`, `{rel(cv.OUT / 'channel_mesh.png', OUT)}` "
+              "(error against resolution and against run time). The inertial Couette mesh study and the "
+              "channel time-step study: `.venv/bin/python scripts/spatial/convergence.py couetteMesh channelDt`.\n")
 
 
 def channel(OUT, RUNS, md):
@@ -183,6 +216,7 @@ def run(OUT, RUNS):
           "pimpleFoam's wall time on this machine.\n"]
     cases = {}
     for name, fn in (("couette", couette), ("sweep", couetteSweep), ("channel", channel),
+                     ("channelSeries", channelSeries), ("convergence", convergence),
                      ("jamming", jamming), ("widegap", wideGap)):
         t = time.perf_counter()
         try:
