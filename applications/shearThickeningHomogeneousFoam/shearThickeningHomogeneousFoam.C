@@ -16,7 +16,16 @@ Description
             (2   (0  1 0  0 0 0  0 0 0))
         );
         initialSteadyState  no;  // yes: nn(0) = steady state of segment 1
+        steadyOnly  no;          // yes: no time marching; one row per
+                                 // segment (at its end time) with the
+                                 // steady nn of its L and its stress
         csvFile  "postProcessing/homogeneous.csv";
+
+    steadyOnly: the Pi branch of segment 1 is the smallest root (as a
+    march from rest), of each later one the root nearest the previous
+    segment's Pi (as a march continues it); a march reaches the same
+    numbers when every segment is long enough to relax (strain >> 1/3).
+    Each CSV row is flushed, so a run stopped by an error leaves whole rows.
 
     Every duration must be a whole number of deltaT (controlDict); endTime
     is set to the total duration.
@@ -158,8 +167,21 @@ int main(int argc, char *argv[])
     csv.precision(15);
     csv << "time,strain,Sigma_xx,Sigma_xy,Sigma_xz,Sigma_yy,Sigma_yz,Sigma_zz,"
         << "nn_xx,nn_xy,nn_xz,nn_yy,nn_yz,nn_zz,xi,f,chi,Pi,eta_r" << nl;
+    // (flushed with the first row: a run stopped at its start state
+    // leaves an empty file, not a header without data)
 
-    turbulence->validate();
+    const bool steadyOnly = history.getOrDefault<Switch>("steadyOnly", false);
+    if (steadyOnly && step0 != 0)
+    {
+        FatalIOErrorInFunction(history)
+            << "steadyOnly yes needs start time 0 (found time "
+            << runTime.timeName() << ")" << exit(FatalIOError);
+    }
+
+    if (!steadyOnly)
+    {
+        turbulence->validate();
+    }
 
     // U = L.x: the Gauss gradient of a linear field is exact, and so is
     // its linear-interpolated flux (the model's fluxConsistent gradient
@@ -188,8 +210,41 @@ int main(int argc, char *argv[])
         for (direction c = 0; c < 6; ++c) csv << ',' << A.component(c);
         csv << ',' << model.xi()[0] << ',' << model.f()[0]
             << ',' << model.chi()[0] << ',' << model.Pi()[0]
-            << ',' << etaR << nl;
+            << ',' << etaR << endl;   // whole rows even if a later step stops
     };
+
+    if (steadyOnly)
+    {
+        // One 6x6 solve per segment instead of a march: nn = steady state
+        // of L, then the stress as after any step.  Time advances by the
+        // segment's duration, so the old-time Pi is the previous segment's
+        const label nCells = mesh.nCells();
+        const scalar cpuS = runTime.elapsedCpuTime();
+        forAll(segments, segi)
+        {
+            const tensor& L = segments[segi].second();
+            runTime.setDeltaT(segments[segi].first(), false);
+            ++runTime;
+            const symmTensor Ass
+            (
+                shearThickeningLocal::steadyMicrostructure
+                (
+                    L, model.parameters()
+                )
+            );
+            model.nn().primitiveFieldRef() = Ass;
+            model.nn().correctBoundaryConditions();
+            setVelocity(L);
+            model.updateStress(segi > 0);
+            strain += strainRate(L)*segments[segi].first();
+            writeRow(L);
+        }
+        const scalar cpu = runTime.elapsedCpuTime() - cpuS;
+        Info<< "Steady states " << segments.size() << ", cells " << nCells
+            << ", model CPU " << cpu << " s" << nl
+            << "CSV: " << csvName << nl << "End" << endl;
+        return 0;
+    }
 
     // Row of the start state (t = 0 or the restart time): its nn with the
     // L that acts next, as the reference tabulates its first point

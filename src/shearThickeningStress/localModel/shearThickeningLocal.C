@@ -103,6 +103,58 @@ void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee)
 }
 
 
+void splitE
+(
+    const symmTensor& E,
+    const label emptyAxis,
+    symmTensor& Ec,
+    symmTensor& Ee
+)
+{
+    if (emptyAxis < 0)
+    {
+        splitE(E, Ec, Ee);
+        return;
+    }
+    // In-plane axes i < j; the coupling to the empty axis k must vanish
+    // (it does on a 2D mesh: no gradient along k, no velocity along k)
+    const label k = emptyAxis;
+    const label i = (k == 0) ? 1 : 0;
+    const label j = (k == 2) ? 1 : 2;
+    const tensor Et(E);
+    if (Et(i, k) != 0 || Et(j, k) != 0)
+    {
+        splitE(E, Ec, Ee);
+        return;
+    }
+    const scalar a = Et(i, i), b = Et(i, j), c = Et(j, j);
+    const scalar m = 0.5*(a + c);
+    const scalar r = Foam::sqrt(sqr(0.5*(a - c)) + sqr(b));
+    // eigenvector of m + r at angle theta, of m - r perpendicular to it
+    const scalar theta = 0.5*Foam::atan2(2*b, a - c);
+    const scalar cs = Foam::cos(theta), sn = Foam::sin(theta);
+    vector e1(Zero), e2(Zero), e3(Zero);
+    e1[i] = cs; e1[j] = sn;
+    e2[i] = -sn; e2[j] = cs;
+    e3[k] = 1;
+    const scalar lam[3] = {m + r, m - r, Et(k, k)};
+    const vector* ev[3] = {&e1, &e2, &e3};
+    Ec = Zero;
+    Ee = Zero;
+    for (label n = 0; n < 3; ++n)
+    {
+        if (lam[n] < 0)
+        {
+            Ec += lam[n]*sqr(*ev[n]);
+        }
+        else if (lam[n] > 0)
+        {
+            Ee += lam[n]*sqr(*ev[n]);
+        }
+    }
+}
+
+
 scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec)
 {
     const scalar magEc = Foam::sqrt(Ec && Ec);
@@ -155,6 +207,11 @@ symmTensor particleStress
     const parameters& p
 )
 {
+    // alpha = 0: no lubrication term, one closure contraction fewer
+    if (p.alpha == 0)
+    {
+        return nuS*chi*closureContract(Ec, A);
+    }
     return nuS*(p.alpha*closureContract(E, A) + chi*closureContract(Ec, A));
 }
 
@@ -285,8 +342,21 @@ pressureState solvePressure
 
     const scalar magEc = Foam::sqrt(Ec && Ec);
     const scalar xi = jammingCoordinate(A, Ec);
-    const scalar c0 = -(nuS/3.0)*p.alpha*(A && E);
+    const scalar c0 = (p.alpha == 0) ? 0 : -(nuS/3.0)*p.alpha*(A && E);
     const scalar c1 = (nuS/3.0)*xi*magEc;
+
+    // Fixed friction: chi does not depend on Pi, Pi_model is explicit
+    if (p.fixedFriction)
+    {
+        st.f = p.fFixed;
+        st.xiJ = jammingPoint(st.f, p);
+        const scalar raw = contactStiffness(xi, st.xiJ, p.chi0);
+        st.chi = p.limit ? min(raw, p.chiMax) : raw;
+        st.limited = p.limit && raw > p.chiMax;
+        st.jammed = st.chi >= jammedChi;
+        st.Pi = st.jammed ? c0 : c0 + c1*st.chi;
+        return st;
+    }
 
     auto finish = [&](const scalar Pi)
     {
@@ -453,7 +523,11 @@ pressureState solvePressure
 
 scalar stiffnessSlope(const pressureState& st, const scalar xi, const parameters& p)
 {
-    if (st.jammed || st.limited || !(st.Pi > 0) || !(st.f > 0))
+    if
+    (
+        p.fixedFriction || st.jammed || st.limited
+     || !(st.Pi > 0) || !(st.f > 0)
+    )
     {
         return 0;
     }
@@ -489,7 +563,7 @@ scalar tangentViscosity
     const symmTensor EcQ(closureContract(Ec, A));
     const scalar EcQE = EcQ && E;
     const scalar tauSecant =
-        nuS*(p.alpha*(closureContract(E, A) && E) + st.chi*EcQE);
+        nuS*((p.alpha == 0 ? 0 : p.alpha*(closureContract(E, A) && E)) + st.chi*EcQE);
 
     // d/ds of nuS s [alpha E:Q(A) + chi Ec:Q(A)]
     //   = Sigma + nuS [alpha E:Q(dA) + chi Ec:Q(dA)] + nuS dchi Ec:Q(A)
@@ -588,7 +662,7 @@ void microstructureSystem
 {
     const symmTensor E(symm(L));
     symmTensor Ec, Ee;
-    splitE(E, Ec, Ee);
+    splitE(E, p.emptyAxis, Ec, Ee);
 
     for (direction j = 0; j < 6; ++j)
     {
@@ -617,7 +691,7 @@ symmTensor microstructureRate
 {
     const symmTensor E(symm(L));
     symmTensor Ec, Ee;
-    splitE(E, Ec, Ee);
+    splitE(E, p.emptyAxis, Ec, Ee);
     return linearRate(A, L, E, Ee, p.beta) + sourceRate(Ec, p);
 }
 
@@ -977,7 +1051,7 @@ symmTensor steadyMicrostructure(const tensor& L, const parameters& p)
 
 scalar steadyShearXi(const scalar beta, const scalar phiV)
 {
-    parameters p{0, 0, beta, phiV, 1, 1, 0.5, false, 0};
+    parameters p{0, 0, beta, phiV, 1, 1, 0.5, false, 0, -1, false, 0};
     tensor L(Zero);
     L.xy() = 1;
     const symmTensor A(steadyMicrostructure(L, p));

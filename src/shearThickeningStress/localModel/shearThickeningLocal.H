@@ -37,6 +37,10 @@ struct parameters
     scalar xiJ2;    // frictional jamming point
     bool limit;     // jamming policy: cap chi at chiMax (else: jammed)
     scalar chiMax;
+    label emptyAxis;    // -1: general 3D split of E; 0, 1, 2: 2D mesh,
+                        // this axis out of plane (closed-form 2x2 split)
+    bool fixedFriction; // f = fFixed whatever Pi: no pressure solve
+    scalar fFixed;
 };
 
 // Returned by contactStiffness when xi >= xiJ (jammed).  A finite sentinel,
@@ -54,6 +58,17 @@ symmTensor closureContract(const symmTensor& B, const symmTensor& A);
 //  through a Jacobi eigen-decomposition (exact for E = 0 and repeated
 //  eigenvalues)
 void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee);
+
+//- splitE for planar flow: with emptyAxis k >= 0 and E_ik = 0 (i != k)
+//  the axis k is an eigenvector, so the in-plane 2x2 block is split in
+//  closed form; otherwise (k < 0, or a nonzero coupling) the Jacobi split
+void splitE
+(
+    const symmTensor& E,
+    const label emptyAxis,
+    symmTensor& Ec,
+    symmTensor& Ee
+);
 
 //- xi = -A:Ec/|Ec|, 0 when Ec = 0
 scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec);
@@ -105,7 +120,8 @@ struct pressureState
     bool jammed;    // no root with finite chi (stop policy)
 };
 
-//- Solve Pi = Pi_model(f(Pi)).  Branch rule: with a previous value
+//- Solve Pi = Pi_model(f(Pi)).  With p.fixedFriction f = p.fFixed and
+//  Pi = Pi_model(fFixed) explicitly (no root search).  Branch rule: with a previous value
 //  (havePrev) the root nearest to PiPrev in log Pi (expanding search from
 //  PiPrev, then safeguarded Newton); otherwise the smallest root.
 //  A non-positive root (f = 0) exists iff Pi_model(f=0) <= 0; it is

@@ -49,6 +49,23 @@ shearThickening<BasicTurbulenceModel>::stabilisationStencilNames
     { stabilisationStencil::compact, "compact" },
 });
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::planarMode>
+shearThickening<BasicTurbulenceModel>::planarModeNames
+({
+    { planarMode::automatic, "auto" },
+    { planarMode::yes, "yes" },
+    { planarMode::no, "no" },
+});
+
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::frictionModel>
+shearThickening<BasicTurbulenceModel>::frictionModelNames
+({
+    { frictionModel::pressure, "pressure" },
+    { frictionModel::fixed, "fixed" },
+});
+
 
 namespace
 {
@@ -271,6 +288,53 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         stabilisationStencil::wide, false
     );
 
+    implicitMaxStrainStep_ =
+        d.getOrDefault<scalar>("implicitMaxStrainStep", 0.02);
+    if (!(implicitMaxStrainStep_ > 0) || !std::isfinite(implicitMaxStrainStep_))
+    {
+        FatalIOErrorInFunction(d)
+            << "Coefficient implicitMaxStrainStep = " << implicitMaxStrainStep_
+            << " is out of range; allowed: finite, > 0"
+            << exit(FatalIOError);
+    }
+
+    // Planar split: only with exactly one empty direction (nSolutionD 2;
+    // a wedge is 2D in geometry but solves the hoop component)
+    planar_ = readChoice
+    (
+        d, "planar", planarModeNames, planarMode::automatic, false
+    );
+    const fvMesh& mesh = this->mesh_;
+    const bool mesh2D = (mesh.nSolutionD() == 2);
+    if (planar_ == planarMode::yes && !mesh2D)
+    {
+        FatalIOErrorInFunction(d)
+            << "planar yes: needs a 2D mesh (one empty direction), but this"
+            << " mesh has " << mesh.nGeometricD() << " geometric and "
+            << mesh.nSolutionD() << " solution directions; use planar auto"
+            << " or no" << exit(FatalIOError);
+    }
+    p.emptyAxis = -1;
+    if (planar_ != planarMode::no && mesh2D)
+    {
+        const Vector<label>& sd = mesh.solutionD();
+        for (direction k = 0; k < 3; ++k)
+        {
+            if (sd[k] == -1) p.emptyAxis = k;
+        }
+    }
+
+    friction_ = readChoice
+    (
+        d, "friction", frictionModelNames, frictionModel::pressure, false
+    );
+    p.fixedFriction = (friction_ == frictionModel::fixed);
+    p.fFixed = 0;
+    if (p.fixedFriction)
+    {
+        p.fFixed = readChecked(d, "fFixed", 0, true, 1, true, "0 <= fFixed <= 1");
+    }
+
     const wordList wf(d.getOrDefault<wordList>("writeFields", wordList()));
     for (const word& w : wf)
     {
@@ -319,7 +383,7 @@ bool shearThickening<BasicTurbulenceModel>::evaluatePoint
 
     const symmTensor E(symm(L));
     symmTensor Ec, Ee;
-    splitE(E, Ec, Ee);
+    splitE(E, params_.emptyAxis, Ec, Ee);
     xi = jammingCoordinate(A, Ec);
 
     const pressureState st =
@@ -377,6 +441,9 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     tangent_(tangentType::consistent),
     gradient_(velocityGradientType::fluxConsistent),
     stencil_(stabilisationStencil::wide),
+    implicitMaxStrainStep_(0.02),
+    planar_(planarMode::automatic),
+    friction_(frictionModel::pressure),
     nn_
     (
         IOobject
@@ -450,6 +517,9 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " tangent " << tangentTypeNames[tangent_]
             << " velocityGradient " << velocityGradientTypeNames[gradient_]
             << " stabilisationStencil " << stabilisationStencilNames[stencil_]
+            << " planar " << planarModeNames[planar_]
+            << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
+            << " friction " << frictionModelNames[friction_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
     }
@@ -706,6 +776,42 @@ void shearThickening<BasicTurbulenceModel>::correct()
     );
     const bool exact = (integration_ == integrationMethod::exact);
     const bool consistent = (tangent_ == tangentType::consistent);
+
+    // Backward Euler's error in eta_r is about beta*gammaDot*dt/2 (first
+    // order in the strain per step): stop rather than lose it silently
+    if (!exact)
+    {
+        scalar worst = -1;
+        label worstCell = -1;
+        forAll(gradU, celli)
+        {
+            const symmTensor E(symm(gradU[celli]));
+            const scalar s = params_.beta*Foam::sqrt(2*(E && E))*dt;
+            if (s > worst)
+            {
+                worst = s;
+                worstCell = celli;
+            }
+        }
+        scalar worstAll = worst;
+        reduce(worstAll, maxOp<scalar>());
+        if (worstAll > implicitMaxStrainStep_)
+        {
+            FatalErrorInFunction
+                << "Implicit integration step too large at cell "
+                << (worst == worstAll ? worstCell : -1)
+                << (Pstream::parRun() && worst != worstAll
+                    ? " (of another processor)" : "")
+                << ": beta*gammaDot*deltaT = " << worstAll
+                << " > implicitMaxStrainStep = " << implicitMaxStrainStep_
+                << " (expected first-order error in eta_r about "
+                << 50*worstAll << " %) at time " << runTime.timeName() << nl
+                << "    Use 'integration exact;' (exact for any step),"
+                << " a smaller deltaT (<= "
+                << dt*implicitMaxStrainStep_/worstAll
+                << "), or raise implicitMaxStrainStep" << exit(FatalError);
+        }
+    }
     forAll(nnLocal, celli)
     {
         const tensor L(gradU[celli].T());
@@ -875,6 +981,23 @@ void shearThickening<BasicTurbulenceModel>::updateStress()
     );
     // The branch as in correct(): from the old-time Pi if it was read
     evaluateStress(tgradU(), frozen, PiRead_);
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::updateStress
+(
+    const bool continueBranch
+)
+{
+    tmp<volTensorField> tgradU(velocityGradient());
+    const DimensionedField<symmTensor, volMesh> frozen
+    (
+        IOobject("dnnds", this->runTime_.timeName(), this->mesh_),
+        this->mesh_,
+        dimensionedSymmTensor(dimless, Zero)
+    );
+    evaluateStress(tgradU(), frozen, continueBranch);
 }
 
 } // End namespace laminarModels

@@ -64,7 +64,8 @@ Usage (constant/turbulenceProperties)
         laminarModel    shearThickening;
         shearThickeningCoeffs
         {
-            alpha       120;     // >= 0
+            alpha       120;     // >= 0 (0: the lubrication closure
+                                 // term is skipped, not multiplied by 0)
             chi0        2.4;     // > 0
             beta        50;      // > 3
             phi         0.56;    // (0,1)
@@ -72,6 +73,14 @@ Usage (constant/turbulenceProperties)
             xiJ1 0.88; xiJ2 0.78;        // or: phiJ1 0.65; phiJ2 0.57;
             jamming     stop;    // stop | limit (then chiMax <value>;)
             integration exact;   // exact | implicit
+            implicitMaxStrainStep 0.02;  // optional, > 0: implicit stops
+                                 // when beta*gammaDot*deltaT exceeds it
+                                 // (eta_r error about half that value)
+            planar      auto;    // auto | yes | no: closed-form 2x2 split
+                                 // of E on 2D meshes (auto: when the mesh
+                                 // has one empty direction)
+            friction    pressure;    // pressure (self-consistent Pi) |
+                                 // fixed (then fFixed <0..1>;): no Pi solve
             advection   on;      // transport of nn (off: homogeneous flows)
             stabilisation 1;     // factor on nuStab (both-sides term)
             tangent     consistent;  // consistent | frozen (optional)
@@ -108,12 +117,16 @@ public:
     enum class tangentType { frozen, consistent };
     enum class velocityGradientType { fluxConsistent, cellCentred };
     enum class stabilisationStencil { wide, compact };
+    enum class planarMode { automatic, yes, no };
+    enum class frictionModel { pressure, fixed };
 
     static const Enum<jammingPolicy> jammingPolicyNames;
     static const Enum<integrationMethod> integrationMethodNames;
     static const Enum<tangentType> tangentTypeNames;
     static const Enum<velocityGradientType> velocityGradientTypeNames;
     static const Enum<stabilisationStencil> stabilisationStencilNames;
+    static const Enum<planarMode> planarModeNames;
+    static const Enum<frictionModel> frictionModelNames;
 
 protected:
 
@@ -127,6 +140,9 @@ protected:
     tangentType tangent_;   // nn frozen in nu_d, or its response over dt
     velocityGradientType gradient_;  // L seen by the model
     stabilisationStencil stencil_;   // explicit side of the nuStab pair
+    scalar implicitMaxStrainStep_;   // bound on beta*gammaDot*dt (implicit)
+    planarMode planar_;              // 2x2 split of E on 2D meshes
+    frictionModel friction_;         // self-consistent or fixed f
 
     // State
     volSymmTensorField nn_;
@@ -258,6 +274,10 @@ public:
     //- Update the stress from the current nn and U without advancing nn
     //  (e.g. to output the initial state); nn response taken as frozen
     void updateStress();
+
+    //- As updateStress(), choosing the Pi branch nearest the old-time Pi
+    //  (continueBranch) or the smallest root
+    void updateStress(const bool continueBranch);
 };
 
 } // End namespace laminarModels
