@@ -29,6 +29,21 @@ import foamio  # noqa: E402
 import reference as ref  # noqa: E402
 
 
+def test_widegap_steady_below_thickening(tmp_path):
+    # Omega = 0.01: wall rates 0.022 (inner) to 0.0077 (outer), below the steep
+    # part of the flow curve; 400 steps from the reference's steady state.
+    # Measured: tau1 from the torque 6.2e-3, u_theta 3.8e-3 of Omega R1, radial
+    # velocity 3.4e-4, torque balance 8.5e-4.  Marginal: Omega = 0.003 jams
+    # at step 333 and 0.03 at step 94 of the same run length.
+    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "c", "Omega=0.01", "t1=2")
+    import widegap_check
+    c = widegap_check.compare(case)
+    assert c["finite"]
+    assert c["errTau"] < 1.5e-2, c["errTau"]
+    assert c["errU"] < 1e-2, c["errU"]
+    assert c["torqueBalance"] < 2e-3, c["torqueBalance"]
+
+
 def torqueDensity(case, patch="torque"):
     return foamio.readSeries(case, patch, "moment.dat")[-1, 3] / 0.1   # z-moment per depth
 

@@ -81,10 +81,25 @@ def render(case, png, title="", tiles=None, window=(1500, 640)):
         glyphs = tile(tensorGlyphs(sub, 0.45 * min(w, dy) / np.sqrt(maxEig)), nt, w)
         g = tile(g, nt)
     else:
-        every = int(np.ceil(g.n_cells / 300))
-        area = (b[1] - b[0]) * (b[3] - b[2]) * 0.6
-        glyphs = tensorGlyphs(g, 0.45 * np.sqrt(area * every / g.n_cells) / np.sqrt(maxEig), every)
-    g.cell_data["Sigma_xy"] = g.cell_data["Sigma"][:, 1]
+        # ellipsoids at the cells nearest a regular grid of ~300 points
+        from scipy.spatial import cKDTree
+        c = g.cell_centers().points
+        sp = np.sqrt((b[1] - b[0]) * (b[3] - b[2]) / 400)
+        X, Y = np.meshgrid(np.arange(b[0] + sp / 2, b[1], sp), np.arange(b[2] + sp / 2, b[3], sp))
+        d, k = cKDTree(c[:, :2]).query(np.c_[X.ravel(), Y.ravel()])
+        onGrid = np.unique(k[d < 0.5 * sp])
+        glyphs = tensorGlyphs(g.extract_cells(onGrid), 0.45 * sp / np.sqrt(maxEig))
+    S = g.cell_data["Sigma"].reshape(-1, 3, 3)
+    if plane:
+        g.cell_data["Sigma_xy"] = S[:, 0, 1]
+        sname = "Sigma_xy (particle, kinematic)"
+    else:   # polar shear component Sigma_r-theta, ~ 1/r^2 in the steady annulus
+        c = g.cell_centers().points
+        th = np.arctan2(c[:, 1], c[:, 0])
+        er = np.c_[np.cos(th), np.sin(th), 0 * th]
+        et = np.c_[-np.sin(th), np.cos(th), 0 * th]
+        g.cell_data["Sigma_xy"] = np.einsum("ni,nij,nj->n", er, S, et)
+        sname = "Sigma_r-theta (particle, kinematic)"
     g.cell_data["nn_xy"] = g.cell_data["nn"][:, 1]
     g.cell_data["|U|"] = np.linalg.norm(g.cell_data["U"], axis=1)
     L = max(g.bounds[1] - g.bounds[0], g.bounds[3] - g.bounds[2])
@@ -99,14 +114,14 @@ def render(case, png, title="", tiles=None, window=(1500, 640)):
     # 2: particle shear stress
     p.subplot(0, 1)
     p.add_mesh(g, scalars="Sigma_xy", cmap="viridis", clim=clim(g.cell_data["Sigma_xy"]),
-               scalar_bar_args=dict(title="Sigma_xy (particle, kinematic)", **sb))
+               scalar_bar_args=dict(title=sname, **sb))
     # 3: velocity
     p.subplot(0, 2)
     p.add_mesh(g, scalars="|U|", cmap="plasma", opacity=0.6, scalar_bar_args=dict(title="|U|", **sb))
     c = g.cell_centers()
     c["U"] = g.cell_data["U"]
     umax = max(float(np.max(g.cell_data["|U|"])), 1e-300)
-    pick = c.extract_points(np.arange(0, c.n_points, max(1, c.n_points // 250)))
+    pick = c.extract_points(np.arange(0, c.n_points, max(1, c.n_points // 250)) if plane else onGrid)
     p.add_mesh(pick.glyph(orient="U", scale="U", factor=0.08 * L / umax), color="black")
     for k in range(3):
         p.subplot(0, k)
