@@ -27,8 +27,8 @@ Description
     numbers when every segment is long enough to relax (strain >> 1/3).
     Each CSV row is flushed, so a run stopped by an error leaves whole rows.
 
-    Every duration must be a whole number of deltaT (controlDict); endTime
-    is set to the total duration.
+    Every duration must be a whole number of deltaT (controlDict; with
+    steadyOnly any positive duration); endTime is set to the total.
 \*---------------------------------------------------------------------------*/
 
 #include "fvCFD.H"
@@ -96,6 +96,9 @@ int main(int argc, char *argv[])
             << "segments is empty" << exit(FatalIOError);
     }
 
+    // steadyOnly does not march: durations need not be multiples of deltaT
+    const bool steadyOnly = history.getOrDefault<Switch>("steadyOnly", false);
+
     // Segment boundaries as step counts so that they are hit exactly
     const scalar dt = runTime.deltaTValue();
     labelList lastStep(segments.size());
@@ -104,6 +107,11 @@ int main(int argc, char *argv[])
     {
         const scalar n = segments[segi].first()/dt;
         const label ni = label(std::round(n));
+        if (steadyOnly && segments[segi].first() > 0)
+        {
+            lastStep[segi] = 0;
+            continue;
+        }
         if (ni < 1 || mag(n - ni) > 1e-9*max(1, n))
         {
             FatalIOErrorInFunction(history)
@@ -114,7 +122,16 @@ int main(int argc, char *argv[])
         nTotal += ni;
         lastStep[segi] = nTotal;
     }
-    runTime.setEndTime(nTotal*dt);
+    if (steadyOnly)
+    {
+        scalar total = 0;
+        forAll(segments, segi) total += segments[segi].first();
+        runTime.setEndTime(total);
+    }
+    else
+    {
+        runTime.setEndTime(nTotal*dt);
+    }
 
     auto segmentOf = [&](const label step)
     {
@@ -170,7 +187,6 @@ int main(int argc, char *argv[])
     // (flushed with the first row: a run stopped at its start state
     // leaves an empty file, not a header without data)
 
-    const bool steadyOnly = history.getOrDefault<Switch>("steadyOnly", false);
     if (steadyOnly && step0 != 0)
     {
         FatalIOErrorInFunction(history)

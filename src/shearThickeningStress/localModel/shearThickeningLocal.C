@@ -118,40 +118,44 @@ void splitE
     }
     // In-plane axes i < j; the coupling to the empty axis k must vanish
     // (it does on a 2D mesh: no gradient along k, no velocity along k)
+    static const direction s[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
     const label k = emptyAxis;
     const label i = (k == 0) ? 1 : 0;
     const label j = (k == 2) ? 1 : 2;
-    const tensor Et(E);
-    if (Et(i, k) != 0 || Et(j, k) != 0)
+    if (E[s[i][k]] != 0 || E[s[j][k]] != 0)
     {
         splitE(E, Ec, Ee);
         return;
     }
-    const scalar a = Et(i, i), b = Et(i, j), c = Et(j, j);
+    // Eigenvalues m +- r of the block [[a b] [b c]]; projector P on the
+    // eigenvector of m + r from v = (m + r - c, b) (a >= c) or (b, m + r - a),
+    // whose norm is >= r: no trigonometry, one square root
+    const scalar a = E[s[i][i]], b = E[s[i][j]], c = E[s[j][j]];
     const scalar m = 0.5*(a + c);
     const scalar r = Foam::sqrt(sqr(0.5*(a - c)) + sqr(b));
-    // eigenvector of m + r at angle theta, of m - r perpendicular to it
-    const scalar theta = 0.5*Foam::atan2(2*b, a - c);
-    const scalar cs = Foam::cos(theta), sn = Foam::sin(theta);
-    vector e1(Zero), e2(Zero), e3(Zero);
-    e1[i] = cs; e1[j] = sn;
-    e2[i] = -sn; e2[j] = cs;
-    e3[k] = 1;
-    const scalar lam[3] = {m + r, m - r, Et(k, k)};
-    const vector* ev[3] = {&e1, &e2, &e3};
+    scalar Pii = 1, Pij = 0, Pjj = 0;
+    if (r > 0)
+    {
+        const scalar v0 = (a >= c) ? m + r - c : b;
+        const scalar v1 = (a >= c) ? b : m + r - a;
+        const scalar inv = 1/(sqr(v0) + sqr(v1));
+        Pii = v0*v0*inv;
+        Pij = v0*v1*inv;
+        Pjj = v1*v1*inv;
+    }
     Ec = Zero;
     Ee = Zero;
-    for (label n = 0; n < 3; ++n)
+    auto add = [&](const scalar lam, const scalar pii, const scalar pij, const scalar pjj)
     {
-        if (lam[n] < 0)
-        {
-            Ec += lam[n]*sqr(*ev[n]);
-        }
-        else if (lam[n] > 0)
-        {
-            Ee += lam[n]*sqr(*ev[n]);
-        }
-    }
+        symmTensor& T = (lam < 0) ? Ec : Ee;
+        T[s[i][i]] += lam*pii;
+        T[s[i][j]] += lam*pij;
+        T[s[j][j]] += lam*pjj;
+    };
+    add(m + r, Pii, Pij, Pjj);
+    add(m - r, 1 - Pii, -Pij, 1 - Pjj);
+    const scalar lamK = E[s[k][k]];
+    (lamK < 0 ? Ec : Ee)[s[k][k]] += lamK;
 }
 
 
