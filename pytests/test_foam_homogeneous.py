@@ -71,7 +71,9 @@ def test_implicit_first_order_in_time_step(tmp_path):
     strains = (0.02, 0.01, 0.005)
     for k, ds in enumerate(strains):
         dt = ds / gr
-        _, foam = runHomogeneous(homogeneousCase(tmp_path / f"c{k}", segs, dt, "implicit", steady=True))
+        # the guard stops implicit steps with beta*strain > 0.02 by default; this test wants them
+        _, foam = runHomogeneous(homogeneousCase(tmp_path / f"c{k}", segs, dt, "implicit", steady=True,
+                                                 coeffs={"implicitMaxStrainStep": 1.5}))
         errs.append(compare(foam, reference(segs, dt, A0), dt))
     e = np.array(errs)  # rows: step, columns: eta_r, nn
     order = np.log(e[:-1] / e[1:]) / np.log(2.0)

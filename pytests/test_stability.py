@@ -4,7 +4,7 @@ beta in {3.5, 500}, phi in {0.40, 0.56, 0.60}, gammaDot_r in {0.01, 1},
 strain per step in {0.01, 1, 10}, start-up and reversal, both integrations,
 phiJ1 = 0.65, phiJ2 = 0.57:
 every run must finish, or stop with the jamming message exactly where the
-reference jams too; no NaN or inf anywhere; the exact integration is exact
+reference jams too, or (implicit only) stop at the accuracy guard; no NaN or inf anywhere; the exact integration is exact
 (piecewise-constant L) whatever the step.
 """
 import importlib.util
@@ -20,10 +20,12 @@ def test_quick_stability_map():
     rows = smap.sweep(smap.QUICK, jobs=2, progress=False)
     assert len(rows) == 144
     kinds = [smap.classify(r) for r in rows]
-    assert set(kinds) <= {"finished", "clear stop"}, [r for r, k in zip(rows, kinds) if k not in
-                                                       ("finished", "clear stop")]
-    for r in rows:
-        if not r["finished"]:
+    ok = ("finished", "clear stop", "accuracy stop")
+    assert set(kinds) <= set(ok), [r for r, k in zip(rows, kinds) if k not in ok]
+    for r, kind in zip(rows, kinds):
+        if kind == "accuracy stop":  # implicit beyond its step limit: stopped, never silently wrong
+            assert r["integration"] == "implicit" and r["beta"] * r["ds"] > 0.02
+        elif not r["finished"]:
             assert r["message"].startswith("Shear jammed at cell 0") and r["reference"] == "jams"
         elif r["integration"] == "exact":
             assert r["error"] < 1e-9, r

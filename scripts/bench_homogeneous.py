@@ -34,7 +34,9 @@ def main():
                                ("implicit", (1.0, 0.25, 0.1, 0.025, 0.01, 0.0025, 0.001))):
             for ds in strains:
                 dt = ds / GR
-                case = homogeneousCase(Path(tmp) / f"{integ}_{ds}", segs, dt, integ, steady=True, nCells=20)
+                # measure implicit beyond its accuracy guard (beta*strain per step <= 0.02 by default)
+                case = homogeneousCase(Path(tmp) / f"{integ}_{ds}", segs, dt, integ, steady=True, nCells=20,
+                                       coeffs={"implicitMaxStrainStep": 1e9})
                 _, foam = runHomogeneous(case)
                 log = (case / "log.run").read_text()
                 m = re.search(r"Steps (\d+), cells (\d+), model CPU ([0-9.eE+-]+) s = ([0-9.eE+-]+) us", log)

@@ -122,9 +122,14 @@ def sweep(grid, jobs=2, progress=True):
     return rows
 
 
+GUARD = "Implicit integration step too large at cell"  # the library's accuracy guard for implicit
+
+
 def classify(r):
     if r["nan"]:
         return "NaN or inf"
+    if r["message"].startswith(GUARD):
+        return "accuracy stop"
     if r["finished"] != (r["reference"] == "finishes"):
         return "disagrees with reference"
     if not r["finished"]:
@@ -165,8 +170,8 @@ def plots(rows, out):
     for b, ph in itertools.product(betas, phis):
         rr = [r for r in rows if r["beta"] == b and r["phi"] == ph]
         F[betas.index(b), phis.index(ph)] = np.mean([classify(r) == "finished" for r in rr])
+        stops = sum(classify(r) in ("clear stop", "accuracy stop") for r in rr)
         bad = sum(classify(r) in ("crash", "NaN or inf", "disagrees with reference") for r in rr)
-        stops = sum(classify(r) == "clear stop" for r in rr)
         ax.text(phis.index(ph), betas.index(b), f"{stops} stop\n{bad} bad", ha="center", va="center", fontsize=7,
                 color="w" if F[betas.index(b), phis.index(ph)] < 0.5 else "k")
     im = ax.imshow(F, origin="lower", cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
