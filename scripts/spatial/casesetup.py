@@ -28,7 +28,10 @@ DEFAULTS = {
                              nn0="iso"),
     # inner radius R1 rotating at Omega, outer R2 fixed; sector of dtheta degrees;
     # time in units of 1/Omega: tEnd1 = turns of Omega*t before (optional) reversal
+    # mesh=wedge (default): axisymmetric, one cell of `wedge` degrees in theta
+    # (wedge patches), one in z (empty); mesh=annulus: full 2D annulus, nTheta around
     "wideGapCouette": dict(Omega=0.1, R1=1.0, R2=2.0, n=20, nTheta=96, t1=None, t2=0.0,
+                           mesh="wedge", wedge=2.0, grading=1.0,
                            stepsPerUnit=200, reversal="flip", stage=1,
                            U0="steady"),
     # walls at y = 0 and 2h, pressure gradient G along x; run for nDiff
@@ -144,6 +147,30 @@ def annulusBlockMesh(R1, R2, nr, nq, dz=0.1):
             f"    frontAndBack {{ type empty; faces ({' '.join(fb)}); }}\n);\n")
 
 
+def wedgeBlockMesh(R1, R2, nr, deg, grading=1.0, dz=0.1):
+    """Axisymmetric wedge about z: radial x, azimuthal y (out of the wedge plane), empty z.
+
+    The vertices sit at R/cos(a) so that the flat wall faces have their centres
+    at R1 and R2 (the walls are chords of one cell)."""
+    a = math.radians(0.5 * deg)
+    pts = []
+    for z in (0.0, dz):
+        for R, sg in ((R1, -1), (R2, -1), (R2, 1), (R1, 1)):
+            Rv = R / math.cos(a)
+            pts.append((Rv * math.cos(a), sg * Rv * math.sin(a), z))
+    P = "\n    ".join(f"({fmt(x)} {fmt(y)} {fmt(z)})" for x, y, z in pts)
+    return ("FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }\n"
+            f"// written by scripts/spatial/casesetup.py: {deg:g} degree wedge about z, empty in z\n"
+            f"scale 1;\nvertices\n(\n    {P}\n);\n"
+            f"blocks\n(\n    hex (0 1 2 3 4 5 6 7) ({nr} 1 1) simpleGrading ({fmt(grading)} 1 1)\n);\n"
+            "edges ();\nboundary\n(\n"
+            "    inner { type wall; faces ((0 4 7 3)); }\n"
+            "    outer { type wall; faces ((1 2 6 5)); }\n"
+            "    wedgeMinus { type wedge; faces ((0 1 5 4)); }\n"
+            "    wedgePlus { type wedge; faces ((3 7 6 2)); }\n"
+            "    frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }\n);\n")
+
+
 def wideGapCouette(s, case):
     R1, R2, Om = s["R1"], s["R2"], s["Omega"]
     # time in units of 1/Omega; steady after strain 5 at the outer wall
@@ -159,9 +186,18 @@ def wideGapCouette(s, case):
         table = f"((0 {fmt(Om)}) ({fmt(t1)} {fmt(Om)}) ({fmt(t1 + dt)} {fmt(-Om)}))"
     else:
         table = f"((0 {fmt(Om)}) (1e30 {fmt(Om)}))"
-    nq = int(s["nTheta"]) // 4
-    (Path(case) / "system" / "blockMeshDict").write_text(annulusBlockMesh(R1, R2, s["n"], nq))
+    if s["mesh"] == "wedge":
+        bm = wedgeBlockMesh(R1, R2, s["n"], s["wedge"], s["grading"])
+        sector = math.radians(s["wedge"])
+    elif s["mesh"] == "annulus":
+        bm = annulusBlockMesh(R1, R2, s["n"], int(s["nTheta"]) // 4)
+        sector = 2 * math.pi
+    else:
+        raise SystemExit(f"casesetup: mesh must be wedge or annulus, not {s['mesh']}")
+    (Path(case) / "system" / "blockMeshDict").write_text(bm)
+    # sector: angle the torque acts over (widegap_check); wall area = 2 R tan(sector/2) dz for the wedge
     return (f"R1 {fmt(R1)}; R2 {fmt(R2)}; nCells {s['n']};\nOmegaTable {table};\n"
+            f"mesh {s['mesh']}; sector {fmt(sector)};\n"
             f"flipAt {fmt(t1) if flip else -1};\n"
             + common(s, t1 if flip and int(s["stage"]) == 1 else t1 + t2, dt,
                      t1 if flip and int(s["stage"]) == 2 else 0.0))
