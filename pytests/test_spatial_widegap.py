@@ -1,20 +1,21 @@
 """Wide-gap cylindrical Couette (R2/R1 = 2) against the profile from
 inverting the reference flow curve with tau = T/(2 pi r^2 L).
 
-Two faults of the case itself, found with its Newtonian twin (model=Stokes):
-with 2 PISO correctors a pressure-velocity mode grew in the annulus in ~30
-steps even for a Newtonian fluid (now 4 correctors: the twin runs and gives
-the analytic torque, tested below), and the rotating wall's placeholder
-'value uniform (0 0 0)' made the library's initial stress (evaluated since
-2a43e3e) see a wall at rest: torque 18x too large on the first step.
+Axisymmetric wedge (mesh=wedge, default: u_theta(r) only, the 1D shear flow
+the model is well-posed in) over the thickening range, and the full 2D
+annulus (mesh=annulus) below it.  On the wedge the steady torque has a
+first-order time error from the splitting of the nn update and its
+advection (the advection carries the rotation of the Cartesian components):
+at Omega = 0.1, n = 40, measured 10.1 %, 2.69 %, 0.71 % at 50, 200, 800
+steps per 1/Omega; the mesh error is small (n = 20, 40, 80 at 200 steps:
+2.78 %, 2.69 %, 2.67 %).
 
-Still failing with the model (library 04fb233, n = 20, 96 cells around, 200
-steps per 1/Omega), started from the reference's steady U and <nn>: the
-torque starts at -74.89 against the reference's -75.16 (0.4 %), drifts to
--73.65 over 60 steps and the run shear-jams at t = 3.4/Omega; 192 cells
-around jams earlier (t = 2.15), advection off diverges.  Before the
-flux-consistent gradient it grew ~3x per step from the start.  Kept as xfail
-so that a further fix shows up as XPASS.
+The annulus at Omega = 0.1 still shear-jams (torque drifts 2 %, jams at
+t = 3.4/Omega): the thickened model has negative stiffness for in-plane
+modes that are not simple shear along the flow (shearthickening.tangent;
+Q = -350 etaS at gammaDot_r = 1), so the 2D problem is ill-posed there, not
+a fault of the case.  Its Newtonian twin and the 2-rank check stay on the
+annulus (the wedge has one cell in theta).
 """
 import math
 import sys
@@ -29,13 +30,13 @@ import foamio  # noqa: E402
 import reference as ref  # noqa: E402
 
 
-def test_widegap_steady_below_thickening(tmp_path):
+def test_widegap_annulus_below_thickening(tmp_path):
     # Omega = 0.01: wall rates 0.022 (inner) to 0.0077 (outer), below the steep
     # part of the flow curve; 400 steps from the reference's steady state.
     # Measured: tau1 from the torque 6.2e-3, u_theta 3.8e-3 of Omega R1, radial
     # velocity 3.4e-4, torque balance 8.5e-4.  Marginal: Omega = 0.003 jams
     # at step 333 and 0.03 at step 94 of the same run length.
-    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "c", "Omega=0.01", "t1=2")
+    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "c", "Omega=0.01", "t1=2", "mesh=annulus")
     import widegap_check
     c = widegap_check.compare(case)
     assert c["finite"]
@@ -55,7 +56,7 @@ def test_widegap_newtonian_twin_torque_and_parallel(tmp_path):
     nu, Om, T = 300.0, 0.1, {}
     for n in (1, 2):
         case, _, _ = foamio.runCase("wideGapCouette", tmp_path / f"n{n}", f"Omega={Om}", "t1=1",
-                                    "model=Stokes", f"nu={nu}", f"np={n}")
+                                    "model=Stokes", f"nu={nu}", f"np={n}", "mesh=annulus")
         T[n] = torqueDensity(case), torqueDensity(case, "torqueOuter")
         assert np.all(np.isfinite(foamio.readField(case / foamio.latestTime(case) / "U")))
     exact = 4 * math.pi * nu * Om * 4.0 / 3.0
@@ -64,11 +65,79 @@ def test_widegap_newtonian_twin_torque_and_parallel(tmp_path):
     assert abs(T[2][0] / T[1][0] - 1) < 1e-8
 
 
-@pytest.mark.xfail(reason="late 2D coupling instability (torque drifts 2 %, shear-jams at t = 3.4/Omega); "
-                          "see module docstring",
-                   raises=RuntimeError, strict=False)
-def test_widegap_steady_torque(tmp_path):
-    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "c", "Omega=0.1", "t1=2")
+def test_widegap_wedge_newtonian_torque(tmp_path):
+    # same twin on the wedge: flat wall faces centred at R1, R2 (measured -1.4e-3, n = 20)
+    import widegap_check
+    nu, Om = 300.0, 0.1
+    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "w", f"Omega={Om}", "t1=1",
+                                "model=Stokes", f"nu={nu}")
+    t, tau = widegap_check.torqueSeries(case)
+    exact = 2 * nu * Om * 4.0 / 3.0                 # tau1 = 2 nu Omega R2^2/(R2^2 - R1^2)
+    assert abs(tau[-1] / exact - 1) < 2e-3, tau[-1] / exact - 1
+
+
+def test_widegap_wedge_thickened_steady_first_order_in_dt(tmp_path):
+    # Omega = 0.1: wall rates 0.25 (inner) to 0.077 (outer), thickened across
+    # the gap.  Measured (n = 20, t1 = 1): torque error 2.8e-2 at 200 steps
+    # per 1/Omega, 8.1e-3 at 800; Richardson (first order) 1.5e-3; u_theta
+    # 3.5e-3 at 800; torque balance 9e-5; radial velocity 8.8e-4.
+    import widegap_check
+    err, c = {}, None
+    for sp in (200, 800):
+        case, _, _ = foamio.runCase("wideGapCouette", tmp_path / f"s{sp}", "Omega=0.1", "t1=1",
+                                    f"stepsPerUnit={sp}")
+        c = widegap_check.compare(case)
+        assert c["finite"]
+        err[sp] = c["tau1"]
+    e200, e800 = (err[k] / c["tau1Ref"] - 1 for k in (200, 800))
+    assert 3.0 < e200 / e800 < 5.0, (e200, e800)          # first order
+    rich = (4 * err[800] - err[200]) / 3
+    assert abs(rich / c["tau1Ref"] - 1) < 4e-3, rich / c["tau1Ref"] - 1
+    assert abs(e800) < 1e-2 and c["errU"] < 5e-3, (e800, c["errU"])
+    assert c["torqueBalance"] < 2e-4 and c["urMax"] < 2e-3
+
+
+@pytest.mark.parametrize("Om", [0.002, 0.02, 0.4])
+def test_widegap_wedge_torque_over_thickening_range(tmp_path, Om):
+    # wall rates 0.0053..0.0013, 0.033..0.026 (steepest part), 1.05..0.28;
+    # measured torque errors 1.9e-3, 1.8e-2, 7.5e-3 at 800 steps per 1/Omega
+    import widegap_check
+    rows = widegap_check.torqueCurve(tmp_path, omegas=(Om,))
+    assert rows[0]["errTau"] < 2.5e-2, rows[0]
+    # the narrow-gap formula underestimates the viscosity of a wide gap
+    # (measured eta_app / eta_true 0.78, 0.65, 0.78)
+    assert rows[0]["etaApp"] < 0.9 * rows[0]["etaTrue"]
+
+
+def test_widegap_wedge_reversal_narrow_gap(tmp_path):
+    # R2/R1 = 1.05 at Omega = 0.005 (mid-gap rate 0.102), reversed at strain 4:
+    # total stress at mid-gap against the homogeneous reversal; measured
+    # within 8.9e-4 of the steady stress, drop to 0.730 (ref 0.728) at strain 0.10
+    import widegap_check
+    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "r", "Omega=0.005", "R2=1.05", "t1=0.2",
+                                "t2=0.3", "reversal=table", "stepsPerUnit=4000")
+    c = widegap_check.reversal(case)
+    assert c["err"].max() < 3e-3, c["err"].max()
+
+
+def test_widegap_wedge_reversal_wide_gap(tmp_path):
+    # R2/R1 = 2 at Omega = 0.1: the same drop (measured 0.903 vs the homogeneous
+    # 0.866 at the mid-gap rate 0.122 from 52.8 before), reached earlier (strain
+    # 0.073 vs 0.104) and recovering faster (the inner, faster region leads)
+    import widegap_check
+    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "r", "Omega=0.1", "t1=0.5", "t2=1",
+                                "reversal=table", "stepsPerUnit=800")
+    c = widegap_check.reversal(case)
+    assert c["minTau"] < 0.03 * c["tauBefore"]
+    assert abs(c["minTau"] / c["minRef"] - 1) < 0.1
+    assert c["strainMin"] < c["strainMinRef"] + 1e-9
+    assert c["tau"][-1] > 0.5 * c["tauBefore"]
+
+
+@pytest.mark.xfail(reason="2D annulus in the thickened regime: ill-posed (negative in-plane mode stiffness, "
+                          "shearthickening.tangent); shear-jams at t = 3.4/Omega", raises=RuntimeError, strict=False)
+def test_widegap_annulus_thickened(tmp_path):
+    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "c", "Omega=0.1", "t1=2", "mesh=annulus")
     M = foamio.readSeries(case, "torque", "moment.dat")
     sol = ref.wideGapSteady(ref.params(), 0.1, 1.0, 2.0)
     tau1 = -M[-1, 3] / (2 * math.pi * 1.0 ** 2 * 0.1)   # z-moment, depth 0.1
