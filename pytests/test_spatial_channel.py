@@ -42,11 +42,15 @@ def test_channel_parallel_matches_serial(tmp_path):
     assert np.max(np.abs(us - up)) / us.max() < 1e-8
 
 
-@pytest.mark.xfail(reason="G = 10 (wall rate 0.04, steep thickening): still unstable with the "
-                          "flux-consistent gradient (b3f16a1): at stabilisation 1 the run ends with a "
-                          "cell-centred wall-normal velocity of 1e7 and Q off by 100 %, at 3 and 6 "
-                          "it shear-jams (wide or compact stencil)", strict=False)
 def test_channel_thickening_range(tmp_path):
+    # G = 10 (wall rate 0.04, steep thickening).  With 2 PISO correctors a
+    # cell-centred wall-normal velocity grew ~30x per 20 steps (face flux 0)
+    # and Q ended 30-100 % off; with 4 (fvSolution) measured at n = 20: errQ
+    # 7.1e-4, profile 6.3e-3, |Uy| 2.9e-5 (n = 40: 2.4e-4, 2.0e-3); G = 30 runs too
     case, _, _ = foamio.runCase("channel", tmp_path / "c", "G=10", "n=20")
     c = channel_check.compare(case, 10.0)
-    assert c["finite"] and c["errQ"] < 8e-3
+    U = foamio.readField(case / foamio.latestTime(case) / "U")
+    assert c["finite"] and c["drift"] < 1e-6
+    assert c["errQ"] < 8e-3, c["errQ"]
+    assert c["errU"] < 1e-2, c["errU"]
+    assert np.abs(U[:, 1]).max() < 1e-3 * np.abs(U[:, 0]).max()
