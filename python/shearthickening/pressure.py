@@ -16,7 +16,7 @@ Roots:
   an even number of roots, none meaning shear jamming.
 All roots are found by scanning g on a log grid (plus points clustered at the
 upper end) and refining every sign change to machine precision (vectorised
-Illinois iteration). Two roots closer than one grid cell (1/63 of the scanned
+Illinois iteration). Two roots closer than one grid cell (1/255 of the scanned
 range in log Pi) would be missed; this only happens at the fold of an
 S-shaped flow curve, where the two roots merge.
 
@@ -28,7 +28,7 @@ import numpy as np
 from .local import contactStiffness, jammingPoint
 from .tensors import ddot
 
-N_GRID = 64
+N_GRID = 256
 _T = np.linspace(0.0, 1.0, N_GRID)
 _LOG_CLUSTER = np.log1p(-10.0 ** -np.arange(1, 16))  # points piling up at the upper end
 _U_FLOOR = 1.0 / 800.0  # exp(-800) underflows: f = 0 exactly below this u

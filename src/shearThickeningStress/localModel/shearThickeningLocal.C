@@ -450,7 +450,7 @@ pressureState solvePressure
             bool foundUp = false, foundDn = false;
             if (uUp < uHi)
             {
-                const scalar u1 = min(u0 + h, uHi);
+                const scalar u1 = min(uUp + h, uHi);
                 const scalar g1 = pf.Gu(u1);
                 if ((g1 < 0) != (gUp < 0) || g1 == 0)
                 {
@@ -462,7 +462,7 @@ pressureState solvePressure
             }
             if (uDn > uLo)
             {
-                const scalar u1 = max(u0 - h, uLo);
+                const scalar u1 = max(uDn - h, uLo);
                 const scalar g1 = pf.Gu(u1);
                 if ((g1 < 0) != (gDn < 0) || g1 == 0)
                 {
@@ -485,7 +485,9 @@ pressureState solvePressure
                 }
                 return finish(Foam::exp(u));
             }
-            h *= 2;
+            // growing steps find a far root fast; the cap (1 % in Pi) keeps
+            // two roots near the fold of an S-curve from sharing one step
+            h = min(2*h, 0.01);
         }
         // No positive root: fall through to the non-positive one
     }
