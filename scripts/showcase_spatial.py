@@ -3,9 +3,9 @@
 Plane Couette start-up + reversal against the homogeneous reference, the
 steady Couette wall stress against the flow curve (a PyFoam-driven rate
 sweep), the channel's steady profile against the inverted flow curve,
-Newtonian twins for cost, the jamming Couette at phi = 0.58 and the wide-gap
-annulus (reported as it stands), convergence in dt and mesh.  PNGs go to
-OUT/spatial/, runs to RUNS/spatial/.  About 1 minute on 2 cores.
+Newtonian twins for cost, the jamming Couette at phi = 0.58, the wide gap on
+an axisymmetric wedge (profile, torque curve, reversal) and on the 2D annulus, convergence in dt and mesh.  PNGs go to
+OUT/spatial/, runs to RUNS/spatial/.  About 1.5 minutes on 2 cores.
 
     .venv/bin/python scripts/showcase_spatial.py     # standalone: output/spatial/
 """
@@ -98,7 +98,8 @@ def channelSeries(OUT, RUNS, md):
         q = f"{r['Q']:.5e} | {r['Qref']:.5e} | {r['errQ']:.1e} | {r['time']:.2f} s" if r["ok"] and r["errQ"] < 0.05 \
             else f"unstable (diverges or Q off by > 5 %) | {r['Qref']:.5e} | - | -"
         md.append(f"| {r['G']:g} | {r['gw']:.3g} | {q} |")
-    md.append(f"\nG = 10 (wall rate 0.04, steepest part of the flow curve) is not stable yet. Plot: `{rel(png, OUT)}`; "
+    md.append(f"\nG = 10 (wall rate 0.04) needs the case's 4 PISO correctors (with 2 a cell-centred wall-normal "
+              f"velocity grew). Plot: `{rel(png, OUT)}`; "
               "command: `.venv/bin/python scripts/spatial/sweep.py channel`.\n")
 
 
@@ -168,21 +169,66 @@ def jamming(OUT, RUNS, md):
               f"run time {ts:.2f} s.\n")
 
 
+def wideGapWedge(OUT, RUNS, md):
+    """Axisymmetric wedge: profile at Omega = 0.1, torque curve, reversal (narrow and wide gap)."""
+    import widegap_check as wg
+    md.append("### Wide-gap cylindrical Couette on an axisymmetric wedge (R2/R1 = 2, 2 degrees, 20 cells, "
+              "800 steps per 1/Omega)\n")
+    rows = wg.torqueCurve(RUNS / "widegap_wedge", omegas=(0.002, 0.02, 0.1, 0.4))
+    md.append("| Omega | wall rates (inner..outer) | tau1 OpenFOAM | tau1 reference | rel. error | max error u_theta "
+              "| apparent rate (narrow gap) | apparent eta_r | true eta_r there | run time |\n|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        md.append(f"| {r['Omega']:g} | {r['gInner']:.3g}..{r['gOuter']:.3g} | {r['tau1']:.5g} | {r['tau1Ref']:.5g} "
+                  f"| {r['errTau']:.1e} | {r['errU']:.1e} | {r['gApp']:.3g} | {r['etaApp']:.1f} | {r['etaTrue']:.1f} "
+                  f"| {r['time']:.2f} s |")
+    png1 = wg.plotTorque(rows, OUT / "widegap_torque_curve.png")
+    c = wg.compare(RUNS / "widegap_wedge" / "Om0.1")
+    fig, ax = plt.subplots(1, 2, figsize=(9, 3.6))
+    ax[0].plot(c["sol"]["r"], c["sol"]["u"] / 0.1, "k-", lw=1, label="inverted flow curve")
+    ax[0].plot(c["r"], c["ut"] / 0.1, "o", ms=3, label="pimpleFoam wedge")
+    ax[0].set(xlabel="r / R1", ylabel=r"$u_\theta / (\Omega R_1)$", title=r"$\Omega$ = 0.1: profile")
+    ax[0].legend(fontsize=8)
+    rn = wg.reversal(foamio.runCase("wideGapCouette", RUNS / "widegap_rev_narrow", "Omega=0.005", "R2=1.05",
+                                    "t1=0.2", "t2=0.3", "reversal=table", "stepsPerUnit=4000")[0])
+    rw = wg.reversal(foamio.runCase("wideGapCouette", RUNS / "widegap_rev_wide", "Omega=0.1", "t1=0.5", "t2=1",
+                                    "reversal=table", "stepsPerUnit=800")[0])
+    for d, lab in ((rn, "R2/R1 = 1.05"), (rw, "R2/R1 = 2")):
+        line, = ax[1].semilogy(d["strain"], d["ref"], lw=1)
+        ax[1].semilogy(d["strain"][::8], d["tau"][::8], "o", ms=2.5, color=line.get_color(),
+                       label=f"{lab} (mid-gap rate {d['gMid']:.3g})")
+    ax[1].set(xlabel="strain since reversal (mid-gap rate)", ylabel="stress at mid-gap",
+              title="reversal: wedge (points) vs homogeneous (lines)")
+    ax[1].legend(fontsize=7)
+    fig.tight_layout()
+    png2 = OUT / "widegap_profile_reversal.png"
+    fig.savefig(png2, dpi=130)
+    plt.close(fig)
+    md.append(f"\nThe torque error is first order in the time step (splitting of the nn update and its "
+              f"advection; 2.8 % at 200 steps per 1/Omega). The narrow-gap formula (rate Omega Rm/(R2 - R1), "
+              f"stress at Rm) underestimates eta_r of this gap by 20-35 %. Reversal: narrow gap within "
+              f"{rn['err'].max():.1e} of the homogeneous reversal (relative to the steady stress); wide gap drops "
+              f"from {rw['tauBefore']:.1f} to {rw['minTau']:.3f} at strain {rw['strainMin']:.3f} (homogeneous "
+              f"{rw['minRef']:.3f} at {rw['strainMinRef']:.3f}) and recovers faster. "
+              f"Plots: `{rel(png1, OUT)}`, `{rel(png2, OUT)}`; command: "
+              f"`.venv/bin/python scripts/spatial/widegap_check.py`.\n")
+
+
 def wideGap(OUT, RUNS, md):
-    md.append("### Wide-gap cylindrical Couette (R2/R1 = 2, 20 x 96 cells, Omega = 0.01: wall rates 0.022 to 0.0077)\n")
+    md.append("### Wide-gap Couette on the full 2D annulus (20 x 96 cells, Omega = 0.01: wall rates 0.022 to 0.0077)\n")
     try:
-        case, ts, _ = foamio.runCase("wideGapCouette", RUNS / "widegap", "Omega=0.01", "t1=2", timeout=300)
+        case, ts, _ = foamio.runCase("wideGapCouette", RUNS / "widegap", "Omega=0.01", "t1=2", "mesh=annulus",
+                                     timeout=300)
     except RuntimeError as e:
         lines = str(e).splitlines()
         i = next((k for k, ln in enumerate(lines) if "FATAL" in ln), len(lines) - 2)
         why = " ".join(ln.strip() for ln in lines[i + 1:i + 2])[:300]
-        md.append("Does not run to the end yet (the 2D coupling instability, see "
-                  f"`pytests/test_spatial_widegap.py`): `{why}`\n")
+        md.append(f"Does not run to the end: `{why}`\n")
         return None
     import widegap_check
     c = widegap_check.compare(case)
-    md.append("At Omega = 0.1 (thickened gap) and also 0.003 and 0.03 the run still shear-jams after 30 to 330 "
-              "steps (`pytests/test_spatial_widegap.py`).\n")
+    md.append("Thickened (Omega = 0.1) the annulus shear-jams: in-plane modes that are not simple shear have "
+              "negative stiffness there (`shearthickening.tangent`), so the 2D problem is ill-posed; the wedge "
+              "above is the well-posed 1D flow.\n")
     md.append(f"Started from the reference's steady state and run for t1 = 2/Omega: inner-wall stress from "
               f"the torque {c['tau1']:.5g}, reference {c['tau1Ref']:.5g} (rel. error {c['errTau']:.1e}); "
               f"outer/inner torque balance {c['torqueBalance']:.1e}; max error of u_theta {c['errU']:.1e} and "
@@ -219,7 +265,7 @@ def run(OUT, RUNS):
     cases = {}
     for name, fn in (("couette", couette), ("sweep", couetteSweep), ("channel", channel),
                      ("channelSeries", channelSeries), ("convergence", convergence),
-                     ("jamming", jamming), ("widegap", wideGap)):
+                     ("jamming", jamming), ("widegapWedge", wideGapWedge), ("widegap", wideGap)):
         t = time.perf_counter()
         try:
             cases[name] = fn(OUT, RUNS, md)
