@@ -2,8 +2,9 @@
 """Stability and accuracy map of the homogeneous driver (issue: stress-test numerical stability).
 
 Sweeps beta, phi, gammaDot_r, strain per step, protocol (start-up, steady,
-reversal) and integration choice, with the jamming points given as phiJ1 = 0.65,
-phiJ2 = 0.57 (so phi = 0.575 and 0.6 lie above frictional jamming for every beta); every run is a one-cell OpenFOAM case
+reversal) and integration choice, with the jamming points given as volume
+fractions (those that give the paper's xiJ at beta = 50: 0.6467, 0.5732), so
+they move with beta; every run is a one-cell OpenFOAM case
 compared with the Python reference. Records per run: finished or stopped
 (with the first line of the fatal message), NaN/inf in the output, the
 smallest eigenvalue of nn over the run, the largest relative error in eta_r
@@ -12,6 +13,7 @@ Writes output/stability/stability_map.csv and two PNG maps.
 
   scripts/stability_map.py            the full sweep (about 2400 runs)
   scripts/stability_map.py --quick    a coarse subset (used by the tests' choice of cases)
+  scripts/stability_map.py --couette  a coarse plane Couette sweep (pimpleFoam, 108 runs)
 """
 import argparse
 import csv
@@ -29,6 +31,9 @@ from shearthickening import protocols
 from shearthickening.pressure import JammingError
 from shearthickening.foamcase import ROOT, homogeneousCase, run, readCsv, shearL
 
+# the volume fractions at which beta = 50 gives the paper's xiJ1 = 0.88, xiJ2 = 0.78, so that phi = 0.57
+# lies on the S-shaped flow curve just below frictional jamming and 0.575, 0.6 above it for every beta
+PHIJ1, PHIJ2 = 0.88 / st.xiSteadyShear(1.0, 50.0), 0.78 / st.xiSteadyShear(1.0, 50.0)
 NN = ["nn_xx", "nn_xy", "nn_xz", "nn_yy", "nn_yz", "nn_zz"]
 FULL = dict(beta=(3.5, 5.0, 50.0, 500.0), phi=(0.40, 0.56, 0.57, 0.575, 0.60),
             gr=(1e-4, 1e-2, 1e-1, 1.0, 1e2), ds=(1e-3, 1e-2, 0.1, 1.0, 10.0),
@@ -41,7 +46,7 @@ def setup(cfg):
     """Segments, initial nn and steady flag of one configuration."""
     gr, ds = cfg["gr"], cfg["ds"]
     # jamming points from volume fractions, so that they move with beta as in the paper
-    p = st.Parameters(phi=cfg["phi"], beta=cfg["beta"], phiJ1=0.65, phiJ2=0.57)
+    p = st.Parameters(phi=cfg["phi"], beta=cfg["beta"], phiJ1=PHIJ1, phiJ2=PHIJ2)
     if cfg["protocol"] == "startup":
         segs, A0, steady = [(max(5.0, ds) / gr, shearL(gr))], protocols.isotropicState(p), False
     elif cfg["protocol"] == "steady":
@@ -59,7 +64,7 @@ def one(cfg, tmp, mesh):
     case = homogeneousCase(Path(tmp) / f"c{cfg['id']}", segs, dt, cfg["integration"],
                            nn0=A0[[0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]], steady=steady,
                            coeffs={"beta": cfg["beta"], "phi": cfg["phi"], "xiJ1": None, "xiJ2": None,
-                                   "phiJ1": 0.65, "phiJ2": 0.57})
+                                   "phiJ1": repr(PHIJ1), "phiJ2": repr(PHIJ2)})
     shutil.copytree(mesh, case / "constant" / "polyMesh")
     t0 = time.perf_counter()
     r = run("shearThickeningHomogeneousFoam > log.run 2>&1", case, check=False)
@@ -138,6 +143,62 @@ def classify(r):
     return "finished"
 
 
+COUETTE = dict(beta=(3.5, 50.0, 500.0), phi=(0.40, 0.56, 0.60), gr=(0.01, 1.0), ds=(0.01, 0.1, 1.0),
+               integration=("exact", "implicit"))
+
+
+def oneCouette(cfg, tmp):
+    """Plane Couette (pimpleFoam, 20 cells) from rest and nn = 0 to strain 10: the steady wall stress
+    against the flow curve of the same parameters."""
+    from shearthickening.foamcase import couetteCase, wallShearStress, setEntry
+    p = st.Parameters(phi=cfg["phi"], beta=cfg["beta"], phiJ1=PHIJ1, phiJ2=PHIJ2)
+    case = couetteCase(Path(tmp) / f"u{cfg['id']}", cfg["gr"], strainPerStep=cfg["ds"],
+                       integration=cfg["integration"])
+    tp = case / "constant" / "turbulenceProperties"
+    for k, v in (("beta", cfg["beta"]), ("phi", cfg["phi"])):
+        setEntry(tp, k, v)
+    from shearthickening.foamcase import removeEntry, addCoeff
+    removeEntry(tp, "xiJ1"); removeEntry(tp, "xiJ2")
+    addCoeff(tp, f"phiJ1 {PHIJ1!r}; phiJ2 {PHIJ2!r};")
+    t0 = time.perf_counter()
+    r = run("blockMesh > log.blockMesh 2>&1 && pimpleFoam > log.run 2>&1", case, check=False)
+    wall = time.perf_counter() - t0
+    log = (case / "log.run").read_text(errors="replace") if (case / "log.run").exists() else ""
+    out = dict(cfg, case="couette", finished=int(r.returncode == 0), message="", reference="", nan=0,
+               min_eig_nn=np.nan, error=np.nan, wall_s=round(wall, 3))
+    if r.returncode != 0:
+        out["message"] = (" ".join(l.strip() for l in log.split("FOAM FATAL", 1)[1].split("\n")[1:3])[:160]
+                          if "FOAM FATAL" in log else "exit %d" % r.returncode)
+    out["nan"] = int("nan" in log.lower().replace("nonan", ""))
+    try:
+        ref = protocols.flowCurve(p, [cfg["gr"]])
+        ok = [x for x in ref if not x["jammed"]]
+        out["reference"] = "finishes" if ok else "jams"
+        if r.returncode == 0 and ok:
+            tau = wallShearStress(case)["top"][1][-1, 0]
+            want = cfg["gr"] * (1 + ok[0]["eta_r"])
+            out["error"] = float(abs(tau - want) / want)
+    except Exception as e:  # a missing output file is a failure of the run, reported as such
+        out["message"] = out["message"] or f"no output: {e}"[:160]
+    shutil.rmtree(case, ignore_errors=True)
+    return out
+
+
+def sweepCouette(grid, jobs=2, progress=True):
+    keys = list(grid)
+    cfgs = [dict(zip(keys, v), id=i, protocol="startup") for i, v in enumerate(itertools.product(*grid.values()))]
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        with ThreadPoolExecutor(jobs) as ex:
+            for n, row in enumerate(ex.map(lambda c: oneCouette(c, tmp), cfgs), 1):
+                rows.append(row)
+                if progress:
+                    print(f"\rCouette {n}/{len(cfgs)} runs", end="", file=sys.stderr, flush=True)
+    if progress:
+        print(file=sys.stderr)
+    return rows
+
+
 def plots(rows, out):
     import matplotlib
     matplotlib.use("Agg")
@@ -165,19 +226,22 @@ def plots(rows, out):
 
     phis = sorted({r["phi"] for r in rows})
     betas = sorted({r["beta"] for r in rows})
-    fig, ax = plt.subplots(figsize=(6, 3.8))
+    fig, ax = plt.subplots(figsize=(6.4, 4))
     F = np.zeros((len(betas), len(phis)))
     for b, ph in itertools.product(betas, phis):
         rr = [r for r in rows if r["beta"] == b and r["phi"] == ph]
-        F[betas.index(b), phis.index(ph)] = np.mean([classify(r) == "finished" for r in rr])
-        stops = sum(classify(r) in ("clear stop", "accuracy stop") for r in rr)
+        ex = [r for r in rr if r["integration"] == "exact"]
+        F[betas.index(b), phis.index(ph)] = np.mean([classify(r) == "finished" for r in ex])
+        jam = sum(classify(r) == "clear stop" for r in rr)
+        acc = sum(classify(r) == "accuracy stop" for r in rr)
         bad = sum(classify(r) in ("crash", "NaN or inf", "disagrees with reference") for r in rr)
-        ax.text(phis.index(ph), betas.index(b), f"{stops} stop\n{bad} bad", ha="center", va="center", fontsize=7,
-                color="w" if F[betas.index(b), phis.index(ph)] < 0.5 else "k")
+        ax.text(phis.index(ph), betas.index(b), f"{jam} jammed\n{acc} implicit guard\n{bad} bad", ha="center",
+                va="center", fontsize=6.5, color="w" if F[betas.index(b), phis.index(ph)] < 0.5 else "k")
     im = ax.imshow(F, origin="lower", cmap="RdYlGn", vmin=0, vmax=1, aspect="auto")
     ax.set_xticks(range(len(phis)), [f"{x:g}" for x in phis])
     ax.set_yticks(range(len(betas)), [f"{x:g}" for x in betas])
-    ax.set(xlabel=r"$\phi$", ylabel=r"$\beta$", title="fraction of runs finished (all rates, steps, protocols)")
+    ax.set(xlabel=r"$\phi$", ylabel=r"$\beta$",
+           title="colour: fraction of exact runs that finish; text: stops (both integrations)")
     fig.colorbar(im, ax=ax)
     fig.tight_layout()
     fig.savefig(out / "stability_map.png", dpi=110)
@@ -188,7 +252,29 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--couette", action="store_true", help="the coarse plane Couette sweep instead")
     a = ap.parse_args()
+    if a.couette:
+        out = ROOT / "output" / "stability"
+        out.mkdir(parents=True, exist_ok=True)
+        t0 = time.perf_counter()
+        rows = sweepCouette(COUETTE, a.jobs)
+        with open(out / "stability_couette.csv", "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+        kinds = {}
+        for r in rows:
+            k = "finished" if r["finished"] and not r["nan"] else ("stop: " + r["message"][:60] if r["message"] else "failed")
+            kinds[k] = kinds.get(k, 0) + 1
+        print(f"{len(rows)} Couette runs in {time.perf_counter() - t0:.0f} s")
+        for k, v in sorted(kinds.items(), key=lambda x: -x[1]):
+            print(f"{v:4d} x {k}")
+        for r in rows:
+            print(f"beta {r['beta']:5g} phi {r['phi']:.3f} gr {r['gr']:5g} ds {r['ds']:5g} {r['integration']:8s} "
+                  f"finished {r['finished']} ref {r['reference']:8s} error {r['error']:.1e} {r['wall_s']:6.2f} s "
+                  f"{r['message'][:50]}")
+        return
     out = ROOT / "output" / "stability"
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
