@@ -148,8 +148,8 @@ COUETTE = dict(beta=(3.5, 50.0, 500.0), phi=(0.40, 0.56, 0.60), gr=(0.01, 1.0), 
 
 
 def oneCouette(cfg, tmp):
-    """Plane Couette (pimpleFoam, 20 cells) from rest and nn = 0 to strain 10: the steady wall stress
-    against the flow curve of the same parameters."""
+    """Plane Couette (pimpleFoam, 20 cells) from rest and nn = 0 to strain 10: the wall stress
+    against the homogeneous start-up of the same parameters."""
     from shearthickening.foamcase import couetteCase, wallShearStress, setEntry
     p = st.Parameters(phi=cfg["phi"], beta=cfg["beta"], phiJ1=PHIJ1, phiJ2=PHIJ2)
     case = couetteCase(Path(tmp) / f"u{cfg['id']}", cfg["gr"], strainPerStep=cfg["ds"],
@@ -171,13 +171,17 @@ def oneCouette(cfg, tmp):
                           if "FOAM FATAL" in log else "exit %d" % r.returncode)
     out["nan"] = int("nan" in log.lower().replace("nonan", ""))
     try:
-        ref = protocols.flowCurve(p, [cfg["gr"]])
-        ok = [x for x in ref if not x["jammed"]]
-        out["reference"] = "finishes" if ok else "jams"
-        if r.returncode == 0 and ok:
+        # low Reynolds number: the gap is homogeneous once momentum has diffused, so the reference is
+        # the homogeneous start-up from nn = 0 at strain 10 (not the flow curve: at beta = 3.5 the
+        # structure is still relaxing there)
+        ref = protocols.startup(p, cfg["gr"], strain=np.array([0.0, 10.0]), A0=np.zeros((3, 3)))
+        out["reference"] = "finishes"
+        if r.returncode == 0:
             tau = wallShearStress(case)["top"][1][-1, 0]
-            want = cfg["gr"] * (1 + ok[0]["eta_r"])
+            want = cfg["gr"] * (1 + ref["eta_r"][-1])
             out["error"] = float(abs(tau - want) / want)
+    except JammingError:
+        out["reference"] = "jams"
     except Exception as e:  # a missing output file is a failure of the run, reported as such
         out["message"] = out["message"] or f"no output: {e}"[:160]
     shutil.rmtree(case, ignore_errors=True)
