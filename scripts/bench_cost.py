@@ -56,9 +56,10 @@ VARIANTS = [
     ("ST exact", "shearThickening",
      "shearThickeningCoeffs {" + COEFFS_ST.format(
          integ="exact", adv="on", fields="") + "}"),
+    # its accuracy guard would stop it at this step (strain 0.005, beta 50): timed beyond it
     ("ST implicit", "shearThickening",
      "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="implicit", adv="on", fields="") + "}"),
+         integ="implicit", adv="on", fields="") + " implicitMaxStrainStep 1; }"),
     ("ST advection off", "shearThickening",
      "shearThickeningCoeffs {" + COEFFS_ST.format(
          integ="exact", adv="off", fields="") + "}"),
