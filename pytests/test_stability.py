@@ -2,7 +2,7 @@
 
 beta in {3.5, 500}, phi in {0.40, 0.56, 0.60}, gammaDot_r in {0.01, 1},
 strain per step in {0.01, 1, 10}, start-up and reversal, both integrations,
-phiJ1 = 0.65, phiJ2 = 0.57:
+jamming points phiJ1 = 0.6467, phiJ2 = 0.5732:
 every run must finish, or stop with the jamming message exactly where the
 reference jams too, or (implicit only) stop at the accuracy guard; no NaN or inf anywhere; the exact integration is exact
 (piecewise-constant L) whatever the step.
