@@ -167,6 +167,18 @@ def jamming(OUT, RUNS, md):
               f"{c['errRevLate']:.1e} (later); steady eta_r "
               f"{np.abs(c['tau'][np.argmin(np.abs(c['strain'] - 1))]) / 0.1 - 1:.0f} before the reversal; "
               f"run time {ts:.2f} s.\n")
+    fig, ax = plt.subplots(1, 2, figsize=(9, 3.4))
+    ax[0].semilogy(c["strain"], np.abs(c["ref"]), "k-", lw=1, label="homogeneous reference, same cap")
+    ax[0].semilogy(c["strain"][::4], np.abs(c["tau"][::4]), "o", ms=3, label="pimpleFoam")
+    ax[0].set(xlabel="strain (reversal at 1)", ylabel="|wall shear stress|",
+              title=r"$\phi$ = 0.58, $\chi_{max}$ = 1e4, $\dot\gamma_r$ = 0.1")
+    ax[0].legend(fontsize=8)
+    ax[1].plot(np.arange(n.size), n, "-")
+    ax[1].set(xlabel="time step", ylabel="cells with chi capped (of 10)", title="jamming policy 'limit'")
+    fig.tight_layout()
+    fig.savefig(OUT / "jamming_couette.png", dpi=120)
+    plt.close(fig)
+    md.append(f"Plot: `{rel(OUT / 'jamming_couette.png', OUT)}`.\n")
 
 
 def wideGapWedge(OUT, RUNS, md):
