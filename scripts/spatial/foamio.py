@@ -2,24 +2,14 @@
 and the runner the drivers and tests share (bash with etc/bashrc sourced)."""
 import re
 import shutil
-import subprocess
 import time
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
+from shearthickening.foamcase import ROOT, run as bash  # the runner the tests use too
+
 NCOMP = {"scalar": 1, "vector": 3, "symmTensor": 6, "tensor": 9}
-
-
-def bash(cmd, cwd, timeout=900, check=True):
-    """Run cmd in bash with the project's OpenFOAM environment."""
-    r = subprocess.run(["bash", "-c", f". '{ROOT}/etc/bashrc' && {cmd}"], cwd=cwd,
-                       capture_output=True, text=True, timeout=timeout)
-    if check and r.returncode != 0:
-        raise RuntimeError(f"'{cmd}' failed in {cwd} (exit {r.returncode}):\n"
-                           f"{r.stdout[-3000:]}\n{r.stderr[-2000:]}")
-    return r
 
 
 def runCase(name, dest, *settings, timeout=900):

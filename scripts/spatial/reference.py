@@ -16,7 +16,7 @@ from scipy.integrate import cumulative_simpson
 from scipy.interpolate import PchipInterpolator
 
 import shearthickening as st
-from shearthickening import protocols, flows
+from shearthickening import protocols, flows, foamcase
 from shearthickening.microstructure import steadyState
 
 
@@ -26,9 +26,7 @@ def params(phi=0.56, jamming="stop", chiMax=1e4):
 
 
 def shearL(rate, flow=0, grad=1):
-    L = np.zeros((3, 3))
-    L[flow, grad] = rate
-    return L
+    return foamcase.shearL(rate, (flow, grad))
 
 
 def steadyNN(p, L):
