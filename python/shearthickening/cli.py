@@ -69,7 +69,7 @@ def _plot(path, x, ys, xlabel, ylabel, logx=False, logy=False, labels=None):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(5, 3.6))
     for y, lab in zip(ys, labels or [None] * len(ys)):
-        ax.plot(x if not callable(x) else x(lab), y, label=lab)
+        ax.plot(x, y, label=lab)
     ax.set(xlabel=xlabel, ylabel=ylabel, xscale="log" if logx else "linear", yscale="log" if logy else "linear")
     if labels:
         ax.legend(fontsize=8)

@@ -1,5 +1,5 @@
 """Model parameters, their checks, and jamming points from volume fractions."""
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 import math
 
 
@@ -34,7 +34,6 @@ class Parameters:
     PiStar: float = 1.0
     etaS: float = 1.0
     chiMax: float | None = None
-    source: str = field(default="", compare=False)
 
     def __post_init__(self):
         if not (self.phi is not None and 0 < self.phi < 1):
