@@ -16,6 +16,8 @@ def _paramArgs(ap):
         g.add_argument(f"--{name}", type=float, default=default)
     for name in ("xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax"):
         g.add_argument(f"--{name}", type=float, default=None)
+    g.add_argument("--gammaXi", type=float, default=None,
+                   help="regularised model: strain scale over which xi relaxes (default: published model)")
     ap.add_argument("-o", "--output", default="-", help="CSV file (default: standard output)")
     ap.add_argument("--png", default=None, help="also plot to this PNG file")
 
@@ -36,7 +38,7 @@ def _flow(a):
 
 def _params(a):
     kw = {k: getattr(a, k) for k in ("phi", "alpha", "chi0", "beta", "PiStar", "etaS",
-                                      "xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax")}
+                                      "xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax", "gammaXi")}
     return Parameters(**kw)
 
 

@@ -8,6 +8,13 @@ coefficients in the 6 independent components a = vec(A):
 so a steady state is one linear solve and a transient under piecewise-constant
 L is exact through the matrix exponential of the augmented 7x7 matrix
 [[M, s], [0, 0]] (which also covers a singular M, e.g. pure rotation).
+
+Regularised model: the jamming coordinate is a state relaxing to its
+instantaneous value over the strain gammaXi,
+    dxi/dt = r (c.a - xi),  r = gammaDot/gammaXi,  c.a = xi_inst = -A:Ec/|Ec|,
+linear in (a, xi) for a fixed L, so the same closed forms hold for the
+7-component state [a, xi] (the augmented matrix is 8x8). At E = 0, r = 0:
+xi stays as it is.
 """
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -15,6 +22,7 @@ from .local import closureContract, splitE
 from .tensors import I3, vec, mat, trace, ddot
 
 _BASIS = mat(np.eye(6))
+_W6 = np.array([1.0, 2.0, 2.0, 1.0, 2.0, 1.0])  # vec(A) . (_W6 vec(B)) = A:B
 
 
 def operator(L, phi, beta):
@@ -27,6 +35,21 @@ def operator(L, phi, beta):
     M = vec(lin).T
     s = vec(-beta * phi / 15.0 * (2.0 * Ec + trace(Ec) * I3))
     return M, s
+
+
+def operatorXi(L, phi, beta, gammaXi):
+    """(M, s) of d[a, xi]/dt = M [a, xi] + s for the regularised model (7 components)."""
+    M6, s6 = operator(L, phi, beta)
+    E = 0.5 * (np.asarray(L, float) + np.asarray(L, float).T)
+    Ec, _ = splitE(E)
+    nEc = np.sqrt(ddot(Ec, Ec))
+    r = np.sqrt(2.0 * ddot(E, E)) / gammaXi
+    M = np.zeros((7, 7))
+    M[:6, :6] = M6
+    if nEc > 0:  # xi_inst = 0 where Ec = 0, as jammingCoordinate
+        M[6, :6] = -r * _W6 * vec(Ec) / nEc
+    M[6, 6] = -r
+    return M, np.append(s6, 0.0)
 
 
 def steadyState(L, phi, beta):
@@ -65,45 +88,60 @@ def expm(G):
     return out
 
 
-def propagator(L, dt, phi, beta):
-    """7x7 exact propagator over dt for constant L, acting on [a, 1]."""
-    M, s = operator(L, phi, beta)
-    G = np.zeros((7, 7))
-    G[:6, :6] = M
-    G[:6, 6] = s
+def augmentedPropagator(M, s, dt):
+    """exp(dt [[M, s], [0, 0]]): the exact propagator over dt, acting on [x, 1]."""
+    n = len(s)
+    G = np.zeros((n + 1, n + 1))
+    G[:n, :n] = M
+    G[:n, n] = s
     return expm(G * dt)
 
 
-def propagate(L, A0, times, phi, beta):
-    """Exact A(t) at the (non-decreasing) times t >= 0 under constant L, from A(0) = A0.
+def propagator(L, dt, phi, beta):
+    """7x7 exact propagator over dt for constant L, acting on [a, 1]."""
+    return augmentedPropagator(*operator(L, phi, beta), dt)
+
+
+def propagateLinear(M, s, x0, times):
+    """Exact x(t) of dx/dt = M x + s at the (non-decreasing) times t >= 0, from x(0) = x0.
 
     When M is diagonalisable with a well-conditioned eigenbasis (all the flows
     of this model seen so far: cond(V) < 3) every output time is evaluated at
-    once, a(t) = a_ss + V exp(Lambda t) V^-1 (a0 - a_ss), with an error of about
+    once, x(t) = x_ss + V exp(Lambda t) V^-1 (x0 - x_ss), with an error of about
     cond(V) machine epsilons; otherwise the augmented propagator steps from one
     output time to the next.
     """
     times = np.asarray(times, dtype=float)
     if times.size and (times[0] < 0 or np.any(np.diff(times) < 0)):
         raise ValueError("output times must be non-negative and non-decreasing")
-    M, s = operator(L, phi, beta)
     lam, V = np.linalg.eig(M)
     if np.all(lam != 0) and np.linalg.cond(V) < 1e3:
-        ass = np.linalg.solve(M, -s)
-        c = np.linalg.solve(V, vec(A0) - ass)
-        return mat(ass + ((np.exp(np.outer(times, lam)) * c) @ V.T).real)
-    x = np.append(vec(A0), 1.0)
-    out = np.empty((times.size, 6))
+        xss = np.linalg.solve(M, -s)
+        c = np.linalg.solve(V, x0 - xss)
+        return xss + ((np.exp(np.outer(times, lam)) * c) @ V.T).real
+    x = np.append(x0, 1.0)
+    out = np.empty((times.size, len(x0)))
     dts = np.diff(np.concatenate([[0.0], times]))
     cache = {}
     for k, dt in enumerate(dts):
         if dt > 0:
             P = cache.get(dt)  # a uniform grid has only a few distinct steps
             if P is None:
-                P = cache[dt] = propagator(L, dt, phi, beta)
+                P = cache[dt] = augmentedPropagator(M, s, dt)
             x = P @ x
-        out[k] = x[:6]
-    return mat(out)
+        out[k] = x[:-1]
+    return out
+
+
+def propagate(L, A0, times, phi, beta):
+    """Exact A(t) at the times t under constant L, from A(0) = A0 (propagateLinear)."""
+    return mat(propagateLinear(*operator(L, phi, beta), vec(A0), times))
+
+
+def propagateXi(L, A0, xi0, times, phi, beta, gammaXi):
+    """Regularised model: exact (A(t), xi(t)) under constant L from (A0, xi0)."""
+    x = propagateLinear(*operatorXi(L, phi, beta, gammaXi), np.append(vec(A0), xi0), times)
+    return mat(x[:, :6]), x[:, 6]
 
 
 def integrateSmooth(Lfun, A0, times, phi, beta, method="Radau", rtol=1e-10, atol=1e-12):

@@ -22,6 +22,13 @@ class Parameters:
     given either as xiJ1/xiJ2 or as phiJ1/phiJ2 (converted through the steady
     simple-shear jamming coordinate, as in the paper). chiMax = None means
     jamming is reported (no finite root); a number caps chi ("limit" policy).
+
+    gammaXi = None is the published model. A number selects the regularised
+    model (option "xiRelaxation"): the jamming coordinate is a state that
+    relaxes to its instantaneous value -A:Ec/|Ec| over the strain gammaXi,
+    Dxi/Dt = (gammaDot/gammaXi)(xi_inst - xi + ell^2 lap xi); ell is the length
+    of the gradient term (used by spatial flows and the tangent analysis only:
+    a homogeneous state has lap xi = 0).
     """
     phi: float = 0.56
     alpha: float = 120.0
@@ -34,6 +41,12 @@ class Parameters:
     PiStar: float = 1.0
     etaS: float = 1.0
     chiMax: float | None = None
+    gammaXi: float | None = None
+    ell: float = 0.0
+
+    @property
+    def regularised(self):
+        return self.gammaXi is not None
 
     def __post_init__(self):
         if not (self.phi is not None and 0 < self.phi < 1):
@@ -49,6 +62,11 @@ class Parameters:
             _positive("chiMax", self.chiMax)
             if self.chiMax < self.chi0:
                 raise ParameterError(f"chiMax = {self.chiMax}: must be >= chi0 = {self.chi0}")
+        if self.gammaXi is not None:
+            _positive("gammaXi", self.gammaXi)
+        _positive("ell", self.ell, strict=False)
+        if self.ell > 0 and self.gammaXi is None:
+            raise ParameterError(f"ell = {self.ell}: the gradient length needs the regularised model (set gammaXi)")
         byXi = self.xiJ1 is not None or self.xiJ2 is not None
         byPhi = self.phiJ1 is not None or self.phiJ2 is not None
         if byXi and byPhi:

@@ -120,11 +120,16 @@ def solvePiReduced(ul, bb, xi, p):
     return out, counts
 
 
-def solvePi(A, E, Ec, p):
-    """All roots Pi of the self-consistent pressure for states (A, E, Ec); (roots, counts)."""
-    nEc = np.sqrt(ddot(Ec, Ec))
+def solvePi(A, E, Ec, p, xi=None):
+    """All roots Pi of the self-consistent pressure for states (A, E, Ec); (roots, counts).
+
+    xi: the jamming coordinate in chi; None is the published xi = -A:Ec/|Ec|, the
+    regularised model passes its state. Pi = -tr(Sigma)/3 either way, so the
+    trace term keeps -A:Ec = bb PiStar/(etaS/3)."""
     num = -ddot(A, Ec)
-    xi = np.divide(num, nEc, out=np.zeros_like(num), where=nEc > 0)
+    if xi is None:
+        nEc = np.sqrt(ddot(Ec, Ec))
+        xi = np.divide(num, nEc, out=np.zeros_like(num), where=nEc > 0)
     ul = -(p.etaS / 3.0) * p.alpha * ddot(A, E) / p.PiStar
     bb = (p.etaS / 3.0) * num / p.PiStar  # = xi |Ec|
     roots, counts = solvePiReduced(ul, bb, xi, p)

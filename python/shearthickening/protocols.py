@@ -2,26 +2,29 @@
 
 The microstructure is rate independent: for a given flow shape it depends on
 the strain only, so it is computed once per protocol and reused for every rate.
+So is the regularised model's xi (it relaxes over a strain, gammaXi): with
+p.gammaXi set every protocol carries it as a state beside A.
 """
 import numpy as np
-from .local import splitE, jammingPoint, contactStiffness, particleStress, frictionFraction
-from .microstructure import steadyState, propagate
+from .local import splitE, jammingPoint, contactStiffness, particleStress, frictionFraction, jammingCoordinate
+from .microstructure import steadyState, propagate, propagateXi, operatorXi
 from .pressure import solvePi, followBranch
-from .tensors import ddot, trace, vec
+from .tensors import ddot, trace, vec, mat as _mat
 from . import flows as _flows
 
 SIGMA_COLS = [f"Sigma_{c}" for c in ("xx", "xy", "xz", "yy", "yz", "zz")]
 NN_COLS = [f"nn_{c}" for c in ("xx", "xy", "xz", "yy", "yz", "zz")]
 
 
-def evaluate(A, L, Pi, p, flow=None):
-    """Every observable of states A (N,3,3) under gradients L (3x3 or N,3,3) at pressures Pi."""
+def evaluate(A, L, Pi, p, flow=None, xi=None):
+    """Every observable of states A (N,3,3) under gradients L (3x3 or N,3,3) at pressures Pi
+    (xi: the regularised model's state; None: xi_inst)."""
     L = np.broadcast_to(np.asarray(L, float), A.shape)
     E = 0.5 * (L + np.swapaxes(L, -1, -2))
     Ec, _ = splitE(E)
-    nEc = np.sqrt(ddot(Ec, Ec))
-    num = -ddot(A, Ec)
-    xi = np.divide(num, nEc, out=np.zeros_like(num), where=nEc > 0)
+    if xi is None:
+        xi = jammingCoordinate(A, Ec)
+    xi = np.broadcast_to(np.asarray(xi, float), A.shape[:-2])
     f = frictionFraction(Pi, p.PiStar)
     chi = contactStiffness(xi, jammingPoint(f, p), p)
     Sigma = particleStress(A, E, Ec, chi, p)
@@ -63,30 +66,42 @@ def flowCurve(p, gammaDot_r, flow=None):
     rates = np.atleast_1d(_rate(gammaDot_r, p))
     if np.any(rates <= 0):
         raise ValueError("gammaDot_r must be > 0 for a flow curve")
-    A1 = steadyState(flow.Lhat, p.phi, p.beta)
+    A1, xi1 = _steady(flow.Lhat, p)
     A = np.broadcast_to(A1, (rates.size, 3, 3))
+    xi = None if xi1 is None else np.full(rates.size, xi1)
     L = rates[:, None, None] * flow.Lhat
     E = 0.5 * (L + np.swapaxes(L, -1, -2))
     Ec, _ = splitE(E)
-    roots, counts = solvePi(A, E, Ec, p)
+    roots, counts = solvePi(A, E, Ec, p, xi)
     rows = []
     for k in range(max(1, roots.shape[1])):
         sel = counts > k
         if not sel.any():
             continue
-        obs = evaluate(A[sel], L[sel], roots[sel, k], p, flow)
+        obs = evaluate(A[sel], L[sel], roots[sel, k], p, flow, None if xi is None else xi[sel])
         for n, idx in enumerate(np.nonzero(sel)[0]):
             rows.append(_row(gammaDot_r, idx, obs, n, k, counts[idx], jammed=0))
     for idx in np.nonzero(counts == 0)[0]:
         # shear jammed: the microstructure is finite, every stress is infinite
-        obs = evaluate(A[idx:idx + 1], L[idx:idx + 1], np.zeros(1), p, flow)
-        xi = obs["xi"]
+        obs = evaluate(A[idx:idx + 1], L[idx:idx + 1], np.zeros(1), p, flow,
+                       None if xi is None else xi[idx:idx + 1])
+        xiJam = obs["xi"]
         for key in ("eta_r", "N1_ratio", "N2_ratio", "Pi_over_PiStar", "chi"):
             obs[key] = np.full(1, np.inf)
-        obs["f"] = np.clip((p.xiJ1 - xi) / (p.xiJ1 - p.xiJ2), 0, 1)  # where chi diverges
+        obs["f"] = np.clip((p.xiJ1 - xiJam) / (p.xiJ1 - p.xiJ2), 0, 1)  # where chi diverges
         rows.append(_row(gammaDot_r, idx, obs, 0, -1, 0, jammed=1))
     rows.sort(key=lambda r: (r["gammaDot_r"], r["branch"]))
     return rows
+
+
+def _steady(Lhat, p):
+    """Steady A and, for the regularised model, steady xi from the 7-component system
+    (equal to xi_inst of that A, which is why the flow curve does not change)."""
+    if not p.regularised:
+        return steadyState(Lhat, p.phi, p.beta), None
+    M, s = operatorXi(Lhat, p.phi, p.beta, p.gammaXi)
+    x = np.linalg.solve(M, -s)
+    return _mat(x[:6]), float(x[6])
 
 
 def _row(gammaDot_r, idx, obs, n, branch, nroots, jammed):
@@ -119,18 +134,24 @@ def _columns(strain, time, obs):
     return cols
 
 
-def transient(p, gammaDot_r, flow, A0, strain):
-    """States at the given strains under the constant flow `flow` at rate gammaDot_r from A0."""
+def transient(p, gammaDot_r, flow, A0, strain, xi0=None):
+    """States at the given strains under the constant flow `flow` at rate gammaDot_r from A0
+    (regularised model: from xi0, by default xi_inst(A0) under this flow)."""
     strain = np.asarray(strain, float)
-    A = propagate(flow.Lhat, A0, strain, p.phi, p.beta)  # strain-parametrised
     rate = float(_rate(gammaDot_r, p))
     L = rate * flow.Lhat
     E = 0.5 * (L + L.T)
     Ec, _ = splitE(E)
+    xi = None
+    if p.regularised:
+        xi0 = float(jammingCoordinate(A0, Ec)) if xi0 is None else xi0
+        A, xi = propagateXi(flow.Lhat, A0, xi0, strain, p.phi, p.beta, p.gammaXi)
+    else:
+        A = propagate(flow.Lhat, A0, strain, p.phi, p.beta)  # strain-parametrised
     Eb = np.broadcast_to(E, A.shape)
-    roots, counts = solvePi(A, Eb, np.broadcast_to(Ec, A.shape), p)
+    roots, counts = solvePi(A, Eb, np.broadcast_to(Ec, A.shape), p, xi)
     Pi = followBranch(roots, counts, p.PiStar, label=lambda k: f"strain {strain[k]:.6g}")
-    return _columns(strain, strain / rate, evaluate(A, L, Pi, p, flow))
+    return _columns(strain, strain / rate, evaluate(A, L, Pi, p, flow, xi))
 
 
 def startup(p, gammaDot_r, flow=None, strain=None, A0=None):
@@ -145,25 +166,35 @@ def reversal(p, gammaDot_r, flow=None, strain=None):
     """Pre-shear at -gammaDot to steady state, then +gammaDot from strain 0."""
     flow = flow or _flows.shear()
     strain = np.linspace(0, 2, 500) if strain is None else strain
-    A0 = steadyState(-flow.Lhat, p.phi, p.beta)
-    return transient(p, gammaDot_r, flow, A0, strain)
+    A0, xi0 = _steady(-flow.Lhat, p)
+    return transient(p, gammaDot_r, flow, A0, strain, xi0)
 
 
-def history(p, segments, A0, nOut=50):
+def history(p, segments, A0, nOut=50, xi0=None):
     """Piecewise-constant L(t): segments = [(duration, L 3x3), ...]; nOut points per segment
     (one number, or one per segment).
 
     Times and L are physical (1/s with etaS, PiStar as given). Returns columns.
+    Regularised model: xi starts from xi0, by default xi_inst(A0) under the first segment.
     """
-    A_all, L_all, t_all, g_all = [], [], [], []
+    A_all, L_all, t_all, g_all, xi_all = [], [], [], [], []
     t0, g0, A = 0.0, 0.0, np.asarray(A0, float)
+    if p.regularised and xi0 is None:
+        L0 = np.asarray(segments[0][1], float)
+        xi0 = float(jammingCoordinate(A, splitE(0.5 * (L0 + L0.T))[0]))
+    xi = xi0
     nOuts = np.broadcast_to(np.asarray(nOut, dtype=int), (len(segments),))
     for k, ((dur, L), nOut) in enumerate(zip(segments, nOuts)):
         L = np.asarray(L, float)
         E = 0.5 * (L + L.T)
         rate = np.sqrt(2 * ddot(E, E))
         tl = np.linspace(0, dur, nOut + 1)[1:] if k else np.linspace(0, dur, nOut + 1)
-        As = propagate(L, A, tl, p.phi, p.beta)
+        if p.regularised:
+            As, xis = propagateXi(L, A, xi, tl, p.phi, p.beta, p.gammaXi)
+            xi_all.append(xis)
+            xi = xis[-1]
+        else:
+            As = propagate(L, A, tl, p.phi, p.beta)
         A_all.append(As)
         L_all.append(np.broadcast_to(L, As.shape))
         t_all.append(t0 + tl)
@@ -173,6 +204,7 @@ def history(p, segments, A0, nOut=50):
     t, g = np.concatenate(t_all), np.concatenate(g_all)
     E = 0.5 * (L + np.swapaxes(L, -1, -2))
     Ec, _ = splitE(E)
-    roots, counts = solvePi(A, E, Ec, p)
+    xi = np.concatenate(xi_all) if p.regularised else None
+    roots, counts = solvePi(A, E, Ec, p, xi)
     Pi = followBranch(roots, counts, p.PiStar, label=lambda k: f"time {t[k]:.6g}")
-    return _columns(g, t, evaluate(A, L, Pi, p))
+    return _columns(g, t, evaluate(A, L, Pi, p, xi=xi))
