@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
 import foamio  # noqa: E402
 import couette_check  # noqa: E402
-import reference as ref  # noqa: E402
+from shearthickening import spatial as ref  # noqa: E402
 
 
 @pytest.mark.parametrize("gr", [0.01, 0.1, 1.0])

@@ -27,7 +27,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
 import foamio  # noqa: E402
-import reference as ref  # noqa: E402
+from shearthickening import spatial as ref  # noqa: E402
 
 
 def test_widegap_annulus_below_thickening(tmp_path):

@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "spatial"))
 import foamio  # noqa: E402
-import reference as ref  # noqa: E402
+from shearthickening import spatial as ref  # noqa: E402
 import couette_check  # noqa: E402
 import channel_check  # noqa: E402
 

@@ -30,6 +30,13 @@ def shear(plane="xy"):
     return Flow(f"shear-{plane}", L, (i, j, k))
 
 
+def shearL(rate, flow=0, grad=1):
+    """The velocity gradient of simple shear at `rate`: L[flow, grad] = rate."""
+    L = np.zeros((3, 3))
+    L[flow, grad] = rate
+    return L
+
+
 def planar():
     """Planar extension: stretch along x, compress along y."""
     return Flow("planar", np.diag([0.5, -0.5, 0.0]))

@@ -5,6 +5,8 @@ import subprocess
 from pathlib import Path
 import numpy as np
 
+from .flows import shearL  # noqa: F401  (the cases' callers use it from here)
+
 ROOT = Path(__file__).resolve().parents[2]  # the repository (editable install)
 HOMOGENEOUS_BASE = ROOT / "cases" / "homogeneous" / "base"
 
@@ -93,12 +95,6 @@ def runHomogeneous(case, check=True):
     if r.returncode != 0:
         return r.returncode, (Path(case) / "log.run").read_text()
     return 0, readCsv(Path(case) / "postProcessing" / "homogeneous.csv")
-
-
-def shearL(rate, plane=(0, 1)):
-    L = np.zeros((3, 3))
-    L[plane] = rate
-    return L
 
 
 COUETTE = ROOT / "cases" / "couette"

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import reference as ref  # noqa: E402
+from shearthickening import spatial as ref  # noqa: E402
 
 COMMON = dict(phi=0.56, jamming="stop", chiMax=1e4, integration="exact", advection="on",
               stabilisation=1, gradient="fluxConsistent", stencil="wide", model="shearThickening", nu=1.0, nn0="steady", writes=1,

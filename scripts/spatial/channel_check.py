@@ -6,7 +6,8 @@ import sys
 from pathlib import Path
 import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import foamio, reference as ref  # noqa: E402
+import foamio  # noqa: E402
+from shearthickening import spatial as ref  # noqa: E402
 
 
 def compare(case, G, h=1.0, phi=0.56, **kw):

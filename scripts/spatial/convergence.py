@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import foamio  # noqa: E402
-import reference as ref  # noqa: E402
+from shearthickening import spatial as ref  # noqa: E402
 import couette_check  # noqa: E402
 import channel_check  # noqa: E402
 

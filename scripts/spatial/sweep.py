@@ -14,7 +14,7 @@ couette: plane Couette (h = 0.1, 10 cells) started from the steady <nn> and
 run to strain 3; the steady top-wall stress gives eta_r = tau/gammaDot - 1,
 compared with the reference flow curve.
 channel: flow rate Q against the driving force G, compared with the
-inverted flow curve (reference.channelSteady).
+inverted flow curve (shearthickening.spatial.channelSteady).
 """
 import os
 import re
@@ -27,7 +27,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import foamio  # noqa: E402
-import reference as ref  # noqa: E402
+from shearthickening import spatial as ref  # noqa: E402
 import channel_check  # noqa: E402
 
 from PyFoam.Execution.BasicRunner import BasicRunner  # noqa: E402

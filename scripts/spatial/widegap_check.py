@@ -8,7 +8,7 @@ annulus (mesh=annulus); the torque is scaled by the sector (wallFactor).
 compare(case): the inner-wall shear stress from the torque (forces function
 object, z-moment over depth 0.1), the torque balance tau(r) = tau1 (R1/r)^2
 across the gap (outer/inner torque ratio), and the velocity profile
-u_theta(r) against reference.wideGapSteady.
+u_theta(r) against shearthickening.spatial.wideGapSteady.
 """
 import math
 import re
@@ -19,7 +19,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import foamio  # noqa: E402
-import reference as ref  # noqa: E402
+from shearthickening import spatial as ref  # noqa: E402
 
 DEPTH = 0.1
 

@@ -1,4 +1,4 @@
-"""Independent answers for the spatial cases, built from the Python reference only.
+"""Independent answers for the spatial flows, built from the homogeneous reference only.
 
 * homogeneous start-up / reversal (Couette in the low-Reynolds limit):
   the exact transient of the reference under piecewise-constant shear;
@@ -15,18 +15,15 @@ import numpy as np
 from scipy.integrate import cumulative_simpson
 from scipy.interpolate import PchipInterpolator
 
-import shearthickening as st
-from shearthickening import protocols, flows, foamcase
-from shearthickening.microstructure import steadyState
+from .params import Parameters
+from . import protocols, flows
+from .flows import shearL  # noqa: F401  (part of this module's interface)
+from .microstructure import steadyState
 
 
 def params(phi=0.56, jamming="stop", chiMax=1e4):
-    return st.Parameters(phi=float(phi), xiJ1=0.88, xiJ2=0.78,
+    return Parameters(phi=float(phi), xiJ1=0.88, xiJ2=0.78,
                          chiMax=float(chiMax) if jamming == "limit" else None)
-
-
-def shearL(rate, flow=0, grad=1):
-    return foamcase.shearL(rate, (flow, grad))
 
 
 def steadyNN(p, L):
