@@ -12,6 +12,16 @@
     Matrices: a symmTensor is a 6-vector in OpenFOAM component order
     (xx xy xz yy yz zz).  For frozen L the microstructure equation is
     dA/dt = M(L) A + s(L).
+
+    Files, named after the Python modules of python/shearthickening:
+      localI.H, local.C   closure, eigen-split, jamming functions, stress
+                          (local.py; the small functions inline, they sit
+                          in the inner loop of the pressure solve)
+      pressure.C          the self-consistent Pi solve (pressure.py)
+      tangent.C           tangent viscosity (tangent.py)
+      microstructure.C    M(L), s(L), exact and backward-Euler updates,
+                          steady state (microstructure.py)
+      dense.C             matrix exponential and LU solve for n <= 7
 \*---------------------------------------------------------------------------*/
 
 #ifndef shearThickeningLocal_H
@@ -51,8 +61,11 @@ static const scalar jammedChi = VGREAT;
 typedef scalar Mat6[6][6];
 typedef scalar Vec6[6];
 
+
+// * * * * * * * * * * * * * * local.C, localI.H * * * * * * * * * * * * * //
+
 //- B:Q(A), the closed form of B:<nnnn> (Hinch & Leal); B symmetric
-symmTensor closureContract(const symmTensor& B, const symmTensor& A);
+inline symmTensor closureContract(const symmTensor& B, const symmTensor& A);
 
 //- Split E into compressive (Ec <= 0) and extensional (Ee >= 0) parts
 //  through a Jacobi eigen-decomposition (exact for E = 0 and repeated
@@ -71,20 +84,20 @@ void splitE
 );
 
 //- xi = -A:Ec/|Ec|, 0 when Ec = 0
-scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec);
+inline scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec);
 
 //- f = exp(-PiStar/Pi) for Pi > 0, else 0
-scalar frictionFraction(const scalar Pi, const scalar PiStar);
+inline scalar frictionFraction(const scalar Pi, const scalar PiStar);
 
 //- xiJ = (1-f) xiJ1 + f xiJ2
-scalar jammingPoint(const scalar f, const parameters& p);
+inline scalar jammingPoint(const scalar f, const parameters& p);
 
 //- chi0 (1 - xi/xiJ)^-2 for xi < xiJ; jammedChi otherwise.
 //  Not capped: the limit policy is applied by cappedStiffness.
-scalar contactStiffness(const scalar xi, const scalar xiJ, const scalar chi0);
+inline scalar contactStiffness(const scalar xi, const scalar xiJ, const scalar chi0);
 
 //- contactStiffness with the limit policy applied (min(chi, chiMax))
-scalar cappedStiffness(const scalar xi, const scalar xiJ, const parameters& p);
+inline scalar cappedStiffness(const scalar xi, const scalar xiJ, const parameters& p);
 
 //- Sigma = nuS [alpha E:Q(A) + chi Ec:Q(A)]
 symmTensor particleStress
@@ -108,6 +121,9 @@ scalar particlePressure
     const scalar nuS,
     const parameters& p
 );
+
+
+// * * * * * * * * * * * * * * * * pressure.C * * * * * * * * * * * * * * * //
 
 //- Result of the self-consistent particle-pressure solve
 struct pressureState
@@ -136,6 +152,9 @@ pressureState solvePressure
     const bool havePrev,
     const parameters& p
 );
+
+
+// * * * * * * * * * * * * * * * * tangent.C  * * * * * * * * * * * * * * * //
 
 //- dchi/dPi of the (capped) contact stiffness at a solved state: through
 //  f(Pi) and xiJ(f); 0 where chi does not depend on Pi (Pi <= 0, chi capped
@@ -166,6 +185,9 @@ scalar tangentViscosity
     const scalar maxGain,
     const symmTensor& dA = symmTensor::zero
 );
+
+
+// * * * * * * * * * * * * * * * microstructure.C * * * * * * * * * * * * * //
 
 //- M(L) and s(L) of dA/dt = M A + s
 void microstructureSystem
@@ -215,15 +237,24 @@ symmTensor steadyMicrostructure(const tensor& L, const parameters& p);
 //  (rate independent); used to convert phiJ to xiJ
 scalar steadyShearXi(const scalar beta, const scalar phiV);
 
+
+// * * * * * * * * * * * * * * * * * dense.C  * * * * * * * * * * * * * * * //
+
 //- exp(X) for a dense n x n matrix (n <= 7), scaling and squaring with
 //  a Taylor polynomial of degree <= 12 chosen from the scaled 1-norm (first
 //  neglected term below 1e-16); X and result row-major n*n
 void expm(const scalar* X, scalar* expX, const label n);
+
+//- exp([[X, x], [0, 0]]) = [[R, r], [0, 1]] for a 6x6 X, the same
+//  arithmetic as expm(.., 7) on the augmented matrix, bit for bit
+void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r);
 
 //- Solve a x = b (n <= 7) by LU with partial pivoting; false if singular
 bool solveDense(const scalar* a, const scalar* b, scalar* x, const label n);
 
 } // End namespace shearThickeningLocal
 } // End namespace Foam
+
+#include "localI.H"
 
 #endif

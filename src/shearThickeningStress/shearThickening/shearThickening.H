@@ -12,12 +12,21 @@ Description
     the branch of the self-consistent friction solve, so an exact restart
     needs it).  The pointwise physics is in localModel/shearThickeningLocal.
 
-    Per time step (correct()):
+    Per time step (correct(), in shearThickening.C):
       1. local update of nn over dt with L = T(grad U) frozen
          (integration exact: matrix exponential; implicit: backward Euler)
+         (advanceLocal)
       2. optional advection (operator split, backward-Euler transport solve)
       3. per cell and boundary face: eigen-split of E, jamming coordinate,
          Pi solve, particle stress Sigma and effective viscosity nuP
+         (evaluateStress)
+
+    Source files (one concern each, included by shearThickening.C):
+      shearThickening.C                  constructor, read, validate, correct
+      shearThickeningCoeffs.C            choice names, readCoeffs() and checks
+      shearThickeningVelocityGradient.C  velocityGradient()
+      shearThickeningUpdate.C            steps 1 and 3 of correct()
+      shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
 
     Momentum: Sigma enters explicitly; a stabilising viscosity nuStab is
     added implicitly and removed explicitly with the same face values (as
@@ -168,6 +177,19 @@ protected:
 
     // Read and check the coefficients
     void readCoeffs();
+
+    // Stop if backward Euler's expected error exceeds implicitMaxStrainStep
+    void checkImplicitStep(const volTensorField& gradU, const scalar dt) const;
+
+    // Step 1 of correct(): nn from the old state over dt with L frozen,
+    // and its response dAds to the rate (consistent tangent; else zero)
+    void advanceLocal
+    (
+        const volTensorField& gradU,
+        const scalar dt,
+        DimensionedField<symmTensor, volMesh>& nnLocal,
+        DimensionedField<symmTensor, volMesh>& dAds
+    ) const;
 
     // grad U for the model (transpose of L): fluxConsistent or cellCentred
     tmp<volTensorField> velocityGradient() const;

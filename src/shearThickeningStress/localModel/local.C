@@ -1,0 +1,192 @@
+/*---------------------------------------------------------------------------*\
+    shearThickeningLocal: eigen-split of E and the particle stress
+    (python/shearthickening/local.py).  The closure and the jamming
+    functions are inline, in localI.H.
+\*---------------------------------------------------------------------------*/
+
+#include "shearThickeningLocal.H"
+
+namespace Foam
+{
+namespace shearThickeningLocal
+{
+
+// * * * * * * * * * * * * * * * Eigen-split of E  * * * * * * * * * * * * //
+
+void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee)
+{
+    // Cyclic Jacobi: each rotation zeroes one off-diagonal entry; converges
+    // quadratically and handles repeated eigenvalues without special cases
+    scalar a[3][3] =
+    {
+        {E.xx(), E.xy(), E.xz()},
+        {E.xy(), E.yy(), E.yz()},
+        {E.xz(), E.yz(), E.zz()}
+    };
+    scalar v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+
+    for (label sweep = 0; sweep < 50; ++sweep)
+    {
+        const scalar off = sqr(a[0][1]) + sqr(a[0][2]) + sqr(a[1][2]);
+        const scalar diag = sqr(a[0][0]) + sqr(a[1][1]) + sqr(a[2][2]);
+        if (off == 0 || off < 1e-34*diag)
+        {
+            break;
+        }
+        for (label p = 0; p < 2; ++p)
+        {
+            for (label q = p + 1; q < 3; ++q)
+            {
+                const scalar apq = a[p][q];
+                if (apq == 0)
+                {
+                    continue;
+                }
+                const scalar theta = (a[q][q] - a[p][p])/(2.0*apq);
+                scalar t;
+                if (mag(theta) > 1e150)
+                {
+                    t = 0.5/theta;
+                }
+                else
+                {
+                    t = sign(theta)/(mag(theta) + Foam::sqrt(sqr(theta) + 1));
+                }
+                const scalar c = 1.0/Foam::sqrt(sqr(t) + 1);
+                const scalar s = t*c;
+
+                // a <- J^T a J on rows/columns p, q
+                for (label k = 0; k < 3; ++k)
+                {
+                    const scalar akp = a[k][p], akq = a[k][q];
+                    a[k][p] = c*akp - s*akq;
+                    a[k][q] = s*akp + c*akq;
+                }
+                for (label k = 0; k < 3; ++k)
+                {
+                    const scalar apk = a[p][k], aqk = a[q][k];
+                    a[p][k] = c*apk - s*aqk;
+                    a[q][k] = s*apk + c*aqk;
+                }
+                a[p][q] = a[q][p] = 0;
+                for (label k = 0; k < 3; ++k)
+                {
+                    const scalar vkp = v[k][p], vkq = v[k][q];
+                    v[k][p] = c*vkp - s*vkq;
+                    v[k][q] = s*vkp + c*vkq;
+                }
+            }
+        }
+    }
+
+    Ec = Zero;
+    Ee = Zero;
+    for (label k = 0; k < 3; ++k)
+    {
+        const vector e(v[0][k], v[1][k], v[2][k]);
+        const symmTensor ee(sqr(e));
+        if (a[k][k] < 0)
+        {
+            Ec += a[k][k]*ee;
+        }
+        else if (a[k][k] > 0)
+        {
+            Ee += a[k][k]*ee;
+        }
+    }
+}
+
+
+void splitE
+(
+    const symmTensor& E,
+    const label emptyAxis,
+    symmTensor& Ec,
+    symmTensor& Ee
+)
+{
+    if (emptyAxis < 0)
+    {
+        splitE(E, Ec, Ee);
+        return;
+    }
+    // In-plane axes i < j; the coupling to the empty axis k must vanish
+    // (it does on a 2D mesh: no gradient along k, no velocity along k)
+    static const direction s[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    const label k = emptyAxis;
+    const label i = (k == 0) ? 1 : 0;
+    const label j = (k == 2) ? 1 : 2;
+    if (E[s[i][k]] != 0 || E[s[j][k]] != 0)
+    {
+        splitE(E, Ec, Ee);
+        return;
+    }
+    // Eigenvalues m +- r of the block [[a b] [b c]]; projector P on the
+    // eigenvector of m + r from v = (m + r - c, b) (a >= c) or (b, m + r - a),
+    // whose norm is >= r: no trigonometry, one square root
+    const scalar a = E[s[i][i]], b = E[s[i][j]], c = E[s[j][j]];
+    const scalar m = 0.5*(a + c);
+    const scalar r = Foam::sqrt(sqr(0.5*(a - c)) + sqr(b));
+    scalar Pii = 1, Pij = 0, Pjj = 0;
+    if (r > 0)
+    {
+        const scalar v0 = (a >= c) ? m + r - c : b;
+        const scalar v1 = (a >= c) ? b : m + r - a;
+        const scalar inv = 1/(sqr(v0) + sqr(v1));
+        Pii = v0*v0*inv;
+        Pij = v0*v1*inv;
+        Pjj = v1*v1*inv;
+    }
+    Ec = Zero;
+    Ee = Zero;
+    auto add = [&](const scalar lam, const scalar pii, const scalar pij, const scalar pjj)
+    {
+        symmTensor& T = (lam < 0) ? Ec : Ee;
+        T[s[i][i]] += lam*pii;
+        T[s[i][j]] += lam*pij;
+        T[s[j][j]] += lam*pjj;
+    };
+    add(m + r, Pii, Pij, Pjj);
+    add(m - r, 1 - Pii, -Pij, 1 - Pjj);
+    const scalar lamK = E[s[k][k]];
+    (lamK < 0 ? Ec : Ee)[s[k][k]] += lamK;
+}
+
+
+// * * * * * * * * * * * * * * * * * Stress  * * * * * * * * * * * * * * * //
+
+symmTensor particleStress
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const symmTensor& Ec,
+    const scalar chi,
+    const scalar nuS,
+    const parameters& p
+)
+{
+    // alpha = 0: no lubrication term, one closure contraction fewer
+    if (p.alpha == 0)
+    {
+        return nuS*chi*closureContract(Ec, A);
+    }
+    return nuS*(p.alpha*closureContract(E, A) + chi*closureContract(Ec, A));
+}
+
+
+scalar particlePressure
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const scalar xi,
+    const scalar magEc,
+    const scalar chi,
+    const scalar nuS,
+    const parameters& p
+)
+{
+    return (nuS/3.0)*(-p.alpha*(A && E) + chi*xi*magEc);
+}
+
+} // End namespace shearThickeningLocal
+} // End namespace Foam

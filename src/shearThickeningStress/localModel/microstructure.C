@@ -1,0 +1,207 @@
+/*---------------------------------------------------------------------------*\
+    shearThickeningLocal: the microstructure equation dA/dt = M(L) A + s(L)
+    for frozen L: its matrices, the exact and backward-Euler updates over a
+    step and the steady state (python/shearthickening/microstructure.py)
+\*---------------------------------------------------------------------------*/
+
+#include "shearThickeningLocal.H"
+#include "error.H"
+
+namespace Foam
+{
+namespace shearThickeningLocal
+{
+
+namespace
+{
+
+// Linear part of the right-hand side, applied to A
+inline symmTensor linearRate
+(
+    const symmTensor& A,
+    const tensor& L,
+    const symmTensor& E,
+    const symmTensor& Ee,
+    const scalar beta
+)
+{
+    return twoSymm(L & A) - 2.0*closureContract(E, A)
+      - beta*closureContract(Ee, A);
+}
+
+inline symmTensor sourceRate(const symmTensor& Ec, const parameters& p)
+{
+    return (-p.beta*p.phi/15.0)*(2.0*Ec + tr(Ec)*symmTensor::I);
+}
+
+} // End anonymous namespace
+
+
+void microstructureSystem
+(
+    const tensor& L,
+    const parameters& p,
+    Mat6& M,
+    Vec6& s
+)
+{
+    const symmTensor E(symm(L));
+    symmTensor Ec, Ee;
+    splitE(E, p.emptyAxis, Ec, Ee);
+
+    for (direction j = 0; j < 6; ++j)
+    {
+        symmTensor ej(Zero);
+        ej.component(j) = 1;
+        const symmTensor col(linearRate(ej, L, E, Ee, p.beta));
+        for (direction i = 0; i < 6; ++i)
+        {
+            M[i][j] = col.component(i);
+        }
+    }
+    const symmTensor src(sourceRate(Ec, p));
+    for (direction i = 0; i < 6; ++i)
+    {
+        s[i] = src.component(i);
+    }
+}
+
+
+symmTensor microstructureRate
+(
+    const symmTensor& A,
+    const tensor& L,
+    const parameters& p
+)
+{
+    const symmTensor E(symm(L));
+    symmTensor Ec, Ee;
+    splitE(E, p.emptyAxis, Ec, Ee);
+    return linearRate(A, L, E, Ee, p.beta) + sourceRate(Ec, p);
+}
+
+
+symmTensor advanceExact
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const scalar dt,
+    const parameters& p,
+    symmTensor* dAds
+)
+{
+    Mat6 M;
+    Vec6 s;
+    microstructureSystem(L, p, M, s);
+
+    // [[M s],[0 0]] dt: its exponential carries the forced response too
+    Mat6 X, R;
+    Vec6 x, r;
+    for (label i = 0; i < 6; ++i)
+    {
+        for (label j = 0; j < 6; ++j) X[i][j] = M[i][j]*dt;
+        x[i] = s[i]*dt;
+    }
+    expmAugmented6(X, x, R, r);
+
+    symmTensor A(Zero);
+    for (direction i = 0; i < 6; ++i)
+    {
+        scalar sum = r[i];
+        for (direction j = 0; j < 6; ++j) sum += R[i][j]*A0.component(j);
+        A.component(i) = sum;
+    }
+    if (dAds)
+    {
+        // d/ds exp(s X) = X exp(s X): dt (M A + s) at the new state
+        for (direction i = 0; i < 6; ++i)
+        {
+            scalar sum = s[i];
+            for (direction j = 0; j < 6; ++j) sum += M[i][j]*A.component(j);
+            dAds->component(i) = dt*sum;
+        }
+    }
+    return A;
+}
+
+
+symmTensor advanceImplicit
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const scalar dt,
+    const parameters& p,
+    symmTensor* dAds
+)
+{
+    Mat6 M;
+    Vec6 s;
+    microstructureSystem(L, p, M, s);
+
+    scalar a[36], b[6], x[6];
+    for (label i = 0; i < 6; ++i)
+    {
+        for (label j = 0; j < 6; ++j) a[i*6 + j] = (i == j ? 1 : 0) - dt*M[i][j];
+        b[i] = A0.component(i) + dt*s[i];
+    }
+    if (!solveDense(a, b, x, 6))
+    {
+        FatalErrorInFunction
+            << "Singular backward-Euler matrix for L = " << L
+            << " dt = " << dt << abort(FatalError);
+    }
+    symmTensor A;
+    for (direction i = 0; i < 6; ++i) A.component(i) = x[i];
+    if (dAds)
+    {
+        // (I - dt M) dA/ds = dt (M A + s), same matrix as the update
+        scalar r[6], y[6];
+        for (label i = 0; i < 6; ++i)
+        {
+            scalar sum = s[i];
+            for (label j = 0; j < 6; ++j) sum += M[i][j]*x[j];
+            r[i] = dt*sum;
+        }
+        solveDense(a, r, y, 6);
+        for (direction i = 0; i < 6; ++i) dAds->component(i) = y[i];
+    }
+    return A;
+}
+
+
+symmTensor steadyMicrostructure(const tensor& L, const parameters& p)
+{
+    Mat6 M;
+    Vec6 s;
+    microstructureSystem(L, p, M, s);
+    scalar a[36], b[6], x[6];
+    for (label i = 0; i < 6; ++i)
+    {
+        for (label j = 0; j < 6; ++j) a[i*6 + j] = M[i][j];
+        b[i] = -s[i];
+    }
+    if (!solveDense(a, b, x, 6))
+    {
+        FatalErrorInFunction
+            << "No unique steady microstructure for L = " << L
+            << abort(FatalError);
+    }
+    symmTensor A;
+    for (direction i = 0; i < 6; ++i) A.component(i) = x[i];
+    return A;
+}
+
+
+scalar steadyShearXi(const scalar beta, const scalar phiV)
+{
+    parameters p{0, 0, beta, phiV, 1, 1, 0.5, false, 0, -1, false, 0};
+    tensor L(Zero);
+    L.xy() = 1;
+    const symmTensor A(steadyMicrostructure(L, p));
+    symmTensor Ec, Ee;
+    splitE(symm(L), Ec, Ee);
+    return jammingCoordinate(A, Ec);
+}
+
+} // End namespace shearThickeningLocal
+} // End namespace Foam

@@ -1,0 +1,303 @@
+/*---------------------------------------------------------------------------*\
+    shearThickeningLocal: the self-consistent particle pressure
+    Pi = Pi_model(f(Pi)) and its continuation from the previous Pi
+    (python/shearthickening/pressure.py)
+\*---------------------------------------------------------------------------*/
+
+#include "shearThickeningLocal.H"
+
+namespace Foam
+{
+namespace shearThickeningLocal
+{
+
+namespace
+{
+
+// G(Pi) = Pi - Pi_model(f(Pi)) = Pi - c0 - c1 chi(f(Pi)), c1 > 0
+struct pressureFunction
+{
+    scalar c0, c1, xi;
+    const parameters& p;
+
+    // value of G; jammed (chi infinite) returns a negative sentinel
+    scalar G(const scalar Pi, bool& jammed) const
+    {
+        const scalar chi =
+            cappedStiffness(xi, jammingPoint(frictionFraction(Pi, p.PiStar), p), p);
+        jammed = (chi >= jammedChi);
+        return jammed ? -1 : Pi - c0 - c1*chi;
+    }
+
+    // dG/du with u = ln Pi (Pi > 0)
+    scalar dGdu(const scalar Pi) const
+    {
+        const scalar f = frictionFraction(Pi, p.PiStar);
+        const scalar xiJ = jammingPoint(f, p);
+        const scalar chi = contactStiffness(xi, xiJ, p.chi0);
+        scalar dPmdPi = 0;
+        if (chi < jammedChi && !(p.limit && chi > p.chiMax))
+        {
+            const scalar w = 1 - xi/xiJ;
+            const scalar dchidxiJ = -2*chi/w*xi/sqr(xiJ);
+            const scalar dfdPi = f*p.PiStar/sqr(Pi);
+            dPmdPi = c1*dchidxiJ*(p.xiJ2 - p.xiJ1)*dfdPi;
+        }
+        return Pi*(1 - dPmdPi);
+    }
+
+    // signed test value at u (jammed counts as negative)
+    scalar Gu(const scalar u) const
+    {
+        bool j;
+        return G(Foam::exp(u), j);
+    }
+
+    // Root in [ua, ub] (sign change) by Newton safeguarded with bisection
+    scalar root(scalar ua, scalar ub, scalar ga) const
+    {
+        scalar u = 0.5*(ua + ub);
+        for (label iter = 0; iter < 200; ++iter)
+        {
+            bool jam;
+            const scalar Pi = Foam::exp(u);
+            const scalar g = G(Pi, jam);
+            if (g == 0)
+            {
+                return u;
+            }
+            if ((g < 0) == (ga < 0))
+            {
+                ua = u;
+                ga = g;
+            }
+            else
+            {
+                ub = u;
+            }
+            if (mag(ub - ua) < 1e-14*max(1, mag(u)))
+            {
+                break;
+            }
+            scalar uNew = 0.5*(ua + ub);
+            if (!jam)
+            {
+                const scalar d = dGdu(Pi);
+                if (d != 0)
+                {
+                    const scalar uN = u - g/d;
+                    if ((uN - ua)*(uN - ub) < 0)
+                    {
+                        uNew = uN;
+                        if (mag(uN - u) < 1e-15*max(1, mag(u)))
+                        {
+                            return uN;
+                        }
+                    }
+                }
+            }
+            u = uNew;
+        }
+        return u;
+    }
+};
+
+} // End anonymous namespace
+
+
+pressureState solvePressure
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const symmTensor& Ec,
+    const scalar nuS,
+    const scalar PiPrev,
+    const bool havePrev,
+    const parameters& p
+)
+{
+    pressureState st{0, 0, p.xiJ1, p.chi0, false, false};
+
+    const scalar magEc = Foam::sqrt(Ec && Ec);
+    const scalar xi = jammingCoordinate(A, Ec);
+    const scalar c0 = (p.alpha == 0) ? 0 : -(nuS/3.0)*p.alpha*(A && E);
+    const scalar c1 = (nuS/3.0)*xi*magEc;
+
+    // Friction fraction f and what follows from it: xiJ, chi, the flags
+    auto setFriction = [&](const scalar f)
+    {
+        st.f = f;
+        st.xiJ = jammingPoint(st.f, p);
+        const scalar raw = contactStiffness(xi, st.xiJ, p.chi0);
+        st.chi = p.limit ? min(raw, p.chiMax) : raw;
+        st.limited = p.limit && raw > p.chiMax;
+        st.jammed = st.chi >= jammedChi;
+    };
+
+    // Fixed friction: chi does not depend on Pi, Pi_model is explicit
+    if (p.fixedFriction)
+    {
+        setFriction(p.fFixed);
+        st.Pi = st.jammed ? c0 : c0 + c1*st.chi;
+        return st;
+    }
+
+    auto finish = [&](const scalar Pi)
+    {
+        st.Pi = Pi;
+        setFriction(frictionFraction(Pi, p.PiStar));
+        return st;
+    };
+
+    // No contact contribution (no compression or xi = 0): Pi = c0 exactly
+    if (c1 == 0)
+    {
+        return finish(c0);
+    }
+
+    const scalar chiAt0 = cappedStiffness(xi, p.xiJ1, p);
+    const scalar chiAt1 = cappedStiffness(xi, p.xiJ2, p);
+
+    // xi < 0 is unphysical (A not positive) but handled: G is then
+    // monotone increasing, one root between the f = 0 and f = 1 values
+    if (c1 < 0)
+    {
+        scalar a = min(c0 + c1*chiAt0, c0 + c1*chiAt1);
+        scalar b = max(c0 + c1*chiAt0, c0 + c1*chiAt1);
+        bool j;
+        pressureFunction pf{c0, c1, xi, p};
+        for (label i = 0; i < 200 && b - a > 1e-15*max(mag(a), mag(b)); ++i)
+        {
+            const scalar m = 0.5*(a + b);
+            (pf.G(m, j) < 0 ? a : b) = m;
+        }
+        return finish(0.5*(a + b));
+    }
+
+    if (chiAt0 >= jammedChi)
+    {
+        // Jammed even without friction (xi >= xiJ1)
+        finish(0);
+        st.jammed = true;
+        return st;
+    }
+
+    const scalar Pm0 = c0 + c1*chiAt0;
+    const bool nonPositiveRoot = (Pm0 <= 0);
+
+    // Bracket for positive roots in u = ln Pi
+    scalar PiHi;
+    if (chiAt1 < jammedChi)
+    {
+        // G(Pm1) >= 0 exactly; the margin keeps it so after rounding
+        PiHi = (c0 + c1*chiAt1)*(1 + 1e-10);
+    }
+    else
+    {
+        // chi diverges at f = fmax < 1: Pi_jam = -PiStar/ln(fmax)
+        const scalar fmax =
+            min((p.xiJ1 - xi)/(p.xiJ1 - p.xiJ2), 1 - 1e-15);
+        PiHi = -p.PiStar/Foam::log(fmax);
+    }
+    // G < 0 strictly below Pm0 > 0 (the margin survives rounding); for
+    // Pm0 <= 0, G > 0 wherever f(Pi) is negligible
+    const scalar PiLo = (Pm0 > 0) ? Pm0*(1 - 1e-10) : 1e-3*p.PiStar;
+
+    pressureFunction pf{c0, c1, xi, p};
+    bool haveBracket = (PiHi > PiLo);
+    const scalar uLo = haveBracket ? Foam::log(PiLo) : 0;
+    const scalar uHi = haveBracket ? Foam::log(PiHi) : 0;
+
+    if (haveBracket && havePrev && PiPrev > 0)
+    {
+        // Nearest root: expand symmetric steps around ln PiPrev
+        const scalar u0 = min(max(Foam::log(PiPrev), uLo), uHi);
+        const scalar g0 = pf.Gu(u0);
+        if (g0 == 0)
+        {
+            return finish(Foam::exp(u0));
+        }
+        scalar uUp = u0, gUp = g0, uDn = u0, gDn = g0;
+        scalar h = 1e-4;
+        while (uUp < uHi || uDn > uLo)
+        {
+            scalar rootUp = -1, rootDn = -1;
+            bool foundUp = false, foundDn = false;
+            if (uUp < uHi)
+            {
+                const scalar u1 = min(uUp + h, uHi);
+                const scalar g1 = pf.Gu(u1);
+                if ((g1 < 0) != (gUp < 0) || g1 == 0)
+                {
+                    rootUp = pf.root(uUp, u1, gUp);
+                    foundUp = true;
+                }
+                uUp = u1;
+                gUp = g1;
+            }
+            if (uDn > uLo)
+            {
+                const scalar u1 = max(uDn - h, uLo);
+                const scalar g1 = pf.Gu(u1);
+                if ((g1 < 0) != (gDn < 0) || g1 == 0)
+                {
+                    rootDn = pf.root(u1, uDn, g1);
+                    foundDn = true;
+                }
+                uDn = u1;
+                gDn = g1;
+            }
+            if (foundUp || foundDn)
+            {
+                scalar u;
+                if (foundUp && foundDn)
+                {
+                    u = (rootUp - u0 <= u0 - rootDn) ? rootUp : rootDn;
+                }
+                else
+                {
+                    u = foundUp ? rootUp : rootDn;
+                }
+                return finish(Foam::exp(u));
+            }
+            // growing steps find a far root fast; the cap (1 % in Pi) keeps
+            // two roots near the fold of an S-curve from sharing one step
+            h = min(2*h, 0.01);
+        }
+        // No positive root: fall through to the non-positive one
+    }
+    else if (!nonPositiveRoot && haveBracket)
+    {
+        // Smallest positive root: scan upwards from PiLo
+        const label n = 200;
+        scalar ua = uLo, ga = pf.Gu(uLo);
+        if (ga == 0)
+        {
+            return finish(PiLo);
+        }
+        for (label i = 1; i <= n; ++i)
+        {
+            const scalar ub = uLo + (uHi - uLo)*i/n;
+            const scalar gb = pf.Gu(ub);
+            if ((gb < 0) != (ga < 0) || gb == 0)
+            {
+                return finish(Foam::exp(pf.root(ua, ub, ga)));
+            }
+            ua = ub;
+            ga = gb;
+        }
+    }
+
+    if (nonPositiveRoot)
+    {
+        return finish(Pm0);
+    }
+
+    // No root with finite chi: shear jammed
+    finish(PiHi);
+    st.jammed = true;
+    return st;
+}
+
+} // End namespace shearThickeningLocal
+} // End namespace Foam

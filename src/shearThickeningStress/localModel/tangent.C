@@ -1,0 +1,118 @@
+/*---------------------------------------------------------------------------*\
+    shearThickeningLocal: the differential (tangent) particle viscosity
+    along the current strain rate (python/shearthickening/tangent.py)
+\*---------------------------------------------------------------------------*/
+
+#include "shearThickeningLocal.H"
+#include <cmath>
+
+namespace Foam
+{
+namespace shearThickeningLocal
+{
+
+scalar stiffnessSlope(const pressureState& st, const scalar xi, const parameters& p)
+{
+    if
+    (
+        p.fixedFriction || st.jammed || st.limited
+     || !(st.Pi > 0) || !(st.f > 0)
+    )
+    {
+        return 0;
+    }
+    const scalar w = 1 - xi/st.xiJ;
+    if (!(w > 1e-100))
+    {
+        return 0;
+    }
+    // chi = chi0 w^-2, w = 1 - xi/xiJ: dchi/dxiJ = -2 chi xi/(w xiJ^2)
+    const scalar dchidxiJ = -2*st.chi/w*xi/sqr(st.xiJ);
+    const scalar dfdPi = st.f*p.PiStar/sqr(st.Pi);
+    return dchidxiJ*(p.xiJ2 - p.xiJ1)*dfdPi;
+}
+
+
+scalar tangentViscosity
+(
+    const symmTensor& A,
+    const symmTensor& E,
+    const symmTensor& Ec,
+    const pressureState& st,
+    const scalar nuS,
+    const parameters& p,
+    const scalar maxGain,
+    const symmTensor& dA
+)
+{
+    const scalar EE = E && E;
+    if (!(EE > VSMALL) || st.jammed)
+    {
+        return 0;
+    }
+    const symmTensor EcQ(closureContract(Ec, A));
+    const scalar EcQE = EcQ && E;
+    const scalar tauSecant =
+        nuS*((p.alpha == 0 ? 0 : p.alpha*(closureContract(E, A) && E)) + st.chi*EcQE);
+
+    // d/ds of nuS s [alpha E:Q(A) + chi Ec:Q(A)]
+    //   = Sigma + nuS [alpha E:Q(dA) + chi Ec:Q(dA)] + nuS dchi Ec:Q(A)
+    scalar dTau = tauSecant;
+    const bool frozen = (dA == symmTensor::zero);
+    if (!frozen)
+    {
+        // E:Q(dA):E and Ec:Q(dA):E without forming Q(dA)
+        dTau += nuS*
+        (
+            p.alpha*(closureContract(E, dA) && E)
+          + st.chi*(closureContract(Ec, dA) && E)
+        );
+    }
+
+    const scalar magEc = Foam::sqrt(Ec && Ec);
+    if (magEc > VSMALL && !st.limited)
+    {
+        const scalar xi = jammingCoordinate(A, Ec);
+        const scalar c1 = (nuS/3.0)*xi*magEc;   // P_chi = dPi_model/dchi
+        const scalar CPi = stiffnessSlope(st, xi, p);
+
+        // chi = chi0 w^-2, w = 1 - xi/xiJ: C_xi = 2 chi/(w xiJ)
+        scalar dxi = 0, CXi = 0, PAdA = 0;
+        if (!frozen)
+        {
+            dxi = -(dA && Ec)/magEc;
+            const scalar w = 1 - xi/st.xiJ;
+            CXi = (w > 1e-100) ? 2*st.chi/(w*st.xiJ) : 0;
+            // Pi_model = (nuS s/3)(-alpha A:E - chi A:Ec), linear in A
+            PAdA = (nuS/3.0)*(-p.alpha*(dA && E) - st.chi*(dA && Ec));
+        }
+        const scalar rhs = st.Pi + PAdA + c1*CXi*dxi;
+
+        scalar dchi = CXi*dxi;
+        if (CPi > 0 && c1 > 0)
+        {
+            // gain = 1/(1 - x), x = P_chi C_Pi >= 0; capped at the fold,
+            // on the middle branch and on overflow (the test catches NaN)
+            const scalar den = 1 - c1*CPi;
+            const scalar gain = (den > 1/maxGain) ? 1/den : maxGain;
+            // C_Pi gain = (gain - 1)/P_chi: finite whatever C_Pi is
+            dchi += (gain - 1)/c1*rhs;
+        }
+        else if (CPi > 0)
+        {
+            // P_chi = 0: Pi does not depend on chi (gain 1)
+            dchi += CPi*rhs;
+        }
+        dTau += nuS*dchi*EcQE;
+    }
+
+    // Overflow next to jamming: fall back to the secant viscosity
+    if (!std::isfinite(dTau))
+    {
+        dTau = tauSecant;
+    }
+    return dTau/(2*EE);
+}
+
+} // End namespace shearThickeningLocal
+} // End namespace Foam

@@ -1,0 +1,157 @@
+/*---------------------------------------------------------------------------*\
+    shearThickening: momentum coupling.  R() and devRhoReff() (OpenFOAM's
+    sign: minus the physical stress), and divDevRhoReff(): the particle
+    stress explicit plus the stabilisation pair, nuStab implicit on one side
+    and explicit on the other (updateStabFlux, stabilisationExplicit)
+    Included by shearThickening.C (template class).
+\*---------------------------------------------------------------------------*/
+
+namespace Foam
+{
+namespace laminarModels
+{
+
+template<class BasicTurbulenceModel>
+tmp<volSymmTensorField> shearThickening<BasicTurbulenceModel>::R() const
+{
+    return tmp<volSymmTensorField>
+    (
+        new volSymmTensorField
+        (
+            IOobject
+            (
+                IOobject::groupName("R", this->alphaRhoPhi_.group()),
+                this->runTime_.timeName(),
+                this->mesh_
+            ),
+            -Sigma_
+        )
+    );
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<volSymmTensorField>
+shearThickening<BasicTurbulenceModel>::devRhoReff() const
+{
+    return tmp<volSymmTensorField>
+    (
+        new volSymmTensorField
+        (
+            IOobject
+            (
+                IOobject::groupName("devRhoReff", this->alphaRhoPhi_.group()),
+                this->runTime_.timeName(),
+                this->mesh_
+            ),
+            this->alpha_*this->rho_
+           *(
+              - dev(Sigma_)
+              - this->nu()*dev(twoSymm(fvc::grad(this->U_)))
+            )
+        )
+    );
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::updateStabFlux
+(
+    const volTensorField& gradU
+)
+{
+    const fvMesh& mesh = this->mesh_;
+    const volVectorField& U = this->U_;
+    if (stencil_ == stabilisationStencil::compact)
+    {
+        stabFlux_ = mesh.magSf()*fvc::snGrad(U);
+    }
+    else
+    {
+        // wide: face-normal gradient interpolated from the model's cell
+        // gradient, the stencil the particle stress sees.  An odd-even
+        // mode of U has no cell gradient, so the implicit side damps it
+        // instead of cancelling it.  Non-coupled boundary faces: compact
+        // snGrad, so the pair cancels exactly there at convergence.
+        stabFlux_ = mesh.Sf() & fvc::interpolate(gradU);
+        surfaceVectorField::Boundary& bf = stabFlux_.boundaryFieldRef();
+        forAll(bf, patchi)
+        {
+            const fvPatchVectorField& Up = U.boundaryField()[patchi];
+            if (!Up.coupled() && !Up.empty())
+            {
+                bf[patchi] = mesh.magSf().boundaryField()[patchi]*Up.snGrad();
+            }
+        }
+    }
+    stabFluxValid_ = true;
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<volVectorField> shearThickening<BasicTurbulenceModel>::stabilisationExplicit
+(
+    const surfaceScalarField& nuPf,
+    const volVectorField& U
+) const
+{
+    // From the state of the last stress update (U, its boundary values and
+    // gradient), like Sigma: the momentum equation then sees
+    // Sigma(U_old) + nuStab (grad U - grad U_old), a linearisation about
+    // the state the stress was evaluated at.  A wall velocity changed since
+    // (a reversal through a table) acts through the implicit side at once
+    // instead of being cancelled by a gradient that already contains it.
+    if (!stabFluxValid_)
+    {
+        const_cast<shearThickening<BasicTurbulenceModel>&>(*this)
+            .updateStabFlux(velocityGradient());
+    }
+    return fvc::surfaceIntegrate(nuPf*stabFlux_);
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<fvVectorMatrix>
+shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
+{
+    // nuStab (times the stabilisation factor) implicit on one side
+    // (compact) and explicit on the other (stabilisationStencil)
+    const surfaceScalarField nuPf
+    (
+        stabilisation_*fvc::interpolate(this->alpha_*this->rho_*nuStab_)
+    );
+    return
+    (
+      - fvc::div(this->alpha_*this->rho_*dev(Sigma_), "div(Sigma)")
+      - fvc::div((this->alpha_*this->rho_*this->nuEff())*dev2(T(fvc::grad(U))))
+      - fvm::laplacian(this->alpha_*this->rho_*this->nuEff(), U)
+      - fvm::laplacian(nuPf, U)
+      + stabilisationExplicit(nuPf, U)
+    );
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<fvVectorMatrix>
+shearThickening<BasicTurbulenceModel>::divDevRhoReff
+(
+    const volScalarField& rho,
+    volVectorField& U
+) const
+{
+    const surfaceScalarField nuPf
+    (
+        stabilisation_*fvc::interpolate(this->alpha_*rho*nuStab_)
+    );
+    return
+    (
+      - fvc::div(this->alpha_*rho*dev(Sigma_), "div(Sigma)")
+      - fvc::div((this->alpha_*rho*this->nuEff())*dev2(T(fvc::grad(U))))
+      - fvm::laplacian(this->alpha_*rho*this->nuEff(), U)
+      - fvm::laplacian(nuPf, U)
+      + stabilisationExplicit(nuPf, U)
+    );
+}
+
+} // End namespace laminarModels
+} // End namespace Foam

@@ -1,0 +1,290 @@
+/*---------------------------------------------------------------------------*\
+    shearThickening: the per-cell update of correct().  Step 1: the local
+    microstructure update over the step with L frozen (advanceLocal, with
+    the accuracy guard of backward Euler, checkImplicitStep).  Step 3: the
+    stress, Pi and diagnostics in cells and on boundary faces
+    (evaluatePoint, evaluateStress, updateStress).
+    Included by shearThickening.C (template class).
+\*---------------------------------------------------------------------------*/
+
+namespace Foam
+{
+namespace laminarModels
+{
+
+// * * * * * * * * * * * * * Step 1: microstructure * * * * * * * * * * * * //
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::checkImplicitStep
+(
+    const volTensorField& gradU,
+    const scalar dt
+) const
+{
+    const Time& runTime = this->runTime_;
+
+    // Backward Euler's error in eta_r is about beta*gammaDot*dt/2 (first
+    // order in the strain per step): stop rather than lose it silently
+    scalar worst = -1;
+    label worstCell = -1;
+    forAll(gradU, celli)
+    {
+        const symmTensor E(symm(gradU[celli]));
+        const scalar s = params_.beta*Foam::sqrt(2*(E && E))*dt;
+        if (s > worst)
+        {
+            worst = s;
+            worstCell = celli;
+        }
+    }
+    scalar worstAll = worst;
+    reduce(worstAll, maxOp<scalar>());
+    if (worstAll > implicitMaxStrainStep_)
+    {
+        FatalErrorInFunction
+            << "Implicit integration step too large at cell "
+            << (worst == worstAll ? worstCell : -1)
+            << (Pstream::parRun() && worst != worstAll
+                ? " (of another processor)" : "")
+            << ": beta*gammaDot*deltaT = " << worstAll
+            << " > implicitMaxStrainStep = " << implicitMaxStrainStep_
+            << " (expected first-order error in eta_r about "
+            << 50*worstAll << " %) at time " << runTime.timeName() << nl
+            << "    Use 'integration exact;' (exact for any step),"
+            << " a smaller deltaT (<= "
+            << dt*implicitMaxStrainStep_/worstAll
+            << "), or raise implicitMaxStrainStep" << exit(FatalError);
+    }
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::advanceLocal
+(
+    const volTensorField& gradU,
+    const scalar dt,
+    DimensionedField<symmTensor, volMesh>& nnLocal,
+    DimensionedField<symmTensor, volMesh>& dAds
+) const
+{
+    using namespace shearThickeningLocal;
+
+    const volSymmTensorField& nn0 = nn_.oldTime();
+    const bool exact = (integration_ == integrationMethod::exact);
+    const bool consistent = (tangent_ == tangentType::consistent);
+    if (!exact)
+    {
+        checkImplicitStep(gradU, dt);
+    }
+    forAll(nnLocal, celli)
+    {
+        const tensor L(gradU[celli].T());
+        symmTensor* d = consistent ? &dAds[celli] : nullptr;
+        nnLocal[celli] =
+            exact
+          ? advanceExact(nn0[celli], L, dt, params_, d)
+          : advanceImplicit(nn0[celli], L, dt, params_, d);
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Step 3: stress * * * * * * * * * * * * * * //
+
+template<class BasicTurbulenceModel>
+bool shearThickening<BasicTurbulenceModel>::evaluatePoint
+(
+    const symmTensor& A,
+    const tensor& L,
+    const scalar nuS,
+    const scalar PiPrev,
+    const bool havePrev,
+    const symmTensor& dAds,
+    symmTensor& Sigma,
+    scalar& Pi,
+    scalar& xi,
+    scalar& f,
+    scalar& chi,
+    scalar& nuP,
+    scalar& nuStab,
+    bool& limited
+) const
+{
+    using namespace shearThickeningLocal;
+
+    const symmTensor E(symm(L));
+    symmTensor Ec, Ee;
+    splitE(E, params_.emptyAxis, Ec, Ee);
+    xi = jammingCoordinate(A, Ec);
+
+    const pressureState st =
+        solvePressure(A, E, Ec, nuS, PiPrev, havePrev, params_);
+    Pi = st.Pi;
+    f = st.f;
+    limited = st.limited;
+    if (st.jammed)
+    {
+        chi = 0;
+        Sigma = Zero;
+        nuP = 0;
+        nuStab = 0;
+        return false;
+    }
+    chi = st.chi;
+    Sigma = particleStress(A, E, Ec, chi, nuS, params_);
+
+    const scalar EE = E && E;
+    nuP = EE > VSMALL ? max((Sigma && E)/(2*EE), 0) : 0;
+    nuStab = max
+    (
+        nuP,
+        tangentViscosity(A, E, Ec, st, nuS, params_, maxTangentGain_, dAds)
+    );
+    return true;
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::evaluateStress
+(
+    const volTensorField& gradU,
+    const DimensionedField<symmTensor, volMesh>& dAds,
+    const bool havePrev
+)
+{
+    using namespace shearThickeningLocal;
+
+    const Time& runTime = this->runTime_;
+    tmp<volScalarField> tnu(this->nu());
+    const volScalarField& nu = tnu();
+
+    const volScalarField& Pi0 = Pi_.oldTime();
+    label nLimited = 0;
+
+    auto jammedError = [&](const word& where, const label i, const scalar xi)
+    {
+        FatalErrorInFunction
+            << "Shear jammed at " << where << ' ' << i
+            << ": xi = " << xi << " has no self-consistent particle pressure"
+            << " with finite contact stiffness (xiJ1 = " << params_.xiJ1
+            << ", xiJ2 = " << params_.xiJ2 << ") at time "
+            << runTime.timeName() << nl
+            << "    Use 'jamming limit; chiMax <value>;' to cap chi"
+            << exit(FatalError);
+    };
+
+    forAll(nn_, celli)
+    {
+        scalar Pi, xi, f, chi, nuP, nuStab;
+        symmTensor S;
+        bool limited;
+        const bool ok = evaluatePoint
+        (
+            nn_[celli], gradU[celli].T(), nu[celli], Pi0[celli], havePrev,
+            dAds[celli], S, Pi, xi, f, chi, nuP, nuStab, limited
+        );
+        if (!ok)
+        {
+            jammedError("cell", celli, xi);
+        }
+        Sigma_[celli] = S;
+        Pi_[celli] = Pi;
+        xi_[celli] = xi;
+        f_[celli] = f;
+        chi_[celli] = chi;
+        nuP_[celli] = nuP;
+        nuStab_[celli] = nuStab;
+        jammed_[celli] = limited ? 1 : 0;
+        nLimited += limited;
+    }
+
+    forAll(this->mesh_.boundary(), patchi)
+    {
+        if (Sigma_.boundaryField()[patchi].coupled())
+        {
+            continue;
+        }
+        const fvPatchSymmTensorField& nnp = nn_.boundaryField()[patchi];
+        const fvPatchTensorField& gUp = gradU.boundaryField()[patchi];
+        const fvPatchScalarField& nup = nu.boundaryField()[patchi];
+        const fvPatchScalarField& Pi0p = Pi0.boundaryField()[patchi];
+        // faces take the sensitivity of their cells
+        const labelUList& faceCells = this->mesh_.boundary()[patchi].faceCells();
+
+        forAll(nnp, facei)
+        {
+            scalar Pi, xi, f, chi, nuP, nuStab;
+            symmTensor S;
+            bool limited;
+            const bool ok = evaluatePoint
+            (
+                nnp[facei], gUp[facei].T(), nup[facei], Pi0p[facei],
+                havePrev, dAds[faceCells[facei]],
+                S, Pi, xi, f, chi, nuP, nuStab, limited
+            );
+            if (!ok)
+            {
+                jammedError
+                (
+                    "face of patch " + this->mesh_.boundary()[patchi].name(),
+                    facei,
+                    xi
+                );
+            }
+            Sigma_.boundaryFieldRef()[patchi][facei] = S;
+            Pi_.boundaryFieldRef()[patchi][facei] = Pi;
+            xi_.boundaryFieldRef()[patchi][facei] = xi;
+            f_.boundaryFieldRef()[patchi][facei] = f;
+            chi_.boundaryFieldRef()[patchi][facei] = chi;
+            nuP_.boundaryFieldRef()[patchi][facei] = nuP;
+            nuStab_.boundaryFieldRef()[patchi][facei] = nuStab;
+            jammed_.boundaryFieldRef()[patchi][facei] = limited ? 1 : 0;
+        }
+    }
+
+    // Coupled patches (cyclic, processor) from the neighbouring cells
+    Sigma_.correctBoundaryConditions();
+    Pi_.correctBoundaryConditions();
+    xi_.correctBoundaryConditions();
+    f_.correctBoundaryConditions();
+    chi_.correctBoundaryConditions();
+    nuP_.correctBoundaryConditions();
+    nuStab_.correctBoundaryConditions();
+    jammed_.correctBoundaryConditions();
+
+    updateStabFlux(gradU);
+
+    if (params_.limit)
+    {
+        reduce(nLimited, sumOp<label>());
+        Info<< "shearThickening: chi limited to chiMax in " << nLimited
+            << " cells" << endl;
+    }
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::updateStress()
+{
+    // The branch as in correct(): from the old-time Pi if it was read
+    updateStress(PiRead_);
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::updateStress
+(
+    const bool continueBranch
+)
+{
+    tmp<volTensorField> tgradU(velocityGradient());
+    const DimensionedField<symmTensor, volMesh> frozen
+    (
+        IOobject("dnnds", this->runTime_.timeName(), this->mesh_),
+        this->mesh_,
+        dimensionedSymmTensor(dimless, Zero)
+    );
+    evaluateStress(tgradU(), frozen, continueBranch);
+}
+
+} // End namespace laminarModels
+} // End namespace Foam

@@ -1,0 +1,59 @@
+/*---------------------------------------------------------------------------*\
+    shearThickening: the velocity gradient seen by the model
+    (velocityGradient fluxConsistent | cellCentred)
+    Included by shearThickening.C (template class).
+\*---------------------------------------------------------------------------*/
+
+namespace Foam
+{
+namespace laminarModels
+{
+
+template<class BasicTurbulenceModel>
+tmp<volTensorField>
+shearThickening<BasicTurbulenceModel>::velocityGradient() const
+{
+    const volVectorField& U = this->U_;
+    if (gradient_ == velocityGradientType::cellCentred)
+    {
+        return fvc::grad(U);
+    }
+
+    // Face velocity: tangential part interpolated, normal part from phi
+    const fvMesh& mesh = this->mesh_;
+    const surfaceVectorField nf(mesh.Sf()/mesh.magSf());
+    surfaceVectorField Uf(fvc::interpolate(U));
+    surfaceScalarField Un(this->phi_/mesh.magSf());
+    Un.setOriented();   // a driver's phi may be built unoriented
+    Uf += nf*(Un - (nf & Uf));
+
+    tmp<volTensorField> tgrad
+    (
+        fv::gaussGrad<vector>::gradf(Uf, "grad(" + U.name() + ')')
+    );
+    volTensorField& grad = tgrad.ref();
+
+    // Boundary faces: as Gauss (snGrad for dU/dn) but for the tangential
+    // part only; d(U.n)/dn from snGrad would bring back the spurious
+    // normal component of the cell value
+    volTensorField::Boundary& gbf = grad.boundaryFieldRef();
+    forAll(gbf, patchi)
+    {
+        const fvPatchVectorField& Up = U.boundaryField()[patchi];
+        if (Up.coupled() || Up.empty())
+        {
+            continue;
+        }
+        const vectorField n
+        (
+            mesh.Sf().boundaryField()[patchi]/mesh.magSf().boundaryField()[patchi]
+        );
+        vectorField corr(Up.snGrad() - (n & gbf[patchi]));
+        corr -= n*(n & corr);
+        gbf[patchi] += n*corr;
+    }
+    return tgrad;
+}
+
+} // End namespace laminarModels
+} // End namespace Foam
