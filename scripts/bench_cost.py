@@ -14,6 +14,11 @@ own initial field) differ:
   ST implicit        integration implicit (backward Euler)
   ST advection off   no transport solve for nn
   ST writeFields all Sigma xi f chi nuP nuStab jammed also written
+  ST illPosed off    without the ill-posedness diagnostic (the default runs
+                     it at each of the first 10 steps, then every 10)
+  ST illPosed every step  illPosedCheck 1: the diagnostic's cost per check,
+                     so the cost when it runs every 10 steps is
+                     (every step - off)/10 on top of off
 
 Each variant is run REPEAT times, interleaved, and the median is reported.
 Nothing is subtracted: the solver time is pimpleFoam's final ExecutionTime
@@ -67,6 +72,12 @@ VARIANTS = [
      "shearThickeningCoeffs {" + COEFFS_ST.format(
          integ="exact", adv="on",
          fields="Sigma xi f chi nuP nuStab jammed") + "}"),
+    ("ST illPosed off", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on", fields="") + " illPosed off; }"),
+    ("ST illPosed every step", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on", fields="") + " illPosedCheck 1; }"),
 ]
 
 
@@ -277,6 +288,10 @@ def main():
     st = ref["ST exact"]["ratio_vs_Maxwell"]
     print(f"goal: ST exact <= 1.5x Maxwell per step: {st:.2f}x "
           f"({'met' if st <= 1.5 else 'NOT met'})")
+    off, every = ref["ST illPosed off"]["solver_cpu_s"], ref["ST illPosed every step"]["solver_cpu_s"]
+    per10 = 1 + (every - off)/10/off
+    print(f"ill-posedness diagnostic: every step {every/off:.3f}x, so every 10 steps {per10:.3f}x "
+          f"the model without it (goal <= 1.05x: {'met' if per10 <= 1.05 else 'NOT met'})")
     print(f"CSV: {out}")
 
 

@@ -251,6 +251,7 @@ int main(int argc, char *argv[])
             model.nn().primitiveFieldRef() = Ass;
             model.nn().correctBoundaryConditions();
             setVelocity(L);
+            model.initialiseXi(true);   // regularised: the steady xi
             model.updateStress(segi > 0);
             strain += strainRate(L)*segments[segi].first();
             writeRow(L);
@@ -267,6 +268,10 @@ int main(int argc, char *argv[])
     {
         const tensor& L = segments[segmentOf(step0 + 1)].second();
         setVelocity(L);
+        if (step0 == 0 && !model.xiRead())
+        {
+            model.initialiseXi(true);   // regularised: xi_inst under this L
+        }
         model.updateStress();
         writeRow(L);
     }

@@ -1,5 +1,5 @@
 /*---------------------------------------------------------------------------*\
-    shearThickeningLocal: small dense linear algebra (n <= 7): the matrix
+    shearThickeningLocal: small dense linear algebra (n <= 8 for expm, 7 for LU): the matrix
     exponential, its augmented 6x6 form for the exact update, LU solve
 \*---------------------------------------------------------------------------*/
 
@@ -57,7 +57,7 @@ void expm(const scalar* X, scalar* expX, const label n)
     scalar scale;
     scalingAndDegree(nrm, sq, scale, degree);
 
-    scalar Y[49], R[49], T[49];
+    scalar Y[64], R[64], T[64];
     for (label k = 0; k < n*n; ++k)
     {
         Y[k] = X[k]*scale;

@@ -13,7 +13,7 @@ namespace shearThickeningLocal
 
 // * * * * * * * * * * * * * * * Eigen-split of E  * * * * * * * * * * * * //
 
-void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee)
+void eigenDecompose(const symmTensor& E, scalar lambda[3], tensor& V)
 {
     // Cyclic Jacobi: each rotation zeroes one off-diagonal entry; converges
     // quadratically and handles repeated eigenvalues without special cases
@@ -79,19 +79,34 @@ void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee)
         }
     }
 
+    for (label k = 0; k < 3; ++k)
+    {
+        lambda[k] = a[k][k];
+        for (label i = 0; i < 3; ++i)
+        {
+            V(k, i) = v[i][k];
+        }
+    }
+}
+
+
+void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee)
+{
+    scalar lambda[3];
+    tensor V;
+    eigenDecompose(E, lambda, V);
     Ec = Zero;
     Ee = Zero;
     for (label k = 0; k < 3; ++k)
     {
-        const vector e(v[0][k], v[1][k], v[2][k]);
-        const symmTensor ee(sqr(e));
-        if (a[k][k] < 0)
+        const symmTensor ee(sqr(vector(V(k, 0), V(k, 1), V(k, 2))));
+        if (lambda[k] < 0)
         {
-            Ec += a[k][k]*ee;
+            Ec += lambda[k]*ee;
         }
-        else if (a[k][k] > 0)
+        else if (lambda[k] > 0)
         {
-            Ee += a[k][k]*ee;
+            Ee += lambda[k]*ee;
         }
     }
 }

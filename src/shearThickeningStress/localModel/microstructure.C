@@ -194,7 +194,7 @@ symmTensor steadyMicrostructure(const tensor& L, const parameters& p)
 
 scalar steadyShearXi(const scalar beta, const scalar phiV)
 {
-    parameters p{0, 0, beta, phiV, 1, 1, 0.5, false, 0, -1, false, 0};
+    parameters p{0, 0, beta, phiV, 1, 1, 0.5, false, 0, -1, false, 0, 0, 0};
     tensor L(Zero);
     L.xy() = 1;
     const symmTensor A(steadyMicrostructure(L, p));

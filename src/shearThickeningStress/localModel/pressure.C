@@ -113,15 +113,19 @@ pressureState solvePressure
     const scalar nuS,
     const scalar PiPrev,
     const bool havePrev,
-    const parameters& p
+    const parameters& p,
+    const scalar* xiState
 )
 {
     pressureState st{0, 0, p.xiJ1, p.chi0, false, false};
 
     const scalar magEc = Foam::sqrt(Ec && Ec);
-    const scalar xi = jammingCoordinate(A, Ec);
+    // The regularised model's state xi enters chi; Pi = -tr(Sigma)/3 keeps
+    // -A:Ec (= xi_inst |Ec|) in front of chi either way
+    const scalar xi = xiState ? *xiState : jammingCoordinate(A, Ec);
     const scalar c0 = (p.alpha == 0) ? 0 : -(nuS/3.0)*p.alpha*(A && E);
-    const scalar c1 = (nuS/3.0)*xi*magEc;
+    const scalar c1 =
+        xiState ? -(nuS/3.0)*(A && Ec) : (nuS/3.0)*xi*magEc;
 
     // Friction fraction f and what follows from it: xiJ, chi, the flags
     auto setFriction = [&](const scalar f)

@@ -19,6 +19,10 @@
                           in the inner loop of the pressure solve)
       pressure.C          the self-consistent Pi solve (pressure.py)
       tangent.C           tangent viscosity (tangent.py)
+      xiRelaxation.C      the regularised model's exact (A, xi) update
+      modeStiffness.C     stress tangent at frozen state and the smallest
+                          mode stiffness: the ill-posedness diagnostic
+                          (tangent.py)
       microstructure.C    M(L), s(L), exact and backward-Euler updates,
                           steady state (microstructure.py)
       dense.C             matrix exponential and LU solve for n <= 7
@@ -51,6 +55,9 @@ struct parameters
                         // this axis out of plane (closed-form 2x2 split)
     bool fixedFriction; // f = fFixed whatever Pi: no pressure solve
     scalar fFixed;
+    scalar gammaXi;     // regularised model: strain scale of the xi
+                        // relaxation; 0: the published model
+    scalar ell;         // regularised model: length of the gradient term
 };
 
 // Returned by contactStiffness when xi >= xiJ (jammed).  A finite sentinel,
@@ -66,6 +73,10 @@ typedef scalar Vec6[6];
 
 //- B:Q(A), the closed form of B:<nnnn> (Hinch & Leal); B symmetric
 inline symmTensor closureContract(const symmTensor& B, const symmTensor& A);
+
+//- Eigenvalues lambda[k] and unit eigenvectors (rows of V) of E by cyclic
+//  Jacobi rotations (exact for E = 0 and repeated eigenvalues)
+void eigenDecompose(const symmTensor& E, scalar lambda[3], tensor& V);
 
 //- Split E into compressive (Ec <= 0) and extensional (Ee >= 0) parts
 //  through a Jacobi eigen-decomposition (exact for E = 0 and repeated
@@ -150,7 +161,8 @@ pressureState solvePressure
     const scalar nuS,
     const scalar PiPrev,
     const bool havePrev,
-    const parameters& p
+    const parameters& p,
+    const scalar* xiState = nullptr
 );
 
 
@@ -183,7 +195,80 @@ scalar tangentViscosity
     const scalar nuS,
     const parameters& p,
     const scalar maxGain,
-    const symmTensor& dA = symmTensor::zero
+    const symmTensor& dA = symmTensor::zero,
+    const scalar* xiState = nullptr
+);
+
+
+// * * * * * * * * * * * * * * * xiRelaxation.C  * * * * * * * * * * * * * //
+
+//- Regularised model (p.gammaXi > 0): xi is a state relaxing to
+//  xi_inst = -A:Ec/|Ec| over the strain gammaXi,
+//      dxi/dt = r (xi_inst - xi),  r = gammaDot/gammaXi, gammaDot = sqrt(2 E:E)
+//  (the gradient term r ell^2 lap(xi) is the transport step's).  For a
+//  frozen L, xi_inst is linear in A, so [a, xi] is a linear system: the
+//  exact update over dt is the exponential of the augmented 8x8 matrix
+//  [[M, 0, s], [r c, -r, 0], [0, 0, 0]].  At E = 0, r = 0 and xi stays.
+//  Returns A (as advanceExact, with dAds likewise) and sets xi.
+symmTensor advanceExactXi
+(
+    const symmTensor& A0,
+    const scalar xi0,
+    const tensor& L,
+    const scalar dt,
+    const parameters& p,
+    scalar& xi,
+    symmTensor* dAds = nullptr
+);
+
+//- The relaxation rate r = gammaDot/gammaXi for the strain rate E
+scalar xiRelaxationRate(const symmTensor& E, const parameters& p);
+
+
+// * * * * * * * * * * * * * * * modeStiffness.C * * * * * * * * * * * * * //
+
+//- The perturbation modes u exp(i k.x) a mesh can carry: the axes a
+//  wavevector k may use (kAxis: directions along which the mesh has more
+//  than one cell) and the solved velocity components (uAxis)
+struct modeSpace
+{
+    bool kAxis[3];
+    bool uAxis[3];
+};
+
+//- Frozen state of a point: A, E, the solved pressure state and the xi that
+//  enters chi (the regularised model's state when xiState, else xi_inst)
+struct frozenState
+{
+    symmTensor A;
+    symmTensor E;
+    symmTensor Ec;
+    pressureState st;
+    scalar xi;
+    bool xiState;
+    scalar nuS;
+};
+
+//- Smallest mode stiffness Q = dE : dSigma/dE : dE, dE = sym(u k^T), over
+//  unit k and unit u perpendicular to k in the mode space, at frozen A (and
+//  frozen xi when xiState): the stress tangent of the total stress
+//  (particles + solvent 2 nuS E) with Pi self-consistent, in closed form.
+//  Where an eigenvalue of E is zero (simple shear in 3D: the vorticity
+//  axis) the eigen-split has a kink; both one-sided tangents (that
+//  eigenvalue counted compressive or extensional) are searched, each over
+//  all modes (Q is even in dE, and one of +-dE lies on either branch).
+//  k and u in the plane of a 2D mesh: the exact minimum of a 2x2 form;
+//  otherwise a search over k (grid plus pattern refinement) with the exact
+//  minimum over u for each k.  GREAT where there is no mode, E = 0 or the
+//  state is jammed.  exact = false: the search may stop at the first
+//  negative value on its grid (the sign is then certain, the value an upper
+//  bound of the minimum); a positive result is always the refined minimum.
+scalar minModeStiffness
+(
+    const frozenState& fs,
+    const parameters& p,
+    const modeSpace& modes,
+    const bool exact = true
 );
 
 
@@ -240,7 +325,7 @@ scalar steadyShearXi(const scalar beta, const scalar phiV);
 
 // * * * * * * * * * * * * * * * * * dense.C  * * * * * * * * * * * * * * * //
 
-//- exp(X) for a dense n x n matrix (n <= 7), scaling and squaring with
+//- exp(X) for a dense n x n matrix (n <= 8), scaling and squaring with
 //  a Taylor polynomial of degree <= 12 chosen from the scaled 1-norm (first
 //  neglected term below 1e-16); X and result row-major n*n
 void expm(const scalar* X, scalar* expX, const label n);

@@ -42,7 +42,8 @@ scalar tangentViscosity
     const scalar nuS,
     const parameters& p,
     const scalar maxGain,
-    const symmTensor& dA
+    const symmTensor& dA,
+    const scalar* xiState
 )
 {
     const scalar EE = E && E;
@@ -72,15 +73,17 @@ scalar tangentViscosity
     const scalar magEc = Foam::sqrt(Ec && Ec);
     if (magEc > VSMALL && !st.limited)
     {
-        const scalar xi = jammingCoordinate(A, Ec);
-        const scalar c1 = (nuS/3.0)*xi*magEc;   // P_chi = dPi_model/dchi
+        // the regularised model's xi is a state: it does not follow dA
+        const scalar xi = xiState ? *xiState : jammingCoordinate(A, Ec);
+        const scalar c1 =                       // P_chi = dPi_model/dchi
+            xiState ? -(nuS/3.0)*(A && Ec) : (nuS/3.0)*xi*magEc;
         const scalar CPi = stiffnessSlope(st, xi, p);
 
         // chi = chi0 w^-2, w = 1 - xi/xiJ: C_xi = 2 chi/(w xiJ)
         scalar dxi = 0, CXi = 0, PAdA = 0;
         if (!frozen)
         {
-            dxi = -(dA && Ec)/magEc;
+            dxi = xiState ? 0 : -(dA && Ec)/magEc;
             const scalar w = 1 - xi/st.xiJ;
             CXi = (w > 1e-100) ? 2*st.chi/(w*st.xiJ) : 0;
             // Pi_model = (nuS s/3)(-alpha A:E - chi A:Ec), linear in A

@@ -6,6 +6,8 @@
       shearThickeningVelocityGradient.C  L seen by the model
       shearThickeningUpdate.C            steps 1 and 3 of correct() per cell
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
+      shearThickeningWellPosedness.C     the ill-posedness diagnostic
+      shearThickeningRegularisation.C    the regularised model's xi
 \*---------------------------------------------------------------------------*/
 
 #include "shearThickening.H"
@@ -18,6 +20,8 @@
 #include "shearThickeningVelocityGradient.C"
 #include "shearThickeningUpdate.C"
 #include "shearThickeningCoupling.C"
+#include "shearThickeningWellPosedness.C"
+#include "shearThickeningRegularisation.C"
 
 namespace Foam
 {
@@ -55,6 +59,13 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     implicitMaxStrainStep_(0.02),
     planar_(planarMode::automatic),
     friction_(frictionModel::pressure),
+    regularisation_(regularisationType::none),
+    xiRead_(false),
+    xiSet_(false),
+    illPosed_(illPosedPolicy::warn),
+    illPosedCheck_(10),
+    modes_(),
+    illPosedWarned_(false),
     nn_
     (
         IOobject
@@ -88,12 +99,25 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         this->mesh_,
         dimensionedSymmTensor(sqr(dimVelocity), Zero)
     ),
-    xi_(diagnosticIO("xi", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
+    xi_
+    (
+        diagnosticIO("xi", this->mesh_),
+        this->mesh_,
+        dimensionedScalar(dimless, Zero),
+        xiPatchType(this->coeffDict())
+    ),
     f_(diagnosticIO("f", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
     chi_(diagnosticIO("chi", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
     nuP_(diagnosticIO("nuP", this->mesh_), this->mesh_, dimensionedScalar(dimViscosity, Zero)),
     nuStab_(diagnosticIO("nuStab", this->mesh_), this->mesh_, dimensionedScalar(dimViscosity, Zero)),
     jammed_(diagnosticIO("jammed", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
+    wellPosed_(diagnosticIO("wellPosed", this->mesh_), this->mesh_, dimensionedScalar("one", dimless, 1)),
+    modeStiffness_
+    (
+        diagnosticIO("modeStiffness", this->mesh_),
+        this->mesh_,
+        dimensionedScalar("great", dimViscosity, GREAT)
+    ),
     stabFlux_
     (
         diagnosticIO("stabFlux", this->mesh_),
@@ -117,6 +141,23 @@ shearThickening<BasicTurbulenceModel>::shearThickening
 
     readCoeffs();
 
+    // Regularised model: xi is state, read if present (else xi_inst at
+    // validate())
+    if (regularised())
+    {
+        IOobject xiIO
+        (
+            xi_.name(), this->runTime_.timeName(), this->mesh_,
+            IOobject::MUST_READ, IOobject::NO_WRITE, false
+        );
+        xiRead_ = xiIO.typeHeaderOk<volScalarField>(true);
+        if (xiRead_)
+        {
+            xi_ == volScalarField(xiIO, this->mesh_);
+        }
+        xi_.oldTime();
+    }
+
     if (type == typeName)
     {
         this->printCoeffs(type);
@@ -131,6 +172,9 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " planar " << planarModeNames[planar_]
             << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
             << " friction " << frictionModelNames[friction_]
+            << " regularisation " << regularisationTypeNames[regularisation_]
+            << (regularised() && xiRead_ ? " (xi read)" : "")
+            << " illPosed " << illPosedPolicyNames[illPosed_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
     }
@@ -165,6 +209,7 @@ template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::correct()
 {
     laminarModel<BasicTurbulenceModel>::correct();
+    initialiseXi();
 
     const Time& runTime = this->runTime_;
     if (firstTimeIndex_ < 0)
@@ -193,7 +238,14 @@ void shearThickening<BasicTurbulenceModel>::correct()
         this->mesh_,
         dimensionedSymmTensor(dimless, Zero)
     );
-    advanceLocal(gradU, dt, nnLocal, dAds);
+    // regularised: xi over the step, L frozen
+    DimensionedField<scalar, volMesh> xiLocal
+    (
+        IOobject("xiLocal", runTime.timeName(), this->mesh_),
+        this->mesh_,
+        dimensionedScalar(dimless, Zero)
+    );
+    advanceLocal(gradU, dt, nnLocal, dAds, xiLocal);
 
     // 2. Advection, split after the local step: (nn - nnLocal)/dt
     //    + div(phi nn) - nn div(phi) = 0, backward Euler over the step
@@ -218,8 +270,26 @@ void shearThickening<BasicTurbulenceModel>::correct()
         nn_.correctBoundaryConditions();
     }
 
+    if (regularised())
+    {
+        transportXi(gradU, xiLocal);
+    }
+
     // 3. Stress in cells and on non-coupled boundary faces
     evaluateStress(gradU, dAds, havePrev);
+
+    // 4. The ill-posedness diagnostic at steps 1, 2, 4, 8, ... below
+    //    illPosedCheck (a start-up is where thickening first appears), then
+    //    every illPosedCheck steps
+    const label n = runTime.timeIndex() - firstTimeIndex_ + 1;
+    if
+    (
+        illPosed_ != illPosedPolicy::off
+     && (((n & (n - 1)) == 0 && n < illPosedCheck_) || n % illPosedCheck_ == 0)
+    )
+    {
+        checkWellPosedness(gradU);
+    }
 }
 
 } // End namespace laminarModels

@@ -97,9 +97,31 @@ Usage (constant/turbulenceProperties)
             stabilisationStencil wide;       // | compact (optional)
             maxTangentGain 100;  // cap on the pressure gain in nu_d (fold
                                  // of an S-curve); optional, >= 1
-            writeFields (Sigma xi f chi nuP nuStab jammed);   // optional
+            regularisation none; // none | xiRelaxation (then gammaXi, ell):
+                                 // xi a state relaxing over the strain
+                                 // gammaXi, gradient term of length ell
+            illPosed    warn;    // warn | stop | off: count the cells whose
+            illPosedCheck 10;    // frozen-state mode stiffness is negative,
+                                 // every 10 steps (and at steps 1, 2, 4,
+                                 // 8) (optional)
+            writeFields (Sigma xi f chi nuP nuStab jammed wellPosed
+                         modeStiffness);   // optional
         }
     }
+
+    Ill-posedness diagnostic (shearThickeningWellPosedness.C): at frozen
+    state a velocity mode u exp(i k.x) is damped only if its mode stiffness
+    Q = dE:dSigma/dE:dE (dE = sym(u k^T)) is positive; where some mode the
+    mesh can carry has Q < 0 the equations have lost ellipticity there and
+    grid-scale modes grow (README, Well-posedness).  At steps 1, 2, 4, 8 ...
+    below illPosedCheck, then every illPosedCheck steps, the smallest Q of
+    each cell is evaluated
+    (shearThickeningLocal::minModeStiffness) and the count logged; warn
+    (default): a warning the first time and a log line at every check
+    that finds any; stop: a fatal error naming the cell, the time and Q.
+    Modes: wavevectors along the mesh directions with more than one layer
+    of cells (all non-empty directions on a one-cell mesh), velocities in
+    the solved components.
 \*---------------------------------------------------------------------------*/
 
 #ifndef shearThickening_H
@@ -128,6 +150,8 @@ public:
     enum class stabilisationStencil { wide, compact };
     enum class planarMode { automatic, yes, no };
     enum class frictionModel { pressure, fixed };
+    enum class illPosedPolicy { warn, stop, off };
+    enum class regularisationType { none, xiRelaxation };
 
     static const Enum<jammingPolicy> jammingPolicyNames;
     static const Enum<integrationMethod> integrationMethodNames;
@@ -136,6 +160,8 @@ public:
     static const Enum<stabilisationStencil> stabilisationStencilNames;
     static const Enum<planarMode> planarModeNames;
     static const Enum<frictionModel> frictionModelNames;
+    static const Enum<illPosedPolicy> illPosedPolicyNames;
+    static const Enum<regularisationType> regularisationTypeNames;
 
 protected:
 
@@ -152,6 +178,13 @@ protected:
     scalar implicitMaxStrainStep_;   // bound on beta*gammaDot*dt (implicit)
     planarMode planar_;              // 2x2 split of E on 2D meshes
     frictionModel friction_;         // self-consistent or fixed f
+    regularisationType regularisation_;  // none: the published model
+    bool xiRead_;                    // regularised: xi read at the start
+    bool xiSet_;                     // ... or set to xi_inst since
+    illPosedPolicy illPosed_;        // ill-posedness diagnostic
+    label illPosedCheck_;            // ... every so many steps
+    shearThickeningLocal::modeSpace modes_;  // modes the mesh can carry
+    bool illPosedWarned_;            // the warning header given once
 
     // State
     volSymmTensorField nn_;
@@ -167,6 +200,8 @@ protected:
     volScalarField nuP_;
     volScalarField nuStab_;   // max(nuP, nu_d), before the factor
     volScalarField jammed_;
+    volScalarField wellPosed_;      // 1: every mode stiffness positive
+    volScalarField modeStiffness_;  // smallest mode stiffness (GREAT: none)
 
     // Explicit side of the nuStab pair, |Sf| dU/dn at the faces, from the
     // state of the last stress update
@@ -178,6 +213,13 @@ protected:
     // Read and check the coefficients
     void readCoeffs();
 
+    // Read illPosed, illPosedCheck; the modes of this mesh
+    void readIllPosed(const dictionary& d);
+
+    // Every illPosedCheck steps: the smallest mode stiffness per cell,
+    // the count of cells with a negative one, warn or stop
+    void checkWellPosedness(const volTensorField& gradU);
+
     // Stop if backward Euler's expected error exceeds implicitMaxStrainStep
     void checkImplicitStep(const volTensorField& gradU, const scalar dt) const;
 
@@ -188,8 +230,18 @@ protected:
         const volTensorField& gradU,
         const scalar dt,
         DimensionedField<symmTensor, volMesh>& nnLocal,
-        DimensionedField<symmTensor, volMesh>& dAds
+        DimensionedField<symmTensor, volMesh>& dAds,
+        DimensionedField<scalar, volMesh>& xiLocal
     ) const;
+
+    // Regularised model: transport and gradient term of xi, implicit
+    // over the step, from the local update xiLocal
+    void transportXi
+    (
+        const volTensorField& gradU,
+        const DimensionedField<scalar, volMesh>& xiLocal
+    );
+
 
     // grad U for the model (transpose of L): fluxConsistent or cellCentred
     tmp<volTensorField> velocityGradient() const;
@@ -261,6 +313,12 @@ public:
         return params_;
     }
 
+    //- The regularised model (xi a relaxing state) is selected
+    bool regularised() const
+    {
+        return regularisation_ == regularisationType::xiRelaxation;
+    }
+
     //- Physical particle stress (kinematic, tension positive)
     const volSymmTensorField& Sigma() const { return Sigma_; }
 
@@ -292,6 +350,13 @@ public:
 
     //- Advance nn over the current time step and update the stress
     virtual void correct();
+
+    //- Regularised model: xi = xi_inst of the current nn and U where no xi
+    //  was read (once), or always with force (a driver that sets nn)
+    void initialiseXi(const bool force = false);
+
+    //- Regularised model: xi was read from the start time
+    bool xiRead() const { return xiRead_; }
 
     //- Update the stress from the current nn and U without advancing nn
     //  (e.g. to output the initial state); nn response taken as frozen

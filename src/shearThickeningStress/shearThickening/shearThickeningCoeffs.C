@@ -69,6 +69,23 @@ shearThickening<BasicTurbulenceModel>::frictionModelNames
     { frictionModel::fixed, "fixed" },
 });
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::regularisationType>
+shearThickening<BasicTurbulenceModel>::regularisationTypeNames
+({
+    { regularisationType::none, "none" },
+    { regularisationType::xiRelaxation, "xiRelaxation" },
+});
+
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::illPosedPolicy>
+shearThickening<BasicTurbulenceModel>::illPosedPolicyNames
+({
+    { illPosedPolicy::warn, "warn" },
+    { illPosedPolicy::stop, "stop" },
+    { illPosedPolicy::off, "off" },
+});
+
 
 // * * * * * * * * * * * * * * * Reading helpers * * * * * * * * * * * * * * //
 
@@ -162,7 +179,15 @@ inline Switch readSwitch(const dictionary& d, const word& key, const bool deflt)
 }
 
 const wordList diagnosticNames
-({"Sigma", "xi", "f", "chi", "nuP", "nuStab", "jammed"});
+({"Sigma", "xi", "f", "chi", "nuP", "nuStab", "jammed", "wellPosed", "modeStiffness"});
+
+// The regularised model transports xi: zero flux through walls
+inline word xiPatchType(const dictionary& d)
+{
+    return
+        d.getOrDefault<word>("regularisation", "none") == "xiRelaxation"
+      ? "zeroGradient" : "calculated";
+}
 
 inline IOobject diagnosticIO(const word& name, const fvMesh& mesh)
 {
@@ -261,6 +286,47 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         d, "integration", integrationMethodNames, integrationMethod::exact,
         false
     );
+    regularisation_ = readChoice
+    (
+        d, "regularisation", regularisationTypeNames, regularisationType::none,
+        false
+    );
+    p.gammaXi = 0;
+    p.ell = 0;
+    if (regularised())
+    {
+        p.gammaXi = readChecked
+        (
+            d, "gammaXi", 0, false, VGREAT, true,
+            "gammaXi > 0 (strain over which xi relaxes)"
+        );
+        const dimensionedScalar ell("ell", dimLength, d);
+        if (!(ell.value() >= 0) || !std::isfinite(ell.value()))
+        {
+            FatalIOErrorInFunction(d)
+                << "Coefficient ell = " << ell.value()
+                << " is out of range; allowed: ell >= 0 [m] (length of the"
+                << " gradient term)" << exit(FatalIOError);
+        }
+        p.ell = ell.value();
+        if (integration_ != integrationMethod::exact)
+        {
+            FatalIOErrorInFunction(d)
+                << "regularisation xiRelaxation: needs integration exact"
+                << " (the (nn, xi) update is the exact one)"
+                << exit(FatalIOError);
+        }
+        // xi's wall condition is set when the model is built
+        forAll(xi_.boundaryField(), patchi)
+        {
+            if (xi_.boundaryField()[patchi].type() == "calculated")
+            {
+                FatalIOErrorInFunction(d)
+                    << "regularisation xiRelaxation: cannot be switched on"
+                    << " while running (restart the case)" << exit(FatalIOError);
+            }
+        }
+    }
     advection_ = readSwitch(d, "advection", true);
     stabilisation_ = d.getOrDefault<scalar>("stabilisation", 1);
     if (!(stabilisation_ >= 0))
@@ -340,6 +406,8 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         p.fFixed = readChecked(d, "fFixed", 0, true, 1, true, "0 <= fFixed <= 1");
     }
 
+    readIllPosed(d);
+
     const wordList wf(d.getOrDefault<wordList>("writeFields", wordList()));
     for (const word& w : wf)
     {
@@ -362,6 +430,23 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     setWrite(nuP_, "nuP");
     setWrite(nuStab_, "nuStab");
     setWrite(jammed_, "jammed");
+    setWrite(wellPosed_, "wellPosed");
+    setWrite(modeStiffness_, "modeStiffness");
+    if (regularised())
+    {
+        // state, like nn and Pi: always written
+        xi_.writeOpt() = IOobject::AUTO_WRITE;
+    }
+    if
+    (
+        illPosed_ == illPosedPolicy::off
+     && (wf.found("wellPosed") || wf.found("modeStiffness"))
+    )
+    {
+        FatalIOErrorInFunction(d)
+            << "writeFields wellPosed/modeStiffness: needs illPosed warn or"
+            << " stop (illPosed off computes neither)" << exit(FatalIOError);
+    }
 }
 
 } // End namespace laminarModels

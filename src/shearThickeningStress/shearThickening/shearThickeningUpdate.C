@@ -64,7 +64,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     const volTensorField& gradU,
     const scalar dt,
     DimensionedField<symmTensor, volMesh>& nnLocal,
-    DimensionedField<symmTensor, volMesh>& dAds
+    DimensionedField<symmTensor, volMesh>& dAds,
+    DimensionedField<scalar, volMesh>& xiLocal
 ) const
 {
     using namespace shearThickeningLocal;
@@ -75,6 +76,21 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     if (!exact)
     {
         checkImplicitStep(gradU, dt);
+    }
+    if (regularised())
+    {
+        // (A, xi) together: the 8x8 exact update (exact integration only)
+        const volScalarField& xi0 = xi_.oldTime();
+        forAll(nnLocal, celli)
+        {
+            const tensor L(gradU[celli].T());
+            symmTensor* d = consistent ? &dAds[celli] : nullptr;
+            nnLocal[celli] = advanceExactXi
+            (
+                nn0[celli], xi0[celli], L, dt, params_, xiLocal[celli], d
+            );
+        }
+        return;
     }
     forAll(nnLocal, celli)
     {
@@ -114,10 +130,15 @@ bool shearThickening<BasicTurbulenceModel>::evaluatePoint
     const symmTensor E(symm(L));
     symmTensor Ec, Ee;
     splitE(E, params_.emptyAxis, Ec, Ee);
-    xi = jammingCoordinate(A, Ec);
+    // regularised: xi comes in as the state; published: xi_inst goes out
+    const scalar* xiState = regularised() ? &xi : nullptr;
+    if (!xiState)
+    {
+        xi = jammingCoordinate(A, Ec);
+    }
 
     const pressureState st =
-        solvePressure(A, E, Ec, nuS, PiPrev, havePrev, params_);
+        solvePressure(A, E, Ec, nuS, PiPrev, havePrev, params_, xiState);
     Pi = st.Pi;
     f = st.f;
     limited = st.limited;
@@ -137,7 +158,10 @@ bool shearThickening<BasicTurbulenceModel>::evaluatePoint
     nuStab = max
     (
         nuP,
-        tangentViscosity(A, E, Ec, st, nuS, params_, maxTangentGain_, dAds)
+        tangentViscosity
+        (
+            A, E, Ec, st, nuS, params_, maxTangentGain_, dAds, xiState
+        )
     );
     return true;
 }
@@ -174,7 +198,7 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
 
     forAll(nn_, celli)
     {
-        scalar Pi, xi, f, chi, nuP, nuStab;
+        scalar Pi, xi = xi_[celli], f, chi, nuP, nuStab;
         symmTensor S;
         bool limited;
         const bool ok = evaluatePoint
@@ -212,7 +236,8 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
 
         forAll(nnp, facei)
         {
-            scalar Pi, xi, f, chi, nuP, nuStab;
+            scalar Pi, xi = xi_.boundaryField()[patchi][facei];
+            scalar f, chi, nuP, nuStab;
             symmTensor S;
             bool limited;
             const bool ok = evaluatePoint
@@ -276,6 +301,7 @@ void shearThickening<BasicTurbulenceModel>::updateStress
     const bool continueBranch
 )
 {
+    initialiseXi();
     tmp<volTensorField> tgradU(velocityGradient());
     const DimensionedField<symmTensor, volMesh> frozen
     (

@@ -1,0 +1,484 @@
+/*---------------------------------------------------------------------------*\
+    shearThickeningLocal: the stress tangent at frozen state and the
+    smallest mode stiffness of the perturbations a mesh can carry, the
+    ill-posedness diagnostic (python/shearthickening/tangent.py, where the
+    same quantities come from finite differences).
+
+    At frozen A the total stress is
+        Sigma = nuS [alpha E:Q(A) + chi Ec:Q(A)] + 2 nuS E,
+    chi = chi(xi, xiJ(f(Pi))), Pi = (nuS/3)(-alpha A:E - chi A:Ec).
+    Its derivative along dE, with the eigen-split differentiated in the
+    eigenbasis of E (divided differences of min(lambda, 0)) and Pi by
+    implicit differentiation (gain 1/(1 - P_chi C_Pi), not capped: the
+    true tangent), gives Q = dE : dSigma for dE = sym(u k^T).
+\*---------------------------------------------------------------------------*/
+
+#include "shearThickeningLocal.H"
+#include "mathematicalConstants.H"
+#include <cmath>
+
+namespace Foam
+{
+namespace shearThickeningLocal
+{
+
+namespace
+{
+
+// An eigenvalue within this fraction of the largest |lambda| of zero is at
+// the kink of the eigen-split (simple shear in 3D: exactly zero, up to
+// round-off of the gradient)
+const scalar kinkTol = 1e-6;
+
+// Eigen-decomposition of E and the branch rule at its kink
+struct strainEigen
+{
+    scalar lambda[3];
+    vector e[3];
+    label mid;      // index of the eigenvalue nearest zero
+    bool kink;      // that eigenvalue is zero to kinkTol
+};
+
+strainEigen decompose(const symmTensor& E)
+{
+    strainEigen es;
+    tensor V;
+    eigenDecompose(E, es.lambda, V);
+    scalar big = 0;
+    es.mid = 0;
+    for (label k = 0; k < 3; ++k)
+    {
+        es.e[k] = vector(V(k, 0), V(k, 1), V(k, 2));
+        big = max(big, mag(es.lambda[k]));
+        if (mag(es.lambda[k]) < mag(es.lambda[es.mid]))
+        {
+            es.mid = k;
+        }
+    }
+    es.kink = mag(es.lambda[es.mid]) <= kinkTol*big;
+    return es;
+}
+
+// The compressive part of eigenvalue k, g = min(lambda, 0), and its slope;
+// at the kink the branch decides (-1: counted compressive, +1: extensional)
+inline scalar gc(const strainEigen& es, const label k, const label branch, scalar& slope)
+{
+    if (es.kink && k == es.mid)
+    {
+        slope = (branch < 0) ? 1 : 0;
+        return (branch < 0) ? es.lambda[k] : 0;
+    }
+    slope = (es.lambda[k] < 0) ? 1 : 0;
+    return min(es.lambda[k], 0);
+}
+
+// dEc along dE: in the eigenbasis, diagonal entries times the slope of g,
+// off-diagonal ones times the divided difference of g (Daleckii-Krein)
+symmTensor compressiveDerivative
+(
+    const strainEigen& es,
+    const symmTensor& dE,
+    const label branch
+)
+{
+    scalar g[3], s[3];
+    for (label k = 0; k < 3; ++k)
+    {
+        g[k] = gc(es, k, branch, s[k]);
+    }
+    symmTensor dEc(Zero);
+    for (label i = 0; i < 3; ++i)
+    {
+        const vector dEi(dE & es.e[i]);
+        dEc += (s[i]*(es.e[i] & dEi))*sqr(es.e[i]);
+        for (label j = i + 1; j < 3; ++j)
+        {
+            const scalar dl = es.lambda[i] - es.lambda[j];
+            const scalar c = (dl != 0) ? (g[i] - g[j])/dl : 0.5*(s[i] + s[j]);
+            if (c != 0)
+            {
+                dEc += (c*(es.e[j] & dEi))*twoSymm(es.e[i]*es.e[j]);
+            }
+        }
+    }
+    return dEc;
+}
+
+// Everything of the base state the derivative needs
+struct tangentBase
+{
+    const frozenState& fs;
+    const parameters& p;
+    symmTensor EcQ;     // Ec:Q(A)
+    scalar magEc;
+    scalar CXi;         // dchi/dxi at fixed Pi
+    scalar CPi;         // dchi/dPi at fixed xi
+    scalar Pchi;        // dPi_model/dchi = -(nuS/3) A:Ec
+    scalar den;         // 1 - Pchi CPi
+
+    tangentBase(const frozenState& s, const parameters& pp)
+    :
+        fs(s),
+        p(pp),
+        EcQ(closureContract(s.Ec, s.A)),
+        magEc(Foam::sqrt(s.Ec && s.Ec)),
+        CXi(0),
+        CPi(stiffnessSlope(s.st, s.xi, pp)),
+        Pchi(-(s.nuS/3.0)*(s.A && s.Ec)),
+        den(1)
+    {
+        const scalar w = 1 - s.xi/s.st.xiJ;
+        if (!s.st.limited && w > 1e-100)
+        {
+            CXi = 2*s.st.chi/(w*s.st.xiJ);
+        }
+        den = 1 - Pchi*CPi;
+    }
+
+    // dSigma for a change dE of E with the change dEc of its compressive part
+    symmTensor dSigma(const symmTensor& dE, const symmTensor& dEc) const
+    {
+        const symmTensor& A = fs.A;
+        // xi_inst = -A:Ec/|Ec|; a state xi does not follow E
+        scalar dxi = 0;
+        if (!fs.xiState && magEc > VSMALL)
+        {
+            dxi = (-(A && dEc) + (A && fs.Ec)*(fs.Ec && dEc)/sqr(magEc))/magEc;
+        }
+        const scalar chi = fs.st.chi;
+        const scalar R =
+            (fs.nuS/3.0)*(-p.alpha*(A && dE) - chi*(A && dEc)) + Pchi*CXi*dxi;
+        const scalar dPi = R/den;
+        const scalar dchi = CXi*dxi + CPi*dPi;
+        return
+            fs.nuS*(p.alpha*closureContract(dE, A) + dchi*EcQ + chi*closureContract(dEc, A))
+          + 2*fs.nuS*dE;
+    }
+
+    // dSigma along dE on a branch of the eigen-split
+    symmTensor dSigma(const strainEigen& es, const symmTensor& dE, const label branch) const
+    {
+        return dSigma(dE, compressiveDerivative(es, dE, branch));
+    }
+};
+
+// The six basis tensors of symmetric dE (vec coordinates: xy stands for
+// xy and yx) and the weights of the double contraction in vec coordinates
+const symmTensor basis[6] =
+{
+    symmTensor(1, 0, 0, 0, 0, 0),
+    symmTensor(0, 1, 0, 0, 0, 0),
+    symmTensor(0, 0, 1, 0, 0, 0),
+    symmTensor(0, 0, 0, 1, 0, 0),
+    symmTensor(0, 0, 0, 0, 1, 0),
+    symmTensor(0, 0, 0, 0, 0, 1)
+};
+const scalar weight[6] = {1, 2, 2, 1, 2, 1};
+
+// Smallest eigenvalue of the symmetric 2x2 [[a c] [c b]]
+inline scalar min2(const scalar a, const scalar b, const scalar c)
+{
+    return 0.5*(a + b) - Foam::sqrt(sqr(0.5*(a - b)) + sqr(c));
+}
+
+// The mode stiffness as a quartic form in (u, k): Q = u_i k_j H_ijlm u_l k_m
+// with H from the tangent C (vec coordinates, column b: dSigma of
+// basis[b]); for a given k the acoustic tensor K_il = H_ijlm k_j k_m gives
+// Q = u.K.u.  At a kink the other branch adds dE:R (e.dE.e) (see
+// minModeStiffness), i.e. (k.e)/2 (Rk e + e Rk) to K.
+struct acousticForm
+{
+    scalar H[6][9];     // K_(il), il = xx xy xz yy yz zz, over k_j k_m
+    bool kink;
+    vector e;
+    symmTensor R;
+
+    acousticForm(const Mat6& C, const bool k, const vector& ev, const symmTensor& Rv)
+    :
+        kink(k),
+        e(ev),
+        R(Rv)
+    {
+        // vec index of (i, j); d vec_a/d(u_i k_j) is 1 on the diagonal and
+        // 1/2 off it; Q = sum_a weight[a] vec_a (C vec)_a, symmetrised
+        static const label ix[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+        static const label il[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+        for (label p = 0; p < 6; ++p)
+        {
+            const label i = il[p][0], l = il[p][1];
+            for (label j = 0; j < 3; ++j)
+            {
+                for (label m = 0; m < 3; ++m)
+                {
+                    const label a = ix[i][j], b = ix[l][m];
+                    const scalar pa = (i == j) ? 1 : 0.5, pb = (l == m) ? 1 : 0.5;
+                    // the symmetric part in i <-> l as well (u.K.u only)
+                    const label a2 = ix[l][j], b2 = ix[i][m];
+                    const scalar pa2 = (l == j) ? 1 : 0.5, pb2 = (i == m) ? 1 : 0.5;
+                    H[p][3*j + m] = 0.25*
+                    (
+                        pa*pb*(weight[a]*C[a][b] + weight[b]*C[b][a])
+                      + pa2*pb2*(weight[a2]*C[a2][b2] + weight[b2]*C[b2][a2])
+                    );
+                }
+            }
+        }
+    }
+
+    // Smallest u.K.u over the unit u of span(b[0..n-1]), both branches
+    scalar minOver(const vector& k, const vector b[2], const label n) const
+    {
+        const scalar kk[9] =
+        {
+            k.x()*k.x(), k.x()*k.y(), k.x()*k.z(),
+            k.y()*k.x(), k.y()*k.y(), k.y()*k.z(),
+            k.z()*k.x(), k.z()*k.y(), k.z()*k.z()
+        };
+        symmTensor K;
+        for (label p = 0; p < 6; ++p)
+        {
+            scalar s = 0;
+            for (label q = 0; q < 9; ++q)
+            {
+                s += H[p][q]*kk[q];
+            }
+            K[p] = s;
+        }
+        scalar q = minOf(K, b, n);
+        if (kink)
+        {
+            const vector Rk(R & k);
+            q = min(q, minOf(K + (0.5*(k & e))*twoSymm(Rk*e), b, n));
+        }
+        return q;
+    }
+
+    static scalar minOf(const symmTensor& K, const vector b[2], const label n)
+    {
+        const vector Kb0(K & b[0]);
+        const scalar qa = b[0] & Kb0;
+        if (n == 1)
+        {
+            return qa;
+        }
+        return min2(qa, b[1] & (K & b[1]), b[1] & Kb0);
+    }
+};
+
+// An orthonormal basis of the unit u perpendicular to k within the solved
+// components (0, 1 or 2 vectors)
+label uBasis(const vector& k, const modeSpace& modes, vector b[2])
+{
+    if (modes.uAxis[0] && modes.uAxis[1] && modes.uAxis[2])
+    {
+        vector a(k ^ (mag(k.x()) < 0.9 ? vector(1, 0, 0) : vector(0, 1, 0)));
+        a /= mag(a);
+        b[0] = a;
+        b[1] = k ^ a;
+        return 2;
+    }
+    label n = 0;
+    for (label d = 0; d < 3 && n < 2; ++d)
+    {
+        if (!modes.uAxis[d])
+        {
+            continue;
+        }
+        vector u(Zero);
+        u[d] = 1;
+        u -= (u & k)*k;
+        for (label m = 0; m < n; ++m)
+        {
+            u -= (u & b[m])*b[m];
+        }
+        const scalar mu = mag(u);
+        if (mu > 1e-6)
+        {
+            b[n++] = u/mu;
+        }
+    }
+    return n;
+}
+
+inline scalar minOverU(const acousticForm& C, const vector& k, const modeSpace& modes)
+{
+    vector b[2];
+    const label n = uBasis(k, modes, b);
+    return n ? C.minOver(k, b, n) : GREAT;
+}
+
+// Smallest Q over k: a grid (every 30 degrees over a hemisphere, 15 over
+// half a circle: k and -k are the same mode), then a pattern search down
+// to a step of 0.1 degree: Q is quadratic near its minimum, so within
+// about 1e-5 of it
+scalar searchK(const acousticForm& C, const modeSpace& modes, const bool exact)
+{
+    label ax[3];
+    label nk = 0;
+    for (label d = 0; d < 3; ++d)
+    {
+        if (modes.kAxis[d])
+        {
+            ax[nk++] = d;
+        }
+    }
+    if (nk == 0)
+    {
+        return GREAT;
+    }
+    if (nk == 1)
+    {
+        vector k(Zero);
+        k[ax[0]] = 1;
+        return minOverU(C, k, modes);
+    }
+    const scalar pi = constant::mathematical::pi;
+    scalar best = GREAT;
+    vector bk(Zero);
+    auto tryK = [&](const vector& k)
+    {
+        const scalar q = minOverU(C, k, modes);
+        if (q < best)
+        {
+            best = q;
+            bk = k;
+        }
+    };
+    if (nk == 2)
+    {
+        for (label i = 0; i < 12; ++i)
+        {
+            vector k(Zero);
+            k[ax[0]] = Foam::cos(pi*i/12);
+            k[ax[1]] = Foam::sin(pi*i/12);
+            tryK(k);
+        }
+    }
+    else
+    {
+        tryK(vector(0, 0, 1));
+        for (label i = 1; i < 4; ++i)
+        {
+            const scalar st = Foam::sin(pi*i/6), ct = Foam::cos(pi*i/6);
+            for (label j = 0; j < 6; ++j)
+            {
+                tryK(vector(st*Foam::cos(pi*j/6), st*Foam::sin(pi*j/6), ct));
+            }
+        }
+    }
+    if (!exact && best < 0)
+    {
+        return best;    // a negative mode found: enough for the sign
+    }
+    // refine: k + h t, t in the tangent plane of k (within the k axes)
+    // (the step is kept while it improves, else halved, down to 0.1 degree)
+    scalar h = Foam::tan(pi/(nk == 2 ? 24 : 12));
+    for (label iter = 0; iter < 16 && h > 2e-3; ++iter)
+    {
+        const scalar best0 = best;
+        vector t[2];
+        label nt = 0;
+        if (nk == 2)
+        {
+            vector tt(Zero);
+            tt[ax[0]] = -bk[ax[1]];
+            tt[ax[1]] = bk[ax[0]];
+            t[nt++] = tt;
+        }
+        else
+        {
+            vector a(bk ^ (mag(bk.x()) < 0.9 ? vector(1, 0, 0) : vector(0, 1, 0)));
+            a /= mag(a);
+            t[nt++] = a;
+            t[nt++] = bk ^ a;
+        }
+        const vector k0(bk);
+        for (label m = 0; m < nt; ++m)
+        {
+            for (const scalar sg : {1.0, -1.0})
+            {
+                const vector k(k0 + (sg*h)*t[m]);
+                tryK(k/mag(k));
+            }
+        }
+        if (!(best < best0))
+        {
+            h *= 0.5;
+        }
+    }
+    return best;
+}
+
+} // End anonymous namespace
+
+
+scalar minModeStiffness
+(
+    const frozenState& fs,
+    const parameters& p,
+    const modeSpace& modes,
+    const bool exact
+)
+{
+    const scalar EE = fs.E && fs.E;
+    if (!(EE > VSMALL) || fs.st.jammed)
+    {
+        return GREAT;
+    }
+    const strainEigen es(decompose(fs.E));
+    const tangentBase tb(fs, p);
+
+    // k and u in one coordinate plane (a 2D mesh): u follows from k, and
+    // dE(theta) = (-sin 2theta D1 + cos 2theta D2)/2 makes Q a 2x2 form
+    label in[3], nIn = 0, nk = 0, nu = 0;
+    for (label d = 0; d < 3; ++d)
+    {
+        nk += modes.kAxis[d];
+        nu += modes.uAxis[d];
+        if (modes.kAxis[d] && modes.uAxis[d])
+        {
+            in[nIn++] = d;
+        }
+    }
+    if (nk == 2 && nu == 2 && nIn == 2)
+    {
+        const label i = in[0], j = in[1];
+        vector ei(Zero), ej(Zero);
+        ei[i] = 1;
+        ej[j] = 1;
+        const symmTensor D1(sqr(ei) - sqr(ej));
+        const symmTensor D2(twoSymm(ei*ej));
+        // in-plane perturbations leave the out-of-plane eigenvalue alone:
+        // no kink to resolve, either branch is the tangent
+        const symmTensor S1(tb.dSigma(es, D1, -1));
+        const symmTensor S2(tb.dSigma(es, D2, -1));
+        const scalar q11 = D1 && S1, q22 = D2 && S2;
+        const scalar q12 = 0.5*((D1 && S2) + (D2 && S1));
+        return 0.25*min2(q11, q22, q12);
+    }
+
+    // General: the 6x6 tangent, then the search over modes.  At a kink the
+    // two branches differ only in dEc's entry along the zero eigenvector e
+    // (the divided differences of the other entries agree to kinkTol):
+    // dEc(-) = dEc(+) + (e.dE.e) e e, so dSigma(-) = dSigma(+) + (e.dE.e) R
+    // with R the response to dEc = e e alone
+    Mat6 C;
+    for (label b = 0; b < 6; ++b)
+    {
+        const symmTensor S(tb.dSigma(es, basis[b], 1));
+        for (label a = 0; a < 6; ++a)
+        {
+            C[a][b] = S[a];
+        }
+    }
+    const vector& e = es.e[es.mid];
+    const symmTensor R
+    (
+        es.kink ? tb.dSigma(symmTensor::zero, symmTensor(sqr(e))) : symmTensor::zero
+    );
+    const scalar best = searchK(acousticForm(C, es.kink, e, R), modes, exact);
+    return best;
+}
+
+} // End namespace shearThickeningLocal
+} // End namespace Foam

@@ -1,0 +1,166 @@
+/*---------------------------------------------------------------------------*\
+    shearThickening: the ill-posedness diagnostic.  Every illPosedCheck
+    steps the smallest frozen-state mode stiffness of each cell
+    (shearThickeningLocal::minModeStiffness) over the modes this mesh can
+    carry; a negative one means the equations have lost ellipticity there
+    (README, Well-posedness).  warn | stop | off.
+    Included by shearThickening.C (template class).
+\*---------------------------------------------------------------------------*/
+
+namespace Foam
+{
+namespace laminarModels
+{
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::readIllPosed(const dictionary& d)
+{
+    illPosed_ = readChoice
+    (
+        d, "illPosed", illPosedPolicyNames, illPosedPolicy::warn, false
+    );
+    illPosedCheck_ = d.getOrDefault<label>("illPosedCheck", 10);
+    if (illPosedCheck_ < 1)
+    {
+        FatalIOErrorInFunction(d)
+            << "Coefficient illPosedCheck = " << illPosedCheck_
+            << " is out of range; allowed: an integer >= 1 (steps between"
+            << " checks)" << exit(FatalIOError);
+    }
+
+    // Wavevectors along the directions with more than one layer of cells
+    // (a 1D Couette mesh, one cell along the flow and periodic, carries
+    // only k along the gradient); a one-cell mesh (homogeneous driver):
+    // every direction the geometry has.  Velocities: the solved components.
+    const fvMesh& mesh = this->mesh_;
+    const vectorField& C = mesh.C().primitiveField();
+    const boundBox bb(mesh.points(), true);
+    const Vector<label>& gd = mesh.geometricD();
+    const Vector<label>& sd = mesh.solutionD();
+    bool any = false;
+    for (direction k = 0; k < 3; ++k)
+    {
+        scalar lo = GREAT, hi = -GREAT;
+        forAll(C, i)
+        {
+            lo = min(lo, C[i][k]);
+            hi = max(hi, C[i][k]);
+        }
+        reduce(lo, minOp<scalar>());
+        reduce(hi, maxOp<scalar>());
+        modes_.kAxis[k] = (gd[k] == 1) && (hi - lo > 1e-9*mag(bb.span()));
+        modes_.uAxis[k] = (sd[k] == 1);
+        any = any || modes_.kAxis[k];
+    }
+    if (!any)
+    {
+        for (direction k = 0; k < 3; ++k)
+        {
+            modes_.kAxis[k] = (gd[k] == 1);
+        }
+    }
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::checkWellPosedness
+(
+    const volTensorField& gradU
+)
+{
+    using namespace shearThickeningLocal;
+
+    tmp<volScalarField> tnu(this->nu());
+    const volScalarField& nu = tnu();
+
+    // The exact (refined) minimum where it is written; elsewhere the sign
+    // suffices and the search may stop at its first negative value
+    const bool exactAll =
+        modeStiffness_.writeOpt() == IOobject::AUTO_WRITE
+     && this->runTime_.writeTime();
+    auto frozen = [&](const label celli)
+    {
+        const symmTensor E(symm(gradU[celli]));
+        symmTensor Ec, Ee;
+        splitE(E, params_.emptyAxis, Ec, Ee);
+        const scalar f = f_[celli];
+        // the state the stress was just evaluated at (a jammed cell has
+        // stopped the run already; limited ones are capped)
+        const pressureState st
+        {
+            Pi_[celli], f, jammingPoint(f, params_), chi_[celli],
+            jammed_[celli] > 0.5, false
+        };
+        return frozenState
+        {
+            nn_[celli], E, Ec, st, xi_[celli], regularised(), nu[celli]
+        };
+    };
+
+    label nBad = 0, worstCell = -1;
+    scalar worst = GREAT;
+    forAll(nn_, celli)
+    {
+        const scalar q =
+            minModeStiffness(frozen(celli), params_, modes_, exactAll);
+        modeStiffness_[celli] = q;
+        wellPosed_[celli] = (q > 0) ? 1 : 0;
+        if (!(q > 0))
+        {
+            ++nBad;
+        }
+        if (q < worst)
+        {
+            worst = q;
+            worstCell = celli;
+        }
+    }
+    if (!exactAll && worstCell >= 0 && worst < 0)
+    {
+        // the cell reported: its refined minimum
+        worst = minModeStiffness(frozen(worstCell), params_, modes_, true);
+        modeStiffness_[worstCell] = worst;
+    }
+    wellPosed_.correctBoundaryConditions();
+    modeStiffness_.correctBoundaryConditions();
+
+    const scalar worstLocal = worst;
+    reduce(nBad, sumOp<label>());
+    reduce(worst, minOp<scalar>());
+    if (nBad == 0)
+    {
+        return;
+    }
+    const label nCells = returnReduce(nn_.size(), sumOp<label>());
+    const bool here = (worstLocal == worst);
+    const Time& runTime = this->runTime_;
+    if (illPosed_ == illPosedPolicy::stop)
+    {
+        FatalErrorInFunction
+            << "Ill-posed: the frozen-state mode stiffness is negative in "
+            << nBad << " of " << nCells << " cells at time "
+            << runTime.timeName() << "; smallest " << worst << " [m2/s]"
+            << " at cell " << (here ? worstCell : -1)
+            << (Pstream::parRun() && !here ? " (of another processor)" : "")
+            << nl << "    The published model loses ellipticity in thickened"
+            << " 2D and 3D flows (README, Well-posedness): grid-scale modes"
+            << " grow.  Use the regularised model, or 'illPosed warn;' to"
+            << " go on" << exit(FatalError);
+    }
+    if (!illPosedWarned_)
+    {
+        WarningInFunction
+            << "Ill-posed: the frozen-state mode stiffness is negative in "
+            << nBad << " cells at time " << runTime.timeName()
+            << ": the model has lost ellipticity there and grid-scale"
+            << " modes grow (README, Well-posedness).  Checked every "
+            << illPosedCheck_ << " steps ('illPosed stop;' stops)" << endl;
+        illPosedWarned_ = true;
+    }
+    Info<< "shearThickening: ill-posed in " << nBad << " of " << nCells
+        << " cells; smallest mode stiffness " << worst << " at cell "
+        << (Pstream::parRun() && !here ? -1 : worstCell) << endl;
+}
+
+} // End namespace laminarModels
+} // End namespace Foam
