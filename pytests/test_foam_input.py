@@ -56,11 +56,32 @@ def test_bad_coefficient_stops_with_its_name(tmp_path, key, value, named):
     assert rc != 0 and named in msg.split("file:")[0] and value in msg, msg
 
 
-def test_missing_coefficient(tmp_path):
+# A missing coefficient takes its README default: pytests/test_foam_defaults.py
+
+
+@pytest.mark.parametrize("name", [None, "shearThickeningCoefs"])
+def test_missing_or_misspelt_coefficient_subdictionary(tmp_path, name):
     case = homogeneousCase(tmp_path / "c", [(1.0, shearL(1.0))], 0.1, "exact")
-    removeEntry(case / "constant" / "turbulenceProperties", "chi0")
+    tp = case / "constant" / "turbulenceProperties"
+    text = tp.read_text()
+    tp.write_text(text.replace("shearThickeningCoeffs", name) if name else
+                  text[:text.index("shearThickeningCoeffs")] + "}\n")
     rc, log = runHomogeneous(case, check=False)
-    assert rc != 0 and "chi0" in fatalMessage(log)
+    msg = fatalMessage(log)
+    assert rc != 0 and "Subdictionary shearThickeningCoeffs missing in laminar" in msg and "alpha" not in msg, msg
+    if name:
+        assert f"closest entry found: {name}" in msg, msg
+
+
+def test_unknown_entries_are_reported_with_the_closest_name(tmp_path):
+    case = homogeneousCase(tmp_path / "c", [(1.0, shearL(1.0))], 0.1, "exact")
+    tp = case / "constant" / "turbulenceProperties"
+    addCoeff(tp, "integraton implicit;")
+    addCoeff(tp, "PIStar 2;")
+    runHomogeneous(case)   # a warning, not an error: the run goes on
+    log = (case / "log.run").read_text()
+    assert "unknown entry integraton (ignored); did you mean integration?" in log, log[-3000:]
+    assert "unknown entry PIStar (ignored); did you mean PiStar?" in log, log[-3000:]
 
 
 def test_limit_policy_needs_chiMax(tmp_path):

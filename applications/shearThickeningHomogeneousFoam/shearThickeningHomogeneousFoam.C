@@ -43,6 +43,109 @@ using namespace Foam;
 typedef laminarModels::shearThickening<incompressible::turbulenceModel>
     modelType;
 
+// Check the history before anything runs: every duration a positive whole
+// number of steps that a label can count, every L finite, bounded and
+// traceless (the model is for incompressible flow)
+labelList segmentSteps
+(
+    const IOdictionary& history,
+    const List<Tuple2<scalar, tensor>>& segments,
+    const scalar dt,
+    const bool steadyOnly
+)
+{
+    using shearThickeningLocal::maxMagnitude;
+    labelList lastStep(segments.size());
+    label nTotal = 0;
+    forAll(segments, segi)
+    {
+        const scalar d = segments[segi].first();
+        const tensor& L = segments[segi].second();
+        const scalar magL = cmptMax(cmptMag(L));
+        if (!(magL <= maxMagnitude))
+        {
+            FatalIOErrorInFunction(history)
+                << "Segment " << segi << ": L = " << L << " has a component"
+                << " beyond 1e50 (or not finite)"
+                << exit(FatalIOError);
+        }
+        if (mag(tr(L)) > 1e-9*magL)
+        {
+            FatalIOErrorInFunction(history)
+                << "Segment " << segi << ": tr(L) = " << tr(L)
+                << " is not zero (allowed: |tr L| <= 1e-9 max|L_ij|): the"
+                << " model is for incompressible flow" << exit(FatalIOError);
+        }
+        if (!(d > 0 && d < VGREAT))
+        {
+            FatalIOErrorInFunction(history)
+                << "Duration " << d << " of segment " << segi
+                << " is out of range; allowed: > 0" << exit(FatalIOError);
+        }
+        if (steadyOnly)
+        {
+            lastStep[segi] = 0;
+            continue;
+        }
+        const scalar n = d/dt;
+        if (!(n < labelMax - nTotal))
+        {
+            FatalIOErrorInFunction(history)
+                << "Segment " << segi << " takes " << n << " steps of deltaT "
+                << dt << ": the driver counts at most " << labelMax
+                << " steps in all" << exit(FatalIOError);
+        }
+        const label ni = label(std::round(n));
+        if (ni < 1 || mag(n - ni) > 1e-9*max(1, n))
+        {
+            FatalIOErrorInFunction(history)
+                << "Duration " << d << " of segment " << segi
+                << " is not a positive multiple of deltaT = " << dt
+                << exit(FatalIOError);
+        }
+        nTotal += ni;
+        lastStep[segi] = nTotal;
+    }
+    return lastStep;
+}
+
+
+// The CSV file: relative paths are under the case; the folder is made and
+// the file opened, or a fatal error says why not
+autoPtr<OFstream> openCsv(const IOdictionary& history, const Time& runTime)
+{
+    fileName name
+    (
+        history.getOrDefault<fileName>
+        (
+            "csvFile", "postProcessing/homogeneous.csv"
+        )
+    );
+    name.expand();
+    if (!name.isAbsolute())
+    {
+        name = runTime.path()/name;
+    }
+    if (!isDir(name.path()) && !mkDir(name.path()))
+    {
+        FatalIOErrorInFunction(history)
+            << "csvFile " << name << ": cannot make the folder "
+            << name.path() << " (a part of it is a file, or not writable)"
+            << exit(FatalIOError);
+    }
+    autoPtr<OFstream> csv(new OFstream(name));
+    if (isDir(name) || !csv().good())
+    {
+        FatalIOErrorInFunction(history)
+            << "csvFile " << name << ": cannot open for writing"
+            << (isDir(name) ? " (it is a folder)" : "") << exit(FatalIOError);
+    }
+    return csv;
+}
+
+
+int runDriver(const argList& args);
+
 int main(int argc, char *argv[])
 {
     argList::addNote
@@ -51,6 +154,30 @@ int main(int argc, char *argv[])
         " history (system/flowHistory) and write a CSV time series"
     );
     #include "setRootCase.H"
+
+    // Every fatal error, OpenFOAM's own included (some abort with a
+    // signal, e.g. wrong dimensions of nu), ends as its message and exit 1.
+    // Exit here: argList's destructor would end the process with status 0
+    FatalError.throwExceptions();
+    FatalIOError.throwExceptions();
+    try
+    {
+        return runDriver(args);
+    }
+    catch (const Foam::IOerror& err)
+    {
+        Serr<< nl << err << nl << "\nFOAM exiting\n" << endl;
+    }
+    catch (const Foam::error& err)
+    {
+        Serr<< nl << err << nl << "\nFOAM exiting\n" << endl;
+    }
+    std::exit(1);
+}
+
+
+int runDriver(const argList& args)
+{
     #include "createTime.H"
     #include "createMesh.H"
 
@@ -69,14 +196,6 @@ int main(int argc, char *argv[])
         mesh,
         dimensionedScalar(dimVelocity*dimArea, Zero)
     );
-
-    phi = fvc::flux(U);   // oriented, and consistent with U from the start
-    singlePhaseTransportModel laminarTransport(U, phi);
-    autoPtr<incompressible::turbulenceModel> turbulence
-    (
-        incompressible::turbulenceModel::New(U, phi, laminarTransport)
-    );
-    modelType& model = refCast<modelType>(turbulence());
 
     IOdictionary history
     (
@@ -99,29 +218,18 @@ int main(int argc, char *argv[])
     // steadyOnly does not march: durations need not be multiples of deltaT
     const bool steadyOnly = history.getOrDefault<Switch>("steadyOnly", false);
 
-    // Segment boundaries as step counts so that they are hit exactly
     const scalar dt = runTime.deltaTValue();
-    labelList lastStep(segments.size());
-    label nTotal = 0;
-    forAll(segments, segi)
+    if (!(dt > 0 && dt < VGREAT))
     {
-        const scalar n = segments[segi].first()/dt;
-        const label ni = label(std::round(n));
-        if (steadyOnly && segments[segi].first() > 0)
-        {
-            lastStep[segi] = 0;
-            continue;
-        }
-        if (ni < 1 || mag(n - ni) > 1e-9*max(1, n))
-        {
-            FatalIOErrorInFunction(history)
-                << "Duration " << segments[segi].first() << " of segment "
-                << segi << " is not a positive multiple of deltaT = " << dt
-                << exit(FatalIOError);
-        }
-        nTotal += ni;
-        lastStep[segi] = nTotal;
+        FatalIOErrorInFunction(runTime.controlDict())
+            << "deltaT = " << dt << " (controlDict: deltaT "
+            << runTime.controlDict().lookup("deltaT")
+            << ") is out of range; allowed: > 0" << exit(FatalIOError);
     }
+
+    // Segment boundaries as step counts so that they are hit exactly
+    const labelList lastStep(segmentSteps(history, segments, dt, steadyOnly));
+    const label nTotal = lastStep.last();
     if (steadyOnly)
     {
         scalar total = 0;
@@ -147,8 +255,40 @@ int main(int argc, char *argv[])
         return Foam::sqrt(2*(E && E));
     };
 
+    // U = L.x: the Gauss gradient of a linear field is exact, and so is
+    // its linear-interpolated flux (the model's fluxConsistent gradient
+    // takes the face-normal velocity from phi)
+    auto setVelocity = [&](const tensor& L)
+    {
+        U.primitiveFieldRef() = (L & mesh.C().primitiveField());
+        forAll(U.boundaryField(), patchi)
+        {
+            U.boundaryFieldRef()[patchi] ==
+                (L & mesh.C().boundaryField()[patchi]);
+        }
+        phi = fvc::flux(U);
+    };
+
     // Step index of the start time (restart support)
-    const label step0 = label(std::round(runTime.value()/dt));
+    const scalar s0 = runTime.value()/dt;
+    if (!(s0 > -0.5 && s0 < (steadyOnly ? labelMax : nTotal + 0.5)))
+    {
+        FatalErrorInFunction
+            << "Start time " << runTime.timeName() << " is outside the"
+            << " history (0 to " << nTotal*dt << ")" << exit(FatalError);
+    }
+    const label step0 = label(std::round(s0));
+
+    // The model is built with the L that acts next in U, so that its
+    // initialNN steady sees the velocity gradient of the first step
+    setVelocity(segments[segmentOf(step0 + 1)].second());
+    singlePhaseTransportModel laminarTransport(U, phi);
+    autoPtr<incompressible::turbulenceModel> turbulence
+    (
+        incompressible::turbulenceModel::New(U, phi, laminarTransport)
+    );
+    modelType& model = refCast<modelType>(turbulence());
+
     scalar strain = 0;
     for (label k = 1; k <= step0; ++k)
     {
@@ -171,16 +311,9 @@ int main(int argc, char *argv[])
         Info<< "Initial nn = steady state of segment 0: " << Ass << endl;
     }
 
-    const fileName csvName
-    (
-        runTime.path()
-       /history.getOrDefault<fileName>
-        (
-            "csvFile", "postProcessing/homogeneous.csv"
-        )
-    );
-    mkDir(csvName.path());
-    OFstream csv(csvName);
+    autoPtr<OFstream> csvPtr(openCsv(history, runTime));
+    OFstream& csv = csvPtr();
+    const fileName csvName(csv.name());
     csv.precision(15);
     csv << "time,strain,Sigma_xx,Sigma_xy,Sigma_xz,Sigma_yy,Sigma_yz,Sigma_zz,"
         << "nn_xx,nn_xy,nn_xz,nn_yy,nn_yz,nn_zz,xi,f,chi,Pi,eta_r" << nl;
@@ -199,19 +332,6 @@ int main(int argc, char *argv[])
         turbulence->validate();
     }
 
-    // U = L.x: the Gauss gradient of a linear field is exact, and so is
-    // its linear-interpolated flux (the model's fluxConsistent gradient
-    // takes the face-normal velocity from phi)
-    auto setVelocity = [&](const tensor& L)
-    {
-        U.primitiveFieldRef() = (L & mesh.C().primitiveField());
-        forAll(U.boundaryField(), patchi)
-        {
-            U.boundaryFieldRef()[patchi] ==
-                (L & mesh.C().boundaryField()[patchi]);
-        }
-        phi = fvc::flux(U);
-    };
     auto writeRow = [&](const tensor& L)
     {
         const scalar nuS = laminarTransport.nu()()[0];

@@ -14,14 +14,20 @@ namespace shearThickeningLocal
 namespace
 {
 
-// Scaling and squaring: sq halvings bring the 1-norm nrm to <= 0.5 (at
-// most 60), scale = 2^-sq.  Taylor degree from the scaled norm: the
+// Scaling and squaring: sq halvings bring the 1-norm nrm to <= 0.5 (as
+// many as needed: a strain of 1e18 in one step takes 66), scale = 2^-sq.  Taylor degree from the scaled norm: the
 // smallest m whose first neglected term nrm^(m+1)/(m+1)! is below 1e-16
 // (at most 12); small strain steps need far fewer products
 void scalingAndDegree(scalar nrm, label& sq, scalar& scale, label& degree)
 {
+    if (!(nrm < VGREAT))
+    {
+        FatalErrorInFunction
+            << "Matrix exponential of a matrix of norm " << nrm
+            << " (not finite or beyond " << VGREAT << ")" << exit(FatalError);
+    }
     sq = 0;
-    while (nrm > 0.5 && sq < 60)
+    while (nrm > 0.5)
     {
         nrm *= 0.5;
         ++sq;

@@ -148,7 +148,7 @@ symmTensor advanceImplicit
     {
         FatalErrorInFunction
             << "Singular backward-Euler matrix for L = " << L
-            << " dt = " << dt << abort(FatalError);
+            << " dt = " << dt << exit(FatalError);
     }
     symmTensor A;
     for (direction i = 0; i < 6; ++i) A.component(i) = x[i];
@@ -184,7 +184,7 @@ symmTensor steadyMicrostructure(const tensor& L, const parameters& p)
     {
         FatalErrorInFunction
             << "No unique steady microstructure for L = " << L
-            << abort(FatalError);
+            << exit(FatalError);
     }
     symmTensor A;
     for (direction i = 0; i < 6; ++i) A.component(i) = x[i];

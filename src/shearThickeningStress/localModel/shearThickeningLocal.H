@@ -58,6 +58,12 @@ struct parameters
 // for it instead of using it in arithmetic.
 static const scalar jammedChi = VGREAT;
 
+// Bound on the magnitude of the inputs (coefficients, nu, the components
+// of L, nn): the model forms products of a few of them (nu chi |E|^2 in
+// the stress power, beta |L| dt in the exponential), which stay far inside
+// double precision below it; larger inputs are refused, not computed
+static const scalar maxMagnitude = 1e50;
+
 typedef scalar Mat6[6][6];
 typedef scalar Vec6[6];
 

@@ -13,8 +13,11 @@
 #include "fvm.H"
 #include "wordRes.H"
 #include "gaussGrad.H"
+#include "coeffReader.H"
 
 #include "shearThickeningCoeffs.C"
+#include "shearThickeningInitial.C"
+#include "shearThickeningChecks.C"
 #include "shearThickeningVelocityGradient.C"
 #include "shearThickeningUpdate.C"
 #include "shearThickeningCoupling.C"
@@ -55,6 +58,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     implicitMaxStrainStep_(0.02),
     planar_(planarMode::automatic),
     friction_(frictionModel::pressure),
+    initialNN_(initialNNType::read),
     nn_
     (
         IOobject
@@ -62,10 +66,19 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             IOobject::groupName("nn", alphaRhoPhi.group()),
             this->runTime_.timeName(),
             this->mesh_,
-            IOobject::MUST_READ,
+            IOobject::NO_READ,
             IOobject::AUTO_WRITE
         ),
-        this->mesh_
+        readOrZeroNN
+        (
+            IOobject
+            (
+                IOobject::groupName("nn", alphaRhoPhi.group()),
+                this->runTime_.timeName(),
+                this->mesh_
+            ),
+            this->mesh_
+        )
     ),
     Pi_
     (
@@ -110,12 +123,22 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         IOobject::MUST_READ
     ).typeHeaderOk<volScalarField>(true);
 
+    const bool nnFound = IOobject
+    (
+        nn_.name(),
+        this->runTime_.timeName(),
+        this->mesh_,
+        IOobject::MUST_READ
+    ).typeHeaderOk<volSymmTensorField>(false);
+
+    readCoeffs();
+    initialiseNN(nnFound);
+    checkStartState();
+
     // Keep old-time copies: each correct() restarts from the old state, so
     // repeated calls within one time step (outer correctors) are consistent
     nn_.oldTime();
     Pi_.oldTime();
-
-    readCoeffs();
 
     if (type == typeName)
     {
@@ -131,6 +154,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " planar " << planarModeNames[planar_]
             << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
             << " friction " << frictionModelNames[friction_]
+            << " initialNN " << initialNNNames[initialNN_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
     }
@@ -178,6 +202,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
     // L = T(gradU) seen by the model, frozen over the step
     tmp<volTensorField> tgradU(velocityGradient());
     const volTensorField& gradU = tgradU();
+    checkInputs(gradU, this->nu()(), dt);
 
     // 1. Local microstructure update from the old state, L frozen
     DimensionedField<symmTensor, volMesh> nnLocal

@@ -7,7 +7,8 @@ Description
     (Gillissen, Ness, Peterson, Wilson & Cates, PRL 2019), for
     incompressible solvers (kinematic units).
 
-    State: the microstructure nn = <nn> (volSymmTensorField, MUST_READ) and
+    State: the microstructure nn = <nn> (volSymmTensorField; read, or set
+    at the case's first time by initialNN: see shearThickeningInitial.C) and
     the particle pressure Pi (READ_IF_PRESENT, always written: it selects
     the branch of the self-consistent friction solve, so an exact restart
     needs it).  The pointwise physics is in localModel/shearThickeningLocal.
@@ -24,6 +25,9 @@ Description
     Source files (one concern each, included by shearThickening.C):
       shearThickening.C                  constructor, read, validate, correct
       shearThickeningCoeffs.C            choice names, readCoeffs() and checks
+                                         (entries read by coeffReader.H)
+      shearThickeningInitial.C           initialNN, checks of the start state
+      shearThickeningChecks.C            checks of deltaT, nu and L per step
       shearThickeningVelocityGradient.C  velocityGradient()
       shearThickeningUpdate.C            steps 1 and 3 of correct()
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
@@ -128,6 +132,7 @@ public:
     enum class stabilisationStencil { wide, compact };
     enum class planarMode { automatic, yes, no };
     enum class frictionModel { pressure, fixed };
+    enum class initialNNType { read, steady, isotropic, zero };
 
     static const Enum<jammingPolicy> jammingPolicyNames;
     static const Enum<integrationMethod> integrationMethodNames;
@@ -136,6 +141,7 @@ public:
     static const Enum<stabilisationStencil> stabilisationStencilNames;
     static const Enum<planarMode> planarModeNames;
     static const Enum<frictionModel> frictionModelNames;
+    static const Enum<initialNNType> initialNNNames;
 
 protected:
 
@@ -152,6 +158,7 @@ protected:
     scalar implicitMaxStrainStep_;   // bound on beta*gammaDot*dt (implicit)
     planarMode planar_;              // 2x2 split of E on 2D meshes
     frictionModel friction_;         // self-consistent or fixed f
+    initialNNType initialNN_;        // nn at the case's first time
 
     // State
     volSymmTensorField nn_;
@@ -175,8 +182,38 @@ protected:
 
     void updateStabFlux(const volTensorField& gradU);
 
+    // The coefficient subdictionary (fatal error naming it if missing)
+    const dictionary& coeffsSubDict() const;
+
     // Read and check the coefficients
     void readCoeffs();
+
+    // nn read from the start time, or zero with zeroGradient patches
+    static tmp<volSymmTensorField> readOrZeroNN
+    (
+        const IOobject& io,
+        const fvMesh& mesh
+    );
+
+    // Whether the run starts at the case's first time
+    bool startsAtFirstTime() const;
+
+    // Set nn by initialNN (at the first time, or where nn was not found)
+    void initialiseNN(const bool nnFound);
+
+    // Stop on a start state no run can use: nn of wrong dimensions, not
+    // finite or not positive semidefinite; Pi of wrong dimensions
+    void checkStartState() const;
+
+    // Stop on deltaT <= 0, a solvent viscosity out of range, or a velocity
+    // gradient that is not finite or beyond maxMagnitude (diverging flow),
+    // naming the cell and the time
+    void checkInputs
+    (
+        const volTensorField& gradU,
+        const volScalarField& nu,
+        const scalar dt
+    ) const;
 
     // Stop if backward Euler's expected error exceeds implicitMaxStrainStep
     void checkImplicitStep(const volTensorField& gradU, const scalar dt) const;

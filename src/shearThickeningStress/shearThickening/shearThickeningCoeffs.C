@@ -1,7 +1,8 @@
 /*---------------------------------------------------------------------------*\
     shearThickening: the names of the choices, and reading the coefficients
-    with their range checks (a fatal error naming the entry, its value and
-    the allowed range or words)
+    with their defaults and range checks (coeffReader: a fatal error naming
+    the entry, its value and the allowed range or words; a warning for
+    every unknown entry)
     Included by shearThickening.C (template class).
 \*---------------------------------------------------------------------------*/
 
@@ -62,6 +63,16 @@ shearThickening<BasicTurbulenceModel>::planarModeNames
 });
 
 template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::initialNNType>
+shearThickening<BasicTurbulenceModel>::initialNNNames
+({
+    { initialNNType::read, "read" },
+    { initialNNType::steady, "steady" },
+    { initialNNType::isotropic, "isotropic" },
+    { initialNNType::zero, "zero" },
+});
+
+template<class BasicTurbulenceModel>
 const Enum<typename shearThickening<BasicTurbulenceModel>::frictionModel>
 shearThickening<BasicTurbulenceModel>::frictionModelNames
 ({
@@ -70,96 +81,10 @@ shearThickening<BasicTurbulenceModel>::frictionModelNames
 });
 
 
-// * * * * * * * * * * * * * * * Reading helpers * * * * * * * * * * * * * * //
+// * * * * * * * * * * * * * * * Reading helpers * * * * * * * * * * * * * //
 
 namespace
 {
-
-// Read a scalar coefficient and check lo <(=) value <(=) hi
-inline scalar readChecked
-(
-    const dictionary& d,
-    const word& key,
-    const scalar lo,
-    const bool loIncl,
-    const scalar hi,
-    const bool hiIncl,
-    const char* range
-)
-{
-    const scalar v = d.get<scalar>(key);
-    const bool ok =
-        (loIncl ? v >= lo : v > lo) && (hiIncl ? v <= hi : v < hi);
-    if (!ok)
-    {
-        FatalIOErrorInFunction(d)
-            << "Coefficient " << key << " = " << v
-            << " is out of range; allowed: " << range
-            << exit(FatalIOError);
-    }
-    return v;
-}
-
-// "a b c" for error messages (Enum's own output is "3(a b c)")
-inline string joinWords(const UList<word>& words)
-{
-    string out;
-    for (const word& w : words)
-    {
-        out += (out.empty() ? "" : " ") + w;
-    }
-    return out;
-}
-
-// Read a word choice; OpenFOAM's Enum error does not name the entry, so
-// the word is read here and checked: "key word: unknown; allowed: ..."
-template<class EnumType>
-inline EnumType readChoice
-(
-    const dictionary& d,
-    const word& key,
-    const Enum<EnumType>& names,
-    const EnumType deflt,
-    const bool required
-)
-{
-    if (!d.found(key))
-    {
-        if (required)
-        {
-            FatalIOErrorInFunction(d)
-                << "Entry " << key << " missing; allowed: "
-                << joinWords(names.toc()) << exit(FatalIOError);
-        }
-        return deflt;
-    }
-    const word w(d.get<word>(key));
-    if (!names.found(w))
-    {
-        FatalIOErrorInFunction(d)
-            << key << ' ' << w << ": unknown; allowed: "
-            << joinWords(names.toc()) << exit(FatalIOError);
-    }
-    return names[w];
-}
-
-// Switch with the same kind of message
-inline Switch readSwitch(const dictionary& d, const word& key, const bool deflt)
-{
-    if (!d.found(key))
-    {
-        return Switch(deflt);
-    }
-    const word w(d.get<word>(key));
-    const Switch sw(w, true);
-    if (!sw.valid())
-    {
-        FatalIOErrorInFunction(d)
-            << key << ' ' << w << ": unknown; allowed: on off yes no"
-            << " true false" << exit(FatalIOError);
-    }
-    return sw;
-}
 
 const wordList diagnosticNames
 ({"Sigma", "xi", "f", "chi", "nuP", "nuStab", "jammed"});
@@ -182,41 +107,64 @@ inline IOobject diagnosticIO(const word& name, const fvMesh& mesh)
 // * * * * * * * * * * * * * * * Coefficients  * * * * * * * * * * * * * * * //
 
 template<class BasicTurbulenceModel>
-void shearThickening<BasicTurbulenceModel>::readCoeffs()
+const dictionary& shearThickening<BasicTurbulenceModel>::coeffsSubDict() const
 {
-    const dictionary& d = this->coeffDict();
-    shearThickeningLocal::parameters& p = params_;
-
-    p.alpha = readChecked(d, "alpha", 0, true, VGREAT, true, "alpha >= 0");
-    p.chi0 = readChecked(d, "chi0", 0, false, VGREAT, true, "chi0 > 0");
-    p.beta = readChecked(d, "beta", 3, false, VGREAT, true, "beta > 3");
-    p.phi = readChecked(d, "phi", 0, false, 1, false, "0 < phi < 1");
-
-    const dimensionedScalar PiStar("PiStar", sqr(dimVelocity), d);
-    if (!(PiStar.value() > 0))
+    // laminarModel falls back to the laminar dictionary itself when the
+    // subdictionary is missing; then every coefficient would be reported
+    // missing from "laminar", the wrong place
+    const dictionary& ld = this->laminarDict_;
+    const word name(typeName + "Coeffs");
+    if (!ld.isDict(name))
     {
-        FatalIOErrorInFunction(d)
-            << "Coefficient PiStar = " << PiStar.value()
-            << " is out of range; allowed: PiStar > 0 [m2/s2, kinematic]"
+        FatalIOErrorInFunction(ld)
+            << "Subdictionary " << name << " missing in "
+            << ld.dictName() << nl
+            << "    (closest entry found: "
+            << closestName(name, ld.toc()) << "); an empty " << name
+            << " {} uses the paper's fit at phi = 0.56"
             << exit(FatalIOError);
     }
-    p.PiStar = PiStar.value();
+    return ld.subDict(name);
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::readCoeffs()
+{
+    using shearThickeningLocal::maxMagnitude;
+    const scalar big = maxMagnitude;
+    coeffReader d(coeffsSubDict(), typeName);
+    shearThickeningLocal::parameters& p = params_;
+
+    // Defaults: the fit of Gillissen et al. (2019) at phi = 0.56, those of
+    // the Python reference.  Every magnitude is bounded by maxMagnitude so
+    // that the products the model forms stay within double precision.
+    p.alpha = d.get("alpha", 120, 0, true, big, true, "0 <= alpha <= 1e50");
+    p.chi0 = d.get("chi0", 2.4, 0, false, big, true, "0 < chi0 <= 1e50");
+    p.beta = d.get("beta", 50, 3, false, big, true, "3 < beta <= 1e50");
+    p.phi = d.get("phi", 0.56, 0, false, 1, false, "0 < phi < 1");
+    const dimensionSet dimPi(sqr(dimVelocity));
+    p.PiStar = d.get
+    (
+        "PiStar", 1, 1/big, true, big, true,
+        "1e-50 <= PiStar <= 1e50 [m2/s2, kinematic]", &dimPi
+    );
 
     const bool byXi = d.found("xiJ1") || d.found("xiJ2");
     const bool byPhi = d.found("phiJ1") || d.found("phiJ2");
-    if (byXi == byPhi)
+    if (byXi && byPhi)
     {
-        FatalIOErrorInFunction(d)
+        FatalIOErrorInFunction(d.dict())
             << "Give the jamming points either as xiJ1, xiJ2 or as"
-            << " phiJ1, phiJ2 (exactly one pair)" << exit(FatalIOError);
+            << " phiJ1, phiJ2 (not both)" << exit(FatalIOError);
     }
-    if (byXi)
+    if (!byPhi)
     {
-        p.xiJ1 = readChecked(d, "xiJ1", 0, false, VGREAT, true, "xiJ1 > 0");
-        p.xiJ2 = readChecked(d, "xiJ2", 0, false, VGREAT, true, "xiJ2 > 0");
+        p.xiJ1 = d.get("xiJ1", 0.88, 0, false, big, true, "0 < xiJ1 <= 1e50");
+        p.xiJ2 = d.get("xiJ2", 0.78, 0, false, big, true, "0 < xiJ2 <= 1e50");
         if (!(p.xiJ2 < p.xiJ1))
         {
-            FatalIOErrorInFunction(d)
+            FatalIOErrorInFunction(d.dict())
                 << "xiJ2 = " << p.xiJ2 << " must be < xiJ1 = " << p.xiJ1
                 << " (frictional jamming before frictionless)"
                 << exit(FatalIOError);
@@ -225,12 +173,12 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     else
     {
         const scalar phiJ1 =
-            readChecked(d, "phiJ1", 0, false, 1, false, "0 < phiJ1 < 1");
+            d.get("phiJ1", 0.65, 0, false, 1, false, "0 < phiJ1 < 1");
         const scalar phiJ2 =
-            readChecked(d, "phiJ2", 0, false, 1, false, "0 < phiJ2 < 1");
+            d.get("phiJ2", 0.57, 0, false, 1, false, "0 < phiJ2 < 1");
         if (!(phiJ2 < phiJ1))
         {
-            FatalIOErrorInFunction(d)
+            FatalIOErrorInFunction(d.dict())
                 << "phiJ2 = " << phiJ2 << " must be < phiJ1 = " << phiJ1
                 << exit(FatalIOError);
         }
@@ -242,78 +190,57 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
             << ", phiJ2 " << phiJ2 << " -> xiJ2 " << p.xiJ2 << endl;
     }
 
-    jamming_ = readChoice
-    (
-        d, "jamming", jammingPolicyNames, jammingPolicy::stop, true
-    );
+    jamming_ = d.choice("jamming", jammingPolicyNames, jammingPolicy::stop);
     p.limit = (jamming_ == jammingPolicy::limit);
     p.chiMax = VGREAT;
+    d.known("chiMax");
     if (p.limit)
     {
-        p.chiMax = readChecked
+        p.chiMax = d.getRequired
         (
-            d, "chiMax", p.chi0, false, VGREAT, true, "chiMax > chi0"
+            "chiMax", p.chi0, false, big, true, "chi0 < chiMax <= 1e50",
+            "jamming limit caps chi at chiMax"
         );
     }
 
-    integration_ = readChoice
+    integration_ = d.choice
     (
-        d, "integration", integrationMethodNames, integrationMethod::exact,
-        false
+        "integration", integrationMethodNames, integrationMethod::exact
     );
-    advection_ = readSwitch(d, "advection", true);
-    stabilisation_ = d.getOrDefault<scalar>("stabilisation", 1);
-    if (!(stabilisation_ >= 0))
-    {
-        FatalIOErrorInFunction(d)
-            << "Coefficient stabilisation = " << stabilisation_
-            << " is out of range; allowed: stabilisation >= 0"
-            << exit(FatalIOError);
-    }
-    maxTangentGain_ = d.getOrDefault<scalar>("maxTangentGain", 100);
-    if (!(maxTangentGain_ >= 1) || !std::isfinite(maxTangentGain_))
-    {
-        FatalIOErrorInFunction(d)
-            << "Coefficient maxTangentGain = " << maxTangentGain_
-            << " is out of range; allowed: finite, >= 1"
-            << exit(FatalIOError);
-    }
-    tangent_ = readChoice
+    advection_ = d.getSwitch("advection", true);
+    stabilisation_ = d.get
     (
-        d, "tangent", tangentTypeNames, tangentType::consistent, false
+        "stabilisation", 1, 0, false, big, true, "0 < stabilisation <= 1e50"
     );
-    gradient_ = readChoice
+    maxTangentGain_ = d.get
     (
-        d, "velocityGradient", velocityGradientTypeNames,
-        velocityGradientType::fluxConsistent, false
+        "maxTangentGain", 100, 1, true, big, true, "1 <= maxTangentGain <= 1e50"
     );
-    stencil_ = readChoice
+    tangent_ = d.choice("tangent", tangentTypeNames, tangentType::consistent);
+    gradient_ = d.choice
     (
-        d, "stabilisationStencil", stabilisationStencilNames,
-        stabilisationStencil::wide, false
+        "velocityGradient", velocityGradientTypeNames,
+        velocityGradientType::fluxConsistent
     );
-
-    implicitMaxStrainStep_ =
-        d.getOrDefault<scalar>("implicitMaxStrainStep", 0.02);
-    if (!(implicitMaxStrainStep_ > 0) || !std::isfinite(implicitMaxStrainStep_))
-    {
-        FatalIOErrorInFunction(d)
-            << "Coefficient implicitMaxStrainStep = " << implicitMaxStrainStep_
-            << " is out of range; allowed: finite, > 0"
-            << exit(FatalIOError);
-    }
+    stencil_ = d.choice
+    (
+        "stabilisationStencil", stabilisationStencilNames,
+        stabilisationStencil::wide
+    );
+    implicitMaxStrainStep_ = d.get
+    (
+        "implicitMaxStrainStep", 0.02, 0, false, big, true,
+        "0 < implicitMaxStrainStep <= 1e50"
+    );
 
     // Planar split: only with exactly one empty direction (nSolutionD 2;
     // a wedge is 2D in geometry but solves the hoop component)
-    planar_ = readChoice
-    (
-        d, "planar", planarModeNames, planarMode::automatic, false
-    );
+    planar_ = d.choice("planar", planarModeNames, planarMode::automatic);
     const fvMesh& mesh = this->mesh_;
     const bool mesh2D = (mesh.nSolutionD() == 2);
     if (planar_ == planarMode::yes && !mesh2D)
     {
-        FatalIOErrorInFunction(d)
+        FatalIOErrorInFunction(d.dict())
             << "planar yes: needs a 2D mesh (one empty direction), but this"
             << " mesh has " << mesh.nGeometricD() << " geometric and "
             << mesh.nSolutionD() << " solution directions; use planar auto"
@@ -329,27 +256,22 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         }
     }
 
-    friction_ = readChoice
-    (
-        d, "friction", frictionModelNames, frictionModel::pressure, false
-    );
+    friction_ = d.choice("friction", frictionModelNames, frictionModel::pressure);
     p.fixedFriction = (friction_ == frictionModel::fixed);
     p.fFixed = 0;
+    d.known("fFixed");
     if (p.fixedFriction)
     {
-        p.fFixed = readChecked(d, "fFixed", 0, true, 1, true, "0 <= fFixed <= 1");
+        p.fFixed = d.getRequired
+        (
+            "fFixed", 0, true, 1, true, "0 <= fFixed <= 1",
+            "friction fixed sets f = fFixed"
+        );
     }
 
-    const wordList wf(d.getOrDefault<wordList>("writeFields", wordList()));
-    for (const word& w : wf)
-    {
-        if (!diagnosticNames.found(w))
-        {
-            FatalIOErrorInFunction(d)
-                << "Unknown writeFields entry " << w << "; allowed: "
-                << diagnosticNames << exit(FatalIOError);
-        }
-    }
+    initialNN_ = d.choice("initialNN", initialNNNames, initialNNType::read);
+
+    const wordList wf(d.getWords("writeFields", diagnosticNames));
     auto setWrite = [&wf](regIOobject& fld, const word& name)
     {
         fld.writeOpt() =
@@ -362,6 +284,8 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     setWrite(nuP_, "nuP");
     setWrite(nuStab_, "nuStab");
     setWrite(jammed_, "jammed");
+
+    d.warnUnknown();
 }
 
 } // End namespace laminarModels

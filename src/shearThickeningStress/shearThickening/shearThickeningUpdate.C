@@ -277,6 +277,7 @@ void shearThickening<BasicTurbulenceModel>::updateStress
 )
 {
     tmp<volTensorField> tgradU(velocityGradient());
+    checkInputs(tgradU(), this->nu()(), this->runTime_.deltaTValue());
     const DimensionedField<symmTensor, volMesh> frozen
     (
         IOobject("dnnds", this->runTime_.timeName(), this->mesh_),
