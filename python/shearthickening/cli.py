@@ -1,4 +1,4 @@
-"""Command line: shearthickening {flow-curve, reversal, startup, history} [options]."""
+"""Command line: shearthickening {flow-curve, reversal, startup, history, fit} [options]."""
 import argparse
 import math
 import sys
@@ -6,18 +6,22 @@ import numpy as np
 from .params import Parameters, ParameterError
 from .pressure import JammingError
 from .segments import readSegments, SegmentError
-from . import flows, protocols
+from . import flows, protocols, fitcli
 
 
 def _paramArgs(ap):
+    _modelArgs(ap)
+    ap.add_argument("-o", "--output", default="-", help="CSV file (default: standard output)")
+    ap.add_argument("--png", default=None, help="also plot to this PNG file")
+
+
+def _modelArgs(ap):
     g = ap.add_argument_group("model parameters (defaults: the paper's fit at phi = 0.56)")
     for name, default in (("phi", 0.56), ("alpha", 120.0), ("chi0", 2.4), ("beta", 50.0),
                           ("PiStar", 1.0), ("etaS", 1.0)):
         g.add_argument(f"--{name}", type=float, default=default)
     for name in ("xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax"):
         g.add_argument(f"--{name}", type=float, default=None)
-    ap.add_argument("-o", "--output", default="-", help="CSV file (default: standard output)")
-    ap.add_argument("--png", default=None, help="also plot to this PNG file")
 
 
 def _flowArgs(ap):
@@ -101,6 +105,7 @@ def main(argv=None):
                          "or six numbers 'xx xy xz yy yz zz'")
     for s in (fc, rv, st, hi):
         _paramArgs(s)
+    fitcli.addParser(sub, _modelArgs)
     a = ap.parse_args(argv)
     try:
         return _run(a)
@@ -110,6 +115,8 @@ def main(argv=None):
 
 
 def _run(a):
+    if a.cmd == "fit":
+        return fitcli.run(a)
     p = _params(a)
     if a.cmd == "flow-curve":
         lo, hi_, n = a.rates

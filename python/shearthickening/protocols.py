@@ -4,7 +4,8 @@ The microstructure is rate independent: for a given flow shape it depends on
 the strain only, so it is computed once per protocol and reused for every rate.
 """
 import numpy as np
-from .local import splitE, jammingPoint, contactStiffness, particleStress, frictionFraction
+from .local import (splitE, jammingPoint, contactStiffness, particleStress, frictionFraction,
+                    jammingCoordinate, particlePressure)
 from .microstructure import steadyState, propagate
 from .pressure import solvePi, followBranch
 from .tensors import ddot, trace, vec
@@ -89,6 +90,53 @@ def flowCurve(p, gammaDot_r, flow=None):
     return rows
 
 
+def steadyShearRoots(p, gammaDot_r, keys=("eta_r",)):
+    """Steady simple shear as arrays for fitting: {key: (N, K)} per rate and root
+    (ascending Pi, NaN-padded) and the root counts (N,); 0 roots: shear jammed."""
+    flow = _flows.shear()
+    rates = np.atleast_1d(_rate(gammaDot_r, p))
+    A = np.broadcast_to(steadyState(flow.Lhat, p.phi, p.beta), (rates.size, 3, 3))
+    L = rates[:, None, None] * flow.Lhat
+    E = 0.5 * (L + np.swapaxes(L, -1, -2))
+    Ec, _ = splitE(E)
+    roots, counts = solvePi(A, E, Ec, p)
+    out = {k: np.full(roots.shape, np.nan) for k in keys}
+    for k in range(roots.shape[1]):
+        sel = counts > k
+        if sel.any():
+            obs = evaluate(A[sel], L[sel], roots[sel, k], p, flow)
+            for key in keys:
+                out[key][sel, k] = obs[key]
+    return out, counts
+
+
+def steadyShearCurve(p, u):
+    """Steady simple shear parametrised by u = Pi/PiStar > 0 instead of the rate.
+
+    The steady A does not depend on the rate, and at a given Pi the friction,
+    chi and the stress per unit rate are known, so the rate follows
+    explicitly: gammaDot = Pi / Pi_1 with Pi_1 the pressure at unit rate. No
+    root finding: a whole curve costs a few array operations (the fit and the
+    wide-gap torque tabulate it). Where chi diverges (jammed) the rate is 0.
+    Returns {gammaDot_r, eta_r, N1_ratio, N2_ratio, chi} as arrays like u.
+    """
+    flow = _flows.shear()
+    A = steadyState(flow.Lhat, p.phi, p.beta)
+    E1 = 0.5 * (flow.Lhat + flow.Lhat.T)     # unit rate
+    Ec1, _ = splitE(E1)
+    u = np.asarray(u, float)
+    chi = contactStiffness(jammingCoordinate(A, Ec1), jammingPoint(frictionFraction(u, 1.0), p), p)
+    fin = np.isfinite(chi)
+    chiF = np.where(fin, chi, 0.0)
+    Pi1 = particlePressure(A, E1, Ec1, chiF, p)
+    S1 = particleStress(A, E1, Ec1, chiF, p)
+    rate = np.where(fin, u * p.PiStar / Pi1, 0.0)
+    sxy = S1[..., 0, 1]
+    return {"gammaDot_r": rate * p.etaS / p.PiStar, "eta_r": np.where(fin, sxy / p.etaS, np.inf),
+            "N1_ratio": (S1[..., 0, 0] - S1[..., 1, 1]) / sxy, "N2_ratio": (S1[..., 1, 1] - S1[..., 2, 2]) / sxy,
+            "chi": chi}
+
+
 def _row(gammaDot_r, idx, obs, n, branch, nroots, jammed):
     r = {"gammaDot_r": float(np.atleast_1d(gammaDot_r)[idx]), "branch": branch,
          "n_roots": int(nroots), "jammed": jammed}
@@ -147,6 +195,30 @@ def reversal(p, gammaDot_r, flow=None, strain=None):
     strain = np.linspace(0, 2, 500) if strain is None else strain
     A0 = steadyState(-flow.Lhat, p.phi, p.beta)
     return transient(p, gammaDot_r, flow, A0, strain)
+
+
+def reversals(p, gammaDot_r, strains, flow=None):
+    """reversal() at several rates, each with its own strains, in one pressure solve.
+
+    The microstructure after the reversal depends on the strain only, so it is
+    propagated once for all the strains; returns one column dict per rate."""
+    flow = flow or _flows.shear()
+    strains = [np.asarray(s, float) for s in strains]
+    allS, inv = np.unique(np.concatenate(strains), return_inverse=True)
+    Aall = propagate(flow.Lhat, steadyState(-flow.Lhat, p.phi, p.beta), allS, p.phi, p.beta)
+    A = Aall[inv]
+    rates = np.concatenate([np.full(s.size, float(_rate(g, p))) for g, s in zip(np.atleast_1d(gammaDot_r), strains)])
+    L = rates[:, None, None] * flow.Lhat
+    E = 0.5 * (L + np.swapaxes(L, -1, -2))
+    Ec, _ = splitE(E)
+    roots, counts = solvePi(A, E, Ec, p)
+    out, k0 = [], 0
+    for g, s in zip(np.atleast_1d(gammaDot_r), strains):
+        sl = slice(k0, k0 + s.size)
+        Pi = followBranch(roots[sl], counts[sl], p.PiStar, label=lambda k: f"rate {g:g}, strain {s[k]:.6g}")
+        out.append(_columns(s, s / rates[k0], evaluate(A[sl], L[sl], Pi, p, flow)))
+        k0 += s.size
+    return out
 
 
 def history(p, segments, A0, nOut=50):

@@ -1,0 +1,78 @@
+"""`shearthickening fit`: the command line of fit.fit (arguments, reading, writing)."""
+import math
+
+from . import fit as _fit, fitreport, rheodata
+
+
+def addParser(sub, modelArgs):
+    f = sub.add_parser("fit", help="fit parameters to rheometer data (CSV, SI units)",
+                       description="Fit any subset of the parameters to a steady flow curve, reversal "
+                                   "transients, normal-stress differences and/or a wide-gap torque "
+                                   "curve; the other parameters stay at their given values "
+                                   "(also the first start of the fit).")
+    d = f.add_argument_group("data (CSV with a header row; SI units: 1/s, Pa, Pa s, rad/s, N m)")
+    d.add_argument("--flow-curve", metavar="CSV", help="steady shear: two of rate, stress, viscosity")
+    d.add_argument("--control", choices=("rate", "stress"), default=None,
+                   help="imposed quantity of the flow curve (default: stress if it has no rate column)")
+    d.add_argument("--reversal", metavar="CSV", help="after a reversal: rate, strain, viscosity (or stress)")
+    d.add_argument("--normal-stress", metavar="CSV", help="rate with N1 and/or N2")
+    d.add_argument("--torque", metavar="CSV", help="wide-gap Couette: Omega [rad/s], torque [N m] on the inner cylinder")
+    d.add_argument("--R1", type=float, help="inner radius [m] (with --torque)")
+    d.add_argument("--R2", type=float, help="outer radius [m] (with --torque)")
+    d.add_argument("--height", type=float, help="immersed height [m] (with --torque; 1 for torque per unit length)")
+    d.add_argument("--columns", nargs="+", metavar="NAME=HEADER", default=[],
+                   help=f"column names to use (NAME: {', '.join(rheodata.ALIASES)})")
+    g = f.add_argument_group("fit")
+    g.add_argument("--fit", required=True, metavar="P1,P2,...",
+                   help=f"parameters to fit, from {', '.join(_fit.FITTABLE)}")
+    g.add_argument("--starts", type=int, default=8, help="number of starts (the given values and random ones)")
+    g.add_argument("--seed", type=int, default=0, help="seed of the random starts")
+    o = f.add_argument_group("output")
+    o.add_argument("--json", default=None, help="fitted parameters, uncertainties, correlations (JSON; '-': stdout)")
+    o.add_argument("--coeffs", default=None, help="shearThickeningCoeffs block for OpenFOAM (needs --density)")
+    o.add_argument("--density", type=float, default=None,
+                   help="suspension density [kg/m^3]: OpenFOAM's nu = etaS/density, PiStar = PiStar[Pa]/density")
+    o.add_argument("--png", default=None, help="data, fit and residuals")
+    modelArgs(f)
+    f.set_defaults(etaS=None, PiStar=None)   # etaS must be given; PiStar starts from the data
+
+
+def run(a):
+    if a.etaS is None:
+        raise ValueError("--etaS: the solvent viscosity [Pa s] is required for dimensional data")
+    if a.coeffs and a.density is None:
+        raise ValueError("--coeffs needs --density [kg/m^3]: OpenFOAM works in kinematic units "
+                         "(nu = etaS/density, PiStar/density)")
+    if a.density is not None and not (math.isfinite(a.density) and a.density > 0):
+        raise ValueError(f"--density {a.density}: must be > 0")
+    if a.starts < 1:
+        raise ValueError(f"--starts {a.starts}: must be >= 1")
+    cols = rheodata.parseMapping(a.columns)
+    data = _fit.Data(R1=a.R1, R2=a.R2, height=a.height)
+    sources = []
+    if a.flow_curve:
+        data.flow = rheodata.readFlowCurve(a.flow_curve, cols, a.control)
+        sources.append(a.flow_curve)
+    if a.reversal:
+        data.reversal = rheodata.readReversal(a.reversal, cols)
+        sources.append(a.reversal)
+    if a.normal_stress:
+        data.normal = rheodata.readNormalStress(a.normal_stress, cols)
+        sources.append(a.normal_stress)
+    if a.torque:
+        data.torque = rheodata.readTorque(a.torque, cols)
+        sources.append(a.torque)
+    start = {k: getattr(a, k) for k in ("phi", "alpha", "chi0", "beta", "xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax")}
+    start = {k: v for k, v in start.items() if v is not None}
+    start["PiStar"] = a.PiStar if a.PiStar is not None else _fit.stressScale(data)
+    free = [w.strip() for w in a.fit.split(",") if w.strip()]
+    res = _fit.fit(data, a.etaS, free, start, nStarts=a.starts, seed=a.seed)
+    print(fitreport.summary(res))
+    if a.json:
+        fitreport.writeJson(res, a.json, a.etaS, a.density, sources)
+    if a.coeffs:
+        with open(a.coeffs, "w") as fh:
+            fh.write(fitreport.coeffsBlock(res, a.etaS, a.density))
+    if a.png:
+        fitreport.plot(res, a.png)
+    return 0

@@ -1,0 +1,114 @@
+"""What a fit hands on: a summary, JSON, an OpenFOAM coefficients block, a residual plot."""
+import json
+import math
+
+import numpy as np
+
+ORDER = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
+
+
+def _num(x):
+    return f"{x:.10g}"
+
+
+def summary(res):
+    lines = [f"{'parameter':<10} {'value':>14} {'std':>12} {'rel':>8}"]
+    for n in ORDER:
+        if n not in res.values:
+            continue
+        v = res.values[n]
+        if n in res.free:
+            s = res.std[n]
+            rel = f"{100 * s / abs(v):7.2f}%" if math.isfinite(s) and v else "      -"
+            lines.append(f"{n:<10} {v:>14.6g} {s:>12.3g} {rel:>8}")
+        else:
+            lines.append(f"{n:<10} {v:>14.6g} {'fixed':>12}")
+    lines.append(f"residual rms {math.sqrt(res.s2):.4g} (relative), {res.dof} degrees of freedom, "
+                 f"{sum(1 for s in res.starts if s['cost'] is not None and s['cost'] <= res.cost * (1 + 1e-6))}"
+                 f" of {len(res.starts)} starts reached the best cost, {res.seconds:.2f} s")
+    if res.undetermined:
+        lines.append("not determined by these data (fix them): " + ", ".join(res.undetermined))
+    strong = [(a, b, res.corr[i, j]) for i, a in enumerate(res.free) for j, b in enumerate(res.free)
+              if j > i and abs(res.corr[i, j]) > 0.95]
+    for a, b, c in strong:
+        lines.append(f"strongly correlated: {a}, {b} ({c:+.3f})")
+    return "\n".join(lines)
+
+
+def toDict(res, etaS, density=None, sources=None):
+    free = res.free
+    out = {
+        "parameters": {n: res.values[n] for n in ORDER if n in res.values},
+        "fitted": free,
+        "std": {n: res.std[n] for n in free},
+        "correlation": {"names": free, "matrix": np.where(np.isfinite(res.corr), res.corr, None).tolist()},
+        "fit_variables": "log(alpha), log(chi0), log(PiStar), log(beta - 3), log(xiJ1) "
+                         "(log(xiJ1 - xiJ2) with xiJ2 fixed), xiJ2/xiJ1, phiJ2/phiJ1, phi, phiJ1",
+        "std_fit_variables": res.stdFit,
+        "etaS_Pa_s": etaS,
+        "PiStar_Pa": res.values["PiStar"],
+        "rss": res.cost, "residual_rms": math.sqrt(res.s2), "dof": res.dof,
+        "undetermined": res.undetermined,
+        "starts": res.starts, "evaluations": res.nEval, "seconds": res.seconds,
+        "data": sources or [],
+    }
+    if density is not None:
+        out.update(density_kg_m3=density, nu_m2_s=etaS / density, PiStar_kinematic=res.values["PiStar"] / density)
+    return out
+
+
+def writeJson(res, path, etaS, density=None, sources=None):
+    text = json.dumps(toDict(res, etaS, density, sources), indent=2, default=float)
+    if path == "-":
+        print(text)
+    else:
+        with open(path, "w") as f:
+            f.write(text + "\n")
+
+
+def coeffsBlock(res, etaS, density):
+    """shearThickeningCoeffs for constant/turbulenceProperties, in OpenFOAM's kinematic units."""
+    v = res.values
+    jam = ([("phiJ1", v["phiJ1"]), ("phiJ2", v["phiJ2"])] if "phiJ1" in v
+           else [("xiJ1", v["xiJ1"]), ("xiJ2", v["xiJ2"])])
+    body = [("phi", v["phi"]), ("alpha", v["alpha"]), ("chi0", v["chi0"]), ("beta", v["beta"])] + jam
+    lines = [f"// shearthickening fit: etaS {_num(etaS)} Pa s, density {_num(density)} kg/m^3, "
+             f"fitted {' '.join(res.free)}",
+             f"// constant/transportProperties:  nu {_num(etaS / density)};   // etaS/density [m^2/s]",
+             "shearThickeningCoeffs",
+             "{"]
+    lines += [f"    {n:<8}{_num(x)};" for n, x in body]
+    lines.append(f"    {'PiStar':<8}{_num(v['PiStar'] / density)};   // kinematic [m^2/s^2]: "
+                 f"{_num(v['PiStar'])} Pa / density")
+    lines += ["}", ""]
+    return "\n".join(lines)
+
+
+def plot(res, path):
+    """Per data set: measured and fitted (top), residual (bottom)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    names = list(res.parts)
+    fig, axes = plt.subplots(2, len(names), figsize=(3.6 * len(names), 5.4), squeeze=False,
+                             sharex="col", gridspec_kw={"height_ratios": [2, 1]})
+    labels = {"flow curve": ("shear rate [1/s]", "viscosity [Pa s]", True),
+              "N1": ("shear rate [1/s]", "N1 [Pa]", False), "N2": ("shear rate [1/s]", "N2 [Pa]", False),
+              "torque": ("Omega [rad/s]", "torque [N m]", True)}
+    for j, n in enumerate(names):
+        r, x, meas, model = res.parts[n]
+        xl, yl, logy = labels.get(n, ("strain after reversal", "viscosity [Pa s]", False))
+        ax = axes[0, j]
+        ax.plot(x, meas, "o", ms=3, label="data")
+        ax.plot(x, model, "-", lw=1.2, label="fit")
+        ax.set(ylabel=yl, title=n, yscale="log" if logy else "linear",
+               xscale="log" if n in ("flow curve", "N1", "N2", "torque") else "linear")
+        ax.legend(fontsize=7)
+        axes[1, j].axhline(0, color="k", lw=0.6)
+        axes[1, j].plot(x, r, "o", ms=3)
+        axes[1, j].set(xlabel=xl, ylabel="residual" if n in ("N1", "N2") else "log(model/data)")
+    fig.suptitle(f"shearthickening fit: residual rms {math.sqrt(res.s2):.3g}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
