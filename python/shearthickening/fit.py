@@ -163,10 +163,14 @@ class Problem:
 
     def residuals(self, x):
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):   # jammed trial points
-            parts = self.parts(x)
+            try:
+                parts = self.parts(x)
+            except np.linalg.LinAlgError:   # rates out of the float range (PiStar -> 0)
+                parts = None
         if parts is None:
             return np.full(self.size, JAMMED)
-        return np.concatenate([v[0] for v in parts.values()])
+        r = np.concatenate([v[0] for v in parts.values()])
+        return np.where(np.isfinite(r), r, JAMMED)   # e.g. a viscosity <= 0 after a reversal
 
     @property
     def size(self):

@@ -140,3 +140,59 @@ def channelSteady(p, G, h, nu=1.0, n=4001):
 
 def interpProfile(x, xs, us):
     return PchipInterpolator(xs, us)(x)
+
+
+# ------------------------------------------------- wide-gap torque, vectorised
+def wideGapOmega(p, n=1000):
+    """The integral of the flow curve from which the wide-gap rotation rate follows.
+
+    With tau(r) = tau1 (R1/r)^2, dr/r = -dln(tau)/2 turns the rotation rate
+    Omega = int_R1^R2 gammaDot/r dr into (1/2) int_{tau1 k^2}^{tau1} gammaDot(tau) dln(tau),
+    k = R1/R2: one integral of the flow curve, G(s) = int_-inf^s gammaDot ds over
+    s = ln tau, then Omega(tau1) = (G(ln tau1) - G(ln tau1 + 2 ln k))/2 for
+    every radius ratio. The flow curve is tabulated in Pi
+    (protocols.steadyShearCurve, all parameters of p), G by Simpson's rule and
+    evaluated by a cubic Hermite spline with its exact slope gammaDot;
+    Newtonian beyond the table (f = 0 exactly below it, f = 1 - 1e-9 above).
+    Returns (G, the table's s), with s = ln(tau_r), tau_r = tau/PiStar and
+    G in units of gammaDot_r = gammaDot etaS/PiStar.
+    Raises ValueError when the stress is not increasing with the rate (S-shaped
+    or jamming flow curve: no steady wide-gap solution).
+    """
+    from scipy.interpolate import CubicHermiteSpline
+    c = protocols.steadyShearCurve(p, np.logspace(-3.0, 9.0, n))
+    g = c["gammaDot_r"]
+    tau = g * (1.0 + c["eta_r"])
+    if not (np.all(g > 0) and np.all(np.isfinite(tau)) and np.all(np.diff(tau) > 0) and np.all(np.diff(g) > 0)):
+        raise ValueError("the steady shear stress does not increase with the rate (S-shaped or jamming "
+                         "flow curve): no steady wide-gap solution")
+    s = np.log(tau)
+    G = g[0] + cumulative_simpson(g, x=s, initial=0.0)   # below the table: gammaDot = tau/(1 + eta_r(0))
+    spline = CubicHermiteSpline(s, G, g)
+
+    def Gof(x):
+        x = np.asarray(x, float)
+        inside = spline(np.clip(x, s[0], s[-1]))
+        low = np.exp(x) / (1.0 + c["eta_r"][0])
+        high = G[-1] + (np.exp(x) - tau[-1]) / (1.0 + c["eta_r"][-1])
+        return np.where(x < s[0], low, np.where(x > s[-1], high, inside))
+    return Gof, s
+
+
+def wideGapTorque(p, Omega, R1, R2, height=1.0):
+    """Steady torque on the inner cylinder [N m, with p.etaS in Pa s and p.PiStar in Pa]
+    at the rotation rates Omega [rad/s] of the inner cylinder (outer at rest):
+    T = 2 pi R1^2 height tau1, tau1 the inner-wall stress that gives Omega
+    (wideGapOmega), found for all Omega at once by inverting the monotone
+    Omega(tau1) with a cubic spline in log-log."""
+    from scipy.interpolate import CubicSpline
+    Gof, s = wideGapOmega(p)
+    lk2 = 2.0 * np.log(R1 / R2)
+    Om_r = np.asarray(Omega, float) * p.etaS / p.PiStar
+    # grid of inner-wall stresses wide enough for every Omega (Newtonian ends are exact lines in log-log)
+    lo = min(s[0], np.log(Om_r.min()) - 5.0)
+    hi = max(s[-1] - lk2, np.log(Om_r.max()) + 5.0)
+    x = np.linspace(lo, hi, 4000)
+    om = 0.5 * (Gof(x) - Gof(x + lk2))
+    ltau1 = CubicSpline(np.log(om), x)(np.log(Om_r))
+    return 2.0 * np.pi * R1 ** 2 * height * p.PiStar * np.exp(ltau1)
