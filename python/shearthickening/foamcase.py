@@ -50,6 +50,30 @@ def addCoeff(path, line):
     Path(path).write_text(re.sub(r"(shearThickeningCoeffs\s*\{)", rf"\1\n        {line}", text, count=1))
 
 
+COEFF_KEYS = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
+
+
+def pasteCoeffs(case, block):
+    """Put the model coefficients of a shearThickeningCoeffs block (as `shearthickening fit
+    --coeffs` writes it) into the case's constant/turbulenceProperties, keeping its other
+    entries (numerical options); the block's `nu` comment line sets transportProperties."""
+    tp = Path(case) / "constant" / "turbulenceProperties"
+    entries = dict(re.findall(r"^\s*(\w+)\s+([^;\s]+);", block, flags=re.M))
+    coeffs = {k: v for k, v in entries.items() if k in COEFF_KEYS}
+    byPhi = "phiJ1" in coeffs
+    for k in (("xiJ1", "xiJ2") if byPhi else ("phiJ1", "phiJ2")):   # one way of giving the jamming points
+        removeEntry(tp, k)
+    for k, v in coeffs.items():
+        try:
+            setEntry(tp, k, v)
+        except KeyError:
+            addCoeff(tp, f"{k} {v};")
+    nu = re.search(r"transportProperties:\s*nu\s+([^;]+);", block)
+    if nu:
+        setEntry(Path(case) / "constant" / "transportProperties", "nu", nu.group(1))
+    return coeffs
+
+
 def fmtL(L):
     return "(" + " ".join(repr(float(x)) for x in np.asarray(L).ravel()) + ")"
 
