@@ -62,7 +62,8 @@ def run(a):
     if a.torque:
         data.torque = rheodata.readTorque(a.torque, cols)
         sources.append(a.torque)
-    start = {k: getattr(a, k) for k in ("phi", "alpha", "chi0", "beta", "xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax")}
+    start = {k: getattr(a, k) for k in ("phi", "alpha", "chi0", "beta", "xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax",
+                                      "gammaXi")}
     start = {k: v for k, v in start.items() if v is not None}
     start["PiStar"] = a.PiStar if a.PiStar is not None else _fit.stressScale(data)
     free = [w.strip() for w in a.fit.split(",") if w.strip()]
