@@ -290,6 +290,8 @@ def test_cli_fit_bad_csv_one_line_exit_2(tmp_path, capsys, header, rows, extra, 
     (["--etaS", "1e-3", "--fit", "xiJ1,phiJ2", "--phiJ1", "0.65", "--phiJ2", "0.57"], "either as xiJ1/xiJ2"),
     (["--etaS", "1e-3", "--fit", "PiStar", "--coeffs", "c"], "--coeffs needs --density"),
     (["--etaS", "1e-3", "--fit", "PiStar", "--torque", "T.csv"], "needs the geometry"),
+    (["--etaS", "1e-3", "--fit", "PiStar", "--units", "viscosity=-1"], "--units viscosity=-1: the factor must be"),
+    (["--etaS", "1e-3", "--fit", "PiStar", "--units", "viscosity"], "expected NAME=FACTOR"),
 ])
 def test_cli_fit_bad_requests(tmp_path, capsys, argv, msg):
     path = writeCsv(tmp_path / "fc.csv", ["rate", "viscosity"], [[1, 0.1], [2, 0.1], [3, 0.1]])
@@ -305,3 +307,11 @@ def test_reversal_csv_sorted_per_rate(tmp_path):
                     [[10, 0, 0.1], [10, 0.5, 0.1], [20, 0, 0.1], [20, 0.4, 0.1], [20, 0.3, 0.1]])
     with pytest.raises(rheodata.DataError, match=r"column 'strain', row 6: 0.3 is not increasing"):
         rheodata.readReversal(path)
+
+
+def test_units_scale_columns_to_si(tmp_path):
+    # a viscosity in mPa s and a torque in mN m, read with their factors
+    fc = writeCsv(tmp_path / "fc.csv", ["rate", "viscosity"], [[1, 20.0], [2, 21.0]])
+    assert rheodata.readFlowCurve(fc, scale={"viscosity": 1e-3}).viscosity.tolist() == [0.02, 0.021]
+    tq = writeCsv(tmp_path / "T.csv", ["Omega", "torque"], [[1, 5.0], [2, 11.0]])
+    assert rheodata.readTorque(tq, scale={"torque": 1e-3}).torque.tolist() == [0.005, 0.011]

@@ -10,7 +10,8 @@ Residuals (all dimensionless, one common variance):
   over measured (a relative error); at a rate with several steady roots (an
   S-shaped curve) the root nearest the measured viscosity;
 * normal-stress differences: (model - measured) over the model's shear stress
-  at that rate (an error in N/sigma_xy, finite where N changes sign).
+  at that rate (an error in N/sigma_xy, finite where N changes sign), on the
+  lowest root.
 A trial point where the model is shear jammed at a data point (no finite
 root) gets the residual JAMMED there: bounded, so the optimiser retreats.
 
@@ -101,8 +102,8 @@ class Problem:
             raise FitError("fit the jamming points either as xiJ1/xiJ2 or as phiJ1/phiJ2, not both")
         if byPhi and (start.get("phiJ1") is None or start.get("phiJ2") is None):
             raise FitError("fitting phiJ1/phiJ2 needs starting values for both (--phiJ1, --phiJ2)")
-        if data.flow is None and data.reversal is None and data.torque is None:
-            raise FitError("no data: give a flow curve, reversal transients or a wide-gap torque curve")
+        if all(x is None for x in (data.flow, data.reversal, data.normal, data.torque)):
+            raise FitError("no data: give a flow curve, reversal transients, normal stresses or a torque curve")
         if data.torque is not None and None in (data.R1, data.R2, data.height):
             raise FitError("a torque curve needs the geometry: R1, R2 and height")
         if data.torque is not None and not 0 < data.R1 < data.R2:

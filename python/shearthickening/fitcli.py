@@ -22,6 +22,8 @@ def addParser(sub, modelArgs):
     d.add_argument("--height", type=float, help="immersed height [m] (with --torque; 1 for torque per unit length)")
     d.add_argument("--columns", nargs="+", metavar="NAME=HEADER", default=[],
                    help=f"column names to use (NAME: {', '.join(rheodata.ALIASES)})")
+    d.add_argument("--units", nargs="+", metavar="NAME=FACTOR", default=[],
+                   help="factor that turns a column into SI, e.g. viscosity=1e-3 for mPa s, torque=1e-3 for mN m")
     g = f.add_argument_group("fit")
     g.add_argument("--fit", required=True, metavar="P1,P2,...",
                    help=f"parameters to fit, from {', '.join(_fit.FITTABLE)}")
@@ -48,19 +50,20 @@ def run(a):
     if a.starts < 1:
         raise ValueError(f"--starts {a.starts}: must be >= 1")
     cols = rheodata.parseMapping(a.columns)
+    scale = rheodata.parseScale(a.units)
     data = _fit.Data(R1=a.R1, R2=a.R2, height=a.height)
     sources = []
     if a.flow_curve:
-        data.flow = rheodata.readFlowCurve(a.flow_curve, cols, a.control)
+        data.flow = rheodata.readFlowCurve(a.flow_curve, cols, scale=scale, control=a.control)
         sources.append(a.flow_curve)
     if a.reversal:
-        data.reversal = rheodata.readReversal(a.reversal, cols)
+        data.reversal = rheodata.readReversal(a.reversal, cols, scale=scale)
         sources.append(a.reversal)
     if a.normal_stress:
-        data.normal = rheodata.readNormalStress(a.normal_stress, cols)
+        data.normal = rheodata.readNormalStress(a.normal_stress, cols, scale=scale)
         sources.append(a.normal_stress)
     if a.torque:
-        data.torque = rheodata.readTorque(a.torque, cols)
+        data.torque = rheodata.readTorque(a.torque, cols, scale=scale)
         sources.append(a.torque)
     start = {k: getattr(a, k) for k in ("phi", "alpha", "chi0", "beta", "xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax",
                                       "gammaXi")}

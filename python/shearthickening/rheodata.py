@@ -7,9 +7,12 @@ raises DataError with one line naming the file, the column and the row
 
 Columns are found by a canonical name; the header may use any of the
 aliases below (case and surrounding spaces ignored), or a mapping
-{canonical: header} chooses them explicitly (`--columns rate="Shear Rate"`).
+{canonical: header} chooses them explicitly (`--columns rate="Shear Rate"`);
+a column in other units is scaled to SI by a factor (`--units viscosity=1e-3`
+for mPa s).
 """
 import csv
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,6 +40,7 @@ class Table:
     header: list
     rows: list          # list of lists of strings
     mapping: dict
+    scale: dict         # canonical name -> factor to SI (e.g. viscosity in mPa s: 1e-3)
 
     def find(self, name):
         """Header of the column for a canonical name, or None."""
@@ -71,7 +75,7 @@ class Table:
                 raise DataError(f"{where}: {row[j]!r} is not a finite number")
             if positive and out[i] <= 0:
                 raise DataError(f"{where}: {row[j]} must be > 0")
-        return out
+        return out * self.scale.get(name, 1.0)
 
     def increasing(self, name, values, groups=None):
         """Strictly increasing values (within each group, e.g. per rate of a reversal)."""
@@ -87,7 +91,7 @@ class Table:
                                 f"(sort the {name}s; one row per {name})")
 
 
-def readTable(path, mapping=None):
+def readTable(path, mapping=None, scale=None):
     path = str(path)
     try:
         text = Path(path).read_text()
@@ -98,7 +102,7 @@ def readTable(path, mapping=None):
         raise DataError(f"{path}: needs a header row and at least one data row")
     rows = list(csv.reader(lines))
     header = [h.strip() for h in rows[0]]
-    return Table(path, header, [[c.strip() for c in r] for r in rows[1:]], dict(mapping or {}))
+    return Table(path, header, [[c.strip() for c in r] for r in rows[1:]], dict(mapping or {}), dict(scale or {}))
 
 
 @dataclass
@@ -131,11 +135,11 @@ def _rateAndViscosity(t, control):
     return rate, eta
 
 
-def readFlowCurve(path, mapping=None, control=None):
+def readFlowCurve(path, mapping=None, scale=None, control=None):
     """Steady flow curve. control: which quantity the rheometer imposed, "rate" or
     "stress" (default: "stress" when the file has a stress column and no rate
     column, else "rate"); the imposed column must be strictly increasing."""
-    t = readTable(path, mapping)
+    t = readTable(path, mapping, scale)
     if control is None:
         control = "stress" if t.find("stress") is not None and t.find("rate") is None else "rate"
     if control not in ("rate", "stress"):
@@ -153,8 +157,8 @@ class Reversal:
     viscosity: list       # K arrays [Pa s]
 
 
-def readReversal(path, mapping=None):
-    t = readTable(path, mapping)
+def readReversal(path, mapping=None, scale=None):
+    t = readTable(path, mapping, scale)
     rate = t.column("rate")
     strain = t.column("strain", positive=False)
     if t.find("viscosity") is not None:
@@ -179,8 +183,8 @@ class NormalStress:
     N2: np.ndarray | None
 
 
-def readNormalStress(path, mapping=None):
-    t = readTable(path, mapping)
+def readNormalStress(path, mapping=None, scale=None):
+    t = readTable(path, mapping, scale)
     rate = t.column("rate")
     t.increasing("rate", rate)
     N1 = t.column("N1", positive=False, required=False)
@@ -199,22 +203,35 @@ class Torque:
     torque: np.ndarray
 
 
-def readTorque(path, mapping=None):
-    t = readTable(path, mapping)
+def readTorque(path, mapping=None, scale=None):
+    t = readTable(path, mapping, scale)
     Om = t.column("Omega")
     t.increasing("Omega", Om)
     return Torque(str(path), Om, t.column("torque"))
 
 
-def parseMapping(items):
+def parseMapping(items, option="--columns", what="HEADER"):
     """['rate=Shear Rate', ...] -> {'rate': 'Shear Rate'}; unknown canonical names are errors."""
     out = {}
     for it in items or []:
         k, sep, v = it.partition("=")
         k = k.strip()
         if not sep or not v.strip():
-            raise DataError(f"--columns {it!r}: expected NAME=HEADER")
+            raise DataError(f"{option} {it!r}: expected NAME={what}")
         if k not in ALIASES:
-            raise DataError(f"--columns {it!r}: unknown name {k!r}; names are {', '.join(ALIASES)}")
+            raise DataError(f"{option} {it!r}: unknown name {k!r}; names are {', '.join(ALIASES)}")
         out[k] = v.strip()
+    return out
+
+
+def parseScale(items):
+    """['viscosity=1e-3', ...] -> {'viscosity': 1e-3}: factors that turn a column into SI units."""
+    out = {}
+    for k, v in parseMapping(items, "--units", "FACTOR").items():
+        try:
+            out[k] = float(v)
+        except ValueError:
+            out[k] = math.nan
+        if not (math.isfinite(out[k]) and out[k] > 0):
+            raise DataError(f"--units {k}={v}: the factor must be a number > 0")
     return out
