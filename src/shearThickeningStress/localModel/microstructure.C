@@ -5,6 +5,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "shearThickeningLocal.H"
+#include "denseI.H"
 #include "error.H"
 
 namespace Foam
@@ -79,6 +80,93 @@ symmTensor microstructureRate
     splitE(E, p.emptyAxis, Ec, Ee);
     return linearRate(A, L, E, Ee, p.beta) + sourceRate(Ec, p);
 }
+
+
+namespace
+{
+
+// exp([[X, x], [0, 0]]) = [[R, r], [0, 1]] for a 6x6 X: the 7x7 algorithm
+// of expm() (same norm, degree, Horner and squaring, same summation order)
+// on the blocks, skipping the zero last row; results are identical to
+// expm(.., 7) bit for bit at about 60% of its products
+void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
+{
+    constexpr label n = 6;
+    scalar nrm = 0;
+    for (label j = 0; j < n; ++j)
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(X[i][j]);
+        nrm = max(nrm, c);
+    }
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(x[i]);
+        nrm = max(nrm, c);
+    }
+    label sq, degree;
+    scalar scale;
+    scalingAndDegree(nrm, sq, scale, degree);
+
+    scalar Y[n][n], y[n];
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) Y[i][j] = X[i][j]*scale;
+        y[i] = x[i]*scale;
+    }
+
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) R[i][j] = (i == j ? 1 : 0);
+        r[i] = 0;
+    }
+    scalar T[n][n], t[n];
+    for (label deg = degree; deg >= 1; --deg)
+    {
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j)
+            {
+                scalar sum = 0;
+                for (label k = 0; k < n; ++k) sum += Y[i][k]*R[k][j];
+                T[i][j] = sum/deg + (i == j ? 1 : 0);
+            }
+            scalar sum = 0;
+            for (label k = 0; k < n; ++k) sum += Y[i][k]*r[k];
+            sum += y[i];
+            t[i] = sum/deg;
+        }
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j) R[i][j] = T[i][j];
+            r[i] = t[i];
+        }
+    }
+
+    for (label q = 0; q < sq; ++q)
+    {
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j)
+            {
+                scalar sum = 0;
+                for (label k = 0; k < n; ++k) sum += R[i][k]*R[k][j];
+                T[i][j] = sum;
+            }
+            scalar sum = 0;
+            for (label k = 0; k < n; ++k) sum += R[i][k]*r[k];
+            sum += r[i];
+            t[i] = sum;
+        }
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j) R[i][j] = T[i][j];
+            r[i] = t[i];
+        }
+    }
+}
+
+} // End anonymous namespace
 
 
 symmTensor advanceExact

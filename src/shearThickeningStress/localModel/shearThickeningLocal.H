@@ -19,9 +19,10 @@
                           in the inner loop of the pressure solve)
       pressure.C          the self-consistent Pi solve (pressure.py)
       tangent.C           tangent viscosity (tangent.py)
-      microstructure.C    M(L), s(L), exact and backward-Euler updates,
-                          steady state (microstructure.py)
-      dense.C             matrix exponential and LU solve for n <= 7
+      microstructure.C    M(L), s(L), exact (augmented 6x6 exponential) and
+                          backward-Euler updates, steady state
+                          (microstructure.py)
+      dense.C, denseI.H   matrix exponential and LU solve for n <= 7
 \*---------------------------------------------------------------------------*/
 
 #ifndef shearThickeningLocal_H
@@ -244,10 +245,6 @@ scalar steadyShearXi(const scalar beta, const scalar phiV);
 //  a Taylor polynomial of degree <= 12 chosen from the scaled 1-norm (first
 //  neglected term below 1e-16); X and result row-major n*n
 void expm(const scalar* X, scalar* expX, const label n);
-
-//- exp([[X, x], [0, 0]]) = [[R, r], [0, 1]] for a 6x6 X, the same
-//  arithmetic as expm(.., 7) on the augmented matrix, bit for bit
-void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r);
 
 //- Solve a x = b (n <= 7) by LU with partial pivoting; false if singular
 bool solveDense(const scalar* a, const scalar* b, scalar* x, const label n);

@@ -1,0 +1,43 @@
+/*---------------------------------------------------------------------------*\
+    shearThickeningLocal: the scaling and Taylor degree shared by expm()
+    (dense.C) and the augmented exponential of the exact update
+    (microstructure.C)
+\*---------------------------------------------------------------------------*/
+
+#ifndef shearThickeningLocalDenseI_H
+#define shearThickeningLocalDenseI_H
+
+#include "shearThickeningLocal.H"
+
+namespace Foam
+{
+namespace shearThickeningLocal
+{
+
+// Scaling and squaring: sq halvings bring the 1-norm nrm to <= 0.5 (at
+// most 60), scale = 2^-sq.  Taylor degree from the scaled norm: the
+// smallest m whose first neglected term nrm^(m+1)/(m+1)! is below 1e-16
+// (at most 12); small strain steps need far fewer products
+inline void scalingAndDegree(scalar nrm, label& sq, scalar& scale, label& degree)
+{
+    sq = 0;
+    while (nrm > 0.5 && sq < 60)
+    {
+        nrm *= 0.5;
+        ++sq;
+    }
+    scale = Foam::pow(2.0, -sq);
+
+    degree = 1;
+    scalar term = nrm*nrm/2;
+    while (term > 1e-16 && degree < 12)
+    {
+        ++degree;
+        term *= nrm/(degree + 1);
+    }
+}
+
+} // End namespace shearThickeningLocal
+} // End namespace Foam
+
+#endif
