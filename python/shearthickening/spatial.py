@@ -138,5 +138,20 @@ def channelSteady(p, G, h, nu=1.0, n=4001):
     return {"y": y, "u": u, "gdot": gd, "Q": Q, "tauW": G * h}
 
 
+def pipeSteady(p, G, R=1.0, nu=1.0, n=4001):
+    """Pipe of radius R, driving force G per unit mass along the axis.
+
+    tau(r) = G r/2 (force balance on the cylinder of radius r); u(r) =
+    int_r^R gammaDot(tau(s)) ds; returns r, u, gdot, the mean velocity
+    Ubar = Q/(pi R^2) and the wall stress.
+    """
+    r = np.linspace(0.0, R, n)
+    gd = rateFromStress(p, G * r / 2, nu)
+    c = cumulative_simpson(gd, x=r, initial=0.0)
+    u = c[-1] - c
+    Ubar = 2 / R ** 2 * float(cumulative_simpson(u * r, x=r, initial=0.0)[-1])
+    return {"r": r, "u": u, "gdot": gd, "Ubar": Ubar, "tauW": G * R / 2}
+
+
 def interpProfile(x, xs, us):
     return PchipInterpolator(xs, us)(x)

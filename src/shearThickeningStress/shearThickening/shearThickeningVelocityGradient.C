@@ -4,6 +4,8 @@
     Included by shearThickening.C (template class).
 \*---------------------------------------------------------------------------*/
 
+#include "wedgeFluxVelocity.H"
+
 namespace Foam
 {
 namespace laminarModels
@@ -23,6 +25,26 @@ shearThickening<BasicTurbulenceModel>::velocityGradient() const
     const fvMesh& mesh = this->mesh_;
     const surfaceVectorField nf(mesh.Sf()/mesh.magSf());
     surfaceVectorField Uf(fvc::interpolate(U));
+
+    // Wedge faces: the rotated cell velocity with its in-plane part from
+    // the flux (wedgeFluxVelocity.H: no spurious hoop strain u_r/r)
+    {
+        const vectorField Ubar(wedgeFluxVelocity(U, this->phi_));
+        surfaceVectorField::Boundary& Ufb = Uf.boundaryFieldRef();
+        forAll(Ufb, patchi)
+        {
+            const fvPatch& pp = mesh.boundary()[patchi];
+            if (isA<wedgeFvPatch>(pp))
+            {
+                Ufb[patchi] = transform
+                (
+                    refCast<const wedgeFvPatch>(pp).faceT(),
+                    vectorField(Ubar, pp.faceCells())
+                );
+            }
+        }
+    }
+
     surfaceScalarField Un(this->phi_/mesh.magSf());
     Un.setOriented();   // a driver's phi may be built unoriented
     Uf += nf*(Un - (nf & Uf));

@@ -1,0 +1,68 @@
+"""Pipe flow (cases/pipe: axisymmetric wedge with the axis, body force G)
+against the inversion of the flow curve with tau = G r/2 and against an
+independent 1D radial solver (shearthickening.radial) for the transients.
+
+Before the flux-consistent wedge-face velocity (wedgeFluxVelocity.H) the
+spurious cell-centred U_r became a hoop strain in the prism cells on the
+axis and the run shear-jammed there for G >= 5 within a few steps.  Measured
+since (scripts/spatial/pipe_check.py study): every G = 5..30 on 10..80 cells
+runs, the axis cell keeps the steady xi = 0.7621 of simple shear, and the
+flow-rate error is the mesh's, second order (G = 30: 2.45e-3, 6.1e-4,
+1.5e-4, 3.8e-5 at 10, 20, 40, 80 cells; G = 10: 4.5e-4, 1.2e-4, 3.1e-5,
+7.7e-6).  Tolerances: 1.5 times those at the mesh of the test.
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
+import foamio  # noqa: E402
+import pipe_check  # noqa: E402
+from shearthickening import spatial  # noqa: E402
+
+XI_STEADY = 0.7621  # steady simple shear at phi 0.56, beta 50 (rate independent)
+
+
+@pytest.mark.parametrize("G, n, tolQ", [(10.0, 10, 7e-4), (30.0, 20, 9e-4)])
+def test_pipe_steady_flow_rate_and_axis(tmp_path, G, n, tolQ):
+    case = pipe_check.pipeCase(tmp_path / "c", G=G, n=n)
+    pipe_check.runPipe(case)
+    c = pipe_check.compare(case, G)
+    assert c["drift"] < 1e-9
+    assert c["errQ"] < tolQ, c["errQ"]
+    xi = foamio.readField(case / foamio.latestTime(case) / "xi")
+    # every cell, the axis one included, at the steady fabric of simple shear
+    # (rate independent): no hoop strain anywhere
+    assert np.max(np.abs(xi - XI_STEADY)) < 5e-4, xi
+
+
+def test_pipe_parallel_matches_serial(tmp_path):
+    s = pipe_check.pipeCase(tmp_path / "s", G=10.0, n=20)
+    p = pipe_check.pipeCase(tmp_path / "p", G=10.0, n=20, np_=2)
+    pipe_check.runPipe(s)
+    pipe_check.runPipe(p, np_=2)
+    us = foamio.readField(s / foamio.latestTime(s) / "U")[:, 2]
+    up = foamio.readField(p / foamio.latestTime(p) / "U")[:, 2]
+    # the decomposition changes only the linear solvers' preconditioner
+    # (tolerance 1e-12 absolute), far below the mesh error
+    assert np.max(np.abs(us - up)) / us.max() < 1e-8
+
+
+def test_pipe_startup_and_reversal_against_1d_reference(tmp_path):
+    # G = 10 from rest to t1 = 0.01, then -10 to 0.014, 20 cells, dt 2e-5
+    # (the start-up takes about 0.005: u ~ G t at first).  The reference:
+    # 1D finite volumes with the local model on every face, BDF
+    # (shearthickening.radial), 20 cells.  Both converge to the same answer
+    # (scripts/spatial/pipe_check.py transient: the library on 40 cells
+    # extrapolated to dt -> 0 and the reference on 80 cells agree to 5e-4
+    # of the steady mean velocity at the end); here they differ by their
+    # mesh errors (about 1.5e-3 at steady state) and the library's first-order
+    # time error (1.0e-2 per 3e-5 of dt after the reversal).
+    r = pipe_check.transient(tmp_path / "t", G=10.0, n=20, deltaT=2e-5, t1=0.01, t2=0.014, nRef=20)
+    assert r["errStartup"] < 4e-3, r["errStartup"]
+    assert r["errReversal"] < 1.5e-2, r["errReversal"]
+    # the reversal is real: the flow has turned round by the end
+    assert r["Ufoam"][-1] < -r["Us"] and r["Uref"][-1] < -r["Us"]
