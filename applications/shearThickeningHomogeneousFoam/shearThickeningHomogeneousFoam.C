@@ -315,10 +315,9 @@ int runDriver(const argList& args)
     OFstream& csv = csvPtr();
     const fileName csvName(csv.name());
     csv.precision(15);
-    csv << "time,strain,Sigma_xx,Sigma_xy,Sigma_xz,Sigma_yy,Sigma_yz,Sigma_zz,"
-        << "nn_xx,nn_xy,nn_xz,nn_yy,nn_yz,nn_zz,xi,f,chi,Pi,eta_r" << nl;
-    // (flushed with the first row: a run stopped at its start state
-    // leaves an empty file, not a header without data)
+    // The header goes with the first row: a run stopped at its start state
+    // leaves an empty file, not a header without data
+    bool header = false;
 
     if (steadyOnly && step0 != 0)
     {
@@ -334,6 +333,13 @@ int runDriver(const argList& args)
 
     auto writeRow = [&](const tensor& L)
     {
+        if (!header)
+        {
+            csv << "time,strain,Sigma_xx,Sigma_xy,Sigma_xz,Sigma_yy,Sigma_yz,"
+                << "Sigma_zz,nn_xx,nn_xy,nn_xz,nn_yy,nn_yz,nn_zz,xi,f,chi,Pi,"
+                << "eta_r" << nl;
+            header = true;
+        }
         const scalar nuS = laminarTransport.nu()()[0];
         const symmTensor& S = model.Sigma()[0];
         const symmTensor& A = model.nn()[0];
