@@ -315,3 +315,28 @@ def test_units_scale_columns_to_si(tmp_path):
     assert rheodata.readFlowCurve(fc, scale={"viscosity": 1e-3}).viscosity.tolist() == [0.02, 0.021]
     tq = writeCsv(tmp_path / "T.csv", ["Omega", "torque"], [[1, 5.0], [2, 11.0]])
     assert rheodata.readTorque(tq, scale={"torque": 1e-3}).torque.tolist() == [0.005, 0.011]
+
+
+def test_cli_fit_every_kind_of_file(tmp_path):
+    # flow curve, reversals (two rates in one file), N1 and a wide-gap torque
+    # curve through the command, in a rheometer's units (mPa s, mN m)
+    rng = np.random.default_rng(17)
+    flow, normal = flowData(0.01, rng)
+    rev = reversalData(0.01, rng, rates=(20.0, 2000.0), strain=np.linspace(0, 1, 6))
+    Om = np.logspace(0, 4, 12)
+    T = noisy(spatial.wideGapTorque(truth(), Om, R1, R2, H), 0.01, rng)
+    fc = writeCsv(tmp_path / "fc.csv", ["rate", "viscosity"], zip(flow.rate, 1e3 * flow.viscosity))
+    rv = writeCsv(tmp_path / "rev.csv", ["rate", "strain", "viscosity"],
+                  [(r, s, 1e3 * e) for r, ss, ee in zip(rev.rate, rev.strain, rev.viscosity) for s, e in zip(ss, ee)])
+    ns = writeCsv(tmp_path / "n.csv", ["rate", "N1"], zip(normal.rate, normal.N1))
+    tq = writeCsv(tmp_path / "T.csv", ["Omega", "torque"], zip(Om, 1e3 * T))
+    js = tmp_path / "fit.json"
+    rc = main(["fit", "--flow-curve", fc, "--reversal", rv, "--normal-stress", ns, "--torque", tq,
+               "--R1", str(R1), "--R2", str(R2), "--height", str(H), "--units", "viscosity=1e-3", "torque=1e-3",
+               "--etaS", str(ETAS), "--alpha", "100", "--chi0", "3", "--beta", "40",
+               "--fit", "PiStar,xiJ1,xiJ2", "--starts", "2", "--json", str(js), "--png", str(tmp_path / "r.png")])
+    assert rc == 0
+    out = json.loads(js.read_text())
+    for k in out["fitted"]:
+        assert abs(out["parameters"][k] - TRUE[k]) < 3 * out["std"][k], (k, out["parameters"][k], out["std"][k])
+    assert 0.6 < out["residual_rms"] / 0.01 < 1.4
