@@ -340,3 +340,23 @@ def test_cli_fit_every_kind_of_file(tmp_path):
     for k in out["fitted"]:
         assert abs(out["parameters"][k] - TRUE[k]) < 3 * out["std"][k], (k, out["parameters"][k], out["std"][k])
     assert 0.6 < out["residual_rms"] / 0.01 < 1.4
+
+
+def test_fit_jamming_points_as_volume_fractions_and_one_at_a_time():
+    # phiJ1/phiJ2 (the paper's way of giving them; xiJ follows through beta) and a
+    # single free jamming point with the other fixed (its own fit variable)
+    rng = np.random.default_rng(18)
+    truePhi = dict(phi=0.56, alpha=100.0, chi0=3.0, beta=40.0, phiJ1=0.66, phiJ2=0.575, PiStar=50.0)
+    p = st.Parameters(etaS=ETAS, **truePhi)
+    obs, _ = fit.steadyShear(p, RATES * ETAS / p.PiStar)
+    flow = rheodata.FlowCurve("s", RATES, noisy(ETAS * (1 + obs["eta_r"][:, 0]), 0.01, rng), "rate")
+    res = fit.fit(fit.Data(flow=flow), ETAS, ["PiStar", "phiJ1", "phiJ2"],
+                  dict(truePhi, PiStar=10.0, phiJ1=0.65, phiJ2=0.57), nStarts=3)
+    for k in ("PiStar", "phiJ1", "phiJ2"):
+        assert abs(res.values[k] - truePhi[k]) < 3 * res.std[k], (k, res.values[k], res.std[k])
+    block = fitreport.coeffsBlock(res, ETAS, 1000.0)
+    assert "phiJ1" in block and "xiJ1" not in block
+    one = fit.fit(fit.Data(flow=flow), ETAS, ["xiJ1"], dict(truePhi, phiJ1=None, phiJ2=None,
+                                                            xiJ1=0.88, xiJ2=p.xiJ2), nStarts=2)
+    assert abs(one.values["xiJ1"] - p.xiJ1) < 3 * one.std["xiJ1"]
+    assert one.values["xiJ2"] == p.xiJ2
