@@ -104,10 +104,10 @@ def test_regularised_thickened_2d_is_well_posed(tmp_path):
 
 
 @pytest.mark.parametrize("coeffs, msg", [
-    ({**REG, "gammaXi": 0}, "gammaXi = 0 is out of range; allowed: gammaXi > 0"),
-    ({**REG, "ell": -0.1}, "is out of range; allowed: ell >= 0 [m]"),
-    ({"regularisation": "xiRelaxation", "ell": 0}, "gammaXi"),
-    ({"regularisation": "xiRelaxation", "gammaXi": 0.005}, "ell"),
+    ({**REG, "gammaXi": 0}, "gammaXi = 0 is out of range; allowed: 0 < gammaXi <= 1e50"),
+    ({**REG, "ell": -0.1}, "is out of range; allowed: 0 <= ell <= 1e50 [m]"),
+    ({"regularisation": "xiRelaxation", "ell": 0}, "Entry gammaXi missing: regularisation xiRelaxation"),
+    ({"regularisation": "xiRelaxation", "gammaXi": 0.005}, "Entry ell missing: regularisation xiRelaxation"),
     ({"regularisation": "lagPi"}, "regularisation lagPi: unknown; allowed: \"none xiRelaxation\""),
 ])
 def test_bad_entries(tmp_path, coeffs, msg):

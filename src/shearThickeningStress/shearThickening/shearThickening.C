@@ -15,8 +15,11 @@
 #include "fvm.H"
 #include "wordRes.H"
 #include "gaussGrad.H"
+#include "coeffReader.H"
 
 #include "shearThickeningCoeffs.C"
+#include "shearThickeningInitial.C"
+#include "shearThickeningChecks.C"
 #include "shearThickeningVelocityGradient.C"
 #include "shearThickeningUpdate.C"
 #include "shearThickeningCoupling.C"
@@ -59,6 +62,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     implicitMaxStrainStep_(0.02),
     planar_(planarMode::automatic),
     friction_(frictionModel::pressure),
+    initialNN_(initialNNType::read),
     regularisation_(regularisationType::none),
     xiRead_(false),
     xiSet_(false),
@@ -73,10 +77,19 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             IOobject::groupName("nn", alphaRhoPhi.group()),
             this->runTime_.timeName(),
             this->mesh_,
-            IOobject::MUST_READ,
+            IOobject::NO_READ,
             IOobject::AUTO_WRITE
         ),
-        this->mesh_
+        readOrZeroNN
+        (
+            IOobject
+            (
+                IOobject::groupName("nn", alphaRhoPhi.group()),
+                this->runTime_.timeName(),
+                this->mesh_
+            ),
+            this->mesh_
+        )
     ),
     Pi_
     (
@@ -134,15 +147,25 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         IOobject::MUST_READ
     ).typeHeaderOk<volScalarField>(true);
 
+    const bool nnFound = IOobject
+    (
+        nn_.name(),
+        this->runTime_.timeName(),
+        this->mesh_,
+        IOobject::MUST_READ
+    ).typeHeaderOk<volSymmTensorField>(false);
+
+    readCoeffs();
+    initialiseNN(nnFound);
+    checkStartState();
+
     // Keep old-time copies: each correct() restarts from the old state, so
     // repeated calls within one time step (outer correctors) are consistent
     nn_.oldTime();
     Pi_.oldTime();
 
-    readCoeffs();
-
-    // Regularised model: xi is state, read if present (else xi_inst at
-    // validate())
+    // Regularised model: xi is state, read if present (else xi_inst of
+    // the first state evaluated, initialiseXi())
     if (regularised())
     {
         IOobject xiIO
@@ -172,6 +195,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " planar " << planarModeNames[planar_]
             << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
             << " friction " << frictionModelNames[friction_]
+            << " initialNN " << initialNNNames[initialNN_]
             << " regularisation " << regularisationTypeNames[regularisation_]
             << (regularised() && xiRead_ ? " (xi read)" : "")
             << " illPosed " << illPosedPolicyNames[illPosed_]
@@ -223,6 +247,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
     // L = T(gradU) seen by the model, frozen over the step
     tmp<volTensorField> tgradU(velocityGradient());
     const volTensorField& gradU = tgradU();
+    checkInputs(gradU, this->nu()(), dt);
 
     // 1. Local microstructure update from the old state, L frozen
     DimensionedField<symmTensor, volMesh> nnLocal

@@ -7,7 +7,8 @@ Description
     (Gillissen, Ness, Peterson, Wilson & Cates, PRL 2019), for
     incompressible solvers (kinematic units).
 
-    State: the microstructure nn = <nn> (volSymmTensorField, MUST_READ) and
+    State: the microstructure nn = <nn> (volSymmTensorField; read, or set
+    at the case's first time by initialNN: see shearThickeningInitial.C) and
     the particle pressure Pi (READ_IF_PRESENT, always written: it selects
     the branch of the self-consistent friction solve, so an exact restart
     needs it).  The pointwise physics is in localModel/shearThickeningLocal.
@@ -24,6 +25,9 @@ Description
     Source files (one concern each, included by shearThickening.C):
       shearThickening.C                  constructor, read, validate, correct
       shearThickeningCoeffs.C            choice names, readCoeffs() and checks
+                                         (entries read by coeffReader.H)
+      shearThickeningInitial.C           initialNN, checks of the start state
+      shearThickeningChecks.C            checks of deltaT, nu and L per step
       shearThickeningVelocityGradient.C  velocityGradient()
       shearThickeningUpdate.C            steps 1 and 3 of correct()
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
@@ -133,6 +137,9 @@ Usage (constant/turbulenceProperties)
 
 namespace Foam
 {
+
+class coeffReader;
+
 namespace laminarModels
 {
 
@@ -150,6 +157,7 @@ public:
     enum class stabilisationStencil { wide, compact };
     enum class planarMode { automatic, yes, no };
     enum class frictionModel { pressure, fixed };
+    enum class initialNNType { read, steady, isotropic, zero };
     enum class illPosedPolicy { warn, stop, off };
     enum class regularisationType { none, xiRelaxation };
 
@@ -160,6 +168,7 @@ public:
     static const Enum<stabilisationStencil> stabilisationStencilNames;
     static const Enum<planarMode> planarModeNames;
     static const Enum<frictionModel> frictionModelNames;
+    static const Enum<initialNNType> initialNNNames;
     static const Enum<illPosedPolicy> illPosedPolicyNames;
     static const Enum<regularisationType> regularisationTypeNames;
 
@@ -178,6 +187,7 @@ protected:
     scalar implicitMaxStrainStep_;   // bound on beta*gammaDot*dt (implicit)
     planarMode planar_;              // 2x2 split of E on 2D meshes
     frictionModel friction_;         // self-consistent or fixed f
+    initialNNType initialNN_;        // nn at the case's first time
     regularisationType regularisation_;  // none: the published model
     bool xiRead_;                    // regularised: xi read at the start
     bool xiSet_;                     // ... or set to xi_inst since
@@ -210,11 +220,40 @@ protected:
 
     void updateStabFlux(const volTensorField& gradU);
 
+    // The coefficient subdictionary (fatal error naming it if missing)
+    const dictionary& coeffsSubDict() const;
+
     // Read and check the coefficients
     void readCoeffs();
 
+    // nn read from the start time, or zero with zeroGradient patches
+    static tmp<volSymmTensorField> readOrZeroNN
+    (
+        const IOobject& io,
+        const fvMesh& mesh
+    );
+
+    // Whether the run starts at the case's first time
+    bool startsAtFirstTime() const;
+
+    // Set nn by initialNN (at the first time, or where nn was not found)
+    void initialiseNN(const bool nnFound);
+
+    // Stop on a start state no run can use: nn of wrong dimensions, not
+    // finite or not positive semidefinite; Pi of wrong dimensions
+    void checkStartState() const;
+
+    // Stop on deltaT <= 0, a solvent viscosity out of range, or a velocity
+    // gradient that is not finite or beyond maxMagnitude (diverging flow),
+    // naming the cell and the time
+    void checkInputs
+    (
+        const volTensorField& gradU,
+        const volScalarField& nu,
+        const scalar dt
+    ) const;
     // Read illPosed, illPosedCheck; the modes of this mesh
-    void readIllPosed(const dictionary& d);
+    void readIllPosed(coeffReader& d);
 
     // Every illPosedCheck steps: the smallest mode stiffness per cell,
     // the count of cells with a negative one, warn or stop

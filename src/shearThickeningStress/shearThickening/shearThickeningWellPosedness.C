@@ -13,20 +13,22 @@ namespace laminarModels
 {
 
 template<class BasicTurbulenceModel>
-void shearThickening<BasicTurbulenceModel>::readIllPosed(const dictionary& d)
+void shearThickening<BasicTurbulenceModel>::readIllPosed(coeffReader& d)
 {
-    illPosed_ = readChoice
+    illPosed_ = d.choice("illPosed", illPosedPolicyNames, illPosedPolicy::warn);
+    const scalar every = d.get
     (
-        d, "illPosed", illPosedPolicyNames, illPosedPolicy::warn, false
+        "illPosedCheck", 10, 1, true, labelMax, true,
+        "an integer >= 1 (steps between checks)"
     );
-    illPosedCheck_ = d.getOrDefault<label>("illPosedCheck", 10);
-    if (illPosedCheck_ < 1)
+    if (every != std::floor(every))
     {
-        FatalIOErrorInFunction(d)
-            << "Coefficient illPosedCheck = " << illPosedCheck_
+        FatalIOErrorInFunction(d.dict())
+            << "Coefficient illPosedCheck = " << every
             << " is out of range; allowed: an integer >= 1 (steps between"
             << " checks)" << exit(FatalIOError);
     }
+    illPosedCheck_ = label(every);
 
     // Wavevectors along the directions with more than one layer of cells
     // (a 1D Couette mesh, one cell along the flow and periodic, carries
