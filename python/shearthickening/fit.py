@@ -338,13 +338,16 @@ def _jacobian(fun, x, r0, lo, hi, h=1e-5):
 
 
 def fit(data, etaS, free, start=None, nStarts=8, seed=0):
-    """Least-squares fit of the free parameters; start: starting/fixed values (paper's by default).
+    """Least-squares fit of the free parameters; start: starting/fixed values (paper's by default;
+    PiStar: the geometric mean of the data's stresses).
 
     Returns a Result (best of nStarts starts: the given start and nStarts - 1
     random ones, seeded)."""
     import time
     t0 = time.perf_counter()
-    problem = Problem(data, etaS, dict(start or {}), free)
+    start = dict(start or {})
+    start.setdefault("PiStar", stressScale(data))
+    problem = Problem(data, etaS, start, free)
     if not problem.free:
         raise FitError("nothing to fit: name at least one parameter (--fit alpha,chi0,...)")
     m, n = problem.size, len(problem.free)

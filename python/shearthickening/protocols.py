@@ -238,13 +238,13 @@ def reversals(p, gammaDot_r, strains, flow=None):
     E = 0.5 * (L + np.swapaxes(L, -1, -2))
     Ec, _ = splitE(E)
     roots, counts = solvePi(A, E, Ec, p)
-    out, k0 = [], 0
-    for g, s in zip(np.atleast_1d(gammaDot_r), strains):
-        sl = slice(k0, k0 + s.size)
-        Pi = followBranch(roots[sl], counts[sl], p.PiStar, label=lambda k: f"rate {g:g}, strain {s[k]:.6g}")
-        out.append(_columns(s, s / rates[k0], evaluate(A[sl], L[sl], Pi, p, flow)))
-        k0 += s.size
-    return out
+    ends = np.cumsum([0] + [s.size for s in strains])
+    Pi = np.concatenate([followBranch(roots[a:b], counts[a:b], p.PiStar,
+                                      label=lambda k, g=g, s=s: f"rate {g:g}, strain {s[k]:.6g}")
+                         for g, s, a, b in zip(np.atleast_1d(gammaDot_r), strains, ends[:-1], ends[1:])])
+    obs = evaluate(A, L, Pi, p, flow)
+    return [_columns(s, s / rates[a], {k: v[a:b] for k, v in obs.items()})
+            for s, a, b in zip(strains, ends[:-1], ends[1:])]
 
 
 def history(p, segments, A0, nOut=50, xi0=None):
