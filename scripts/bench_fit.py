@@ -3,7 +3,7 @@
 
     .venv/bin/python scripts/bench_fit.py [repeats]
 
-Residuals (median wall time of one evaluation, variants interleaved):
+Residuals (median CPU time of one evaluation, variants interleaved):
 * steady flow curve at 30 rates: the Pi-parametrised table with a spline
   (fit.steadyShear) against the root solve at each rate (protocols.steadyShearRoots);
 * reversal transients, 3 rates x 16 strains: one pressure solve
@@ -48,15 +48,16 @@ def data(rng):
 
 
 def timeInterleaved(fns, repeat):
-    """Median wall time of each function, the variants run in turn in every round."""
+    """Median CPU time of each function (this process's, so waiting for a core on a
+    loaded machine does not count), the variants run in turn in every round."""
     ts = {k: [] for k in fns}
     for f in fns.values():
         f()
     for _ in range(repeat):
         for k, f in fns.items():
-            t = time.perf_counter()
+            t = time.process_time()
             f()
-            ts[k].append(time.perf_counter() - t)
+            ts[k].append(time.process_time() - t)
     return {k: float(np.median(v)) for k, v in ts.items()}
 
 
