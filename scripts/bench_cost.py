@@ -21,7 +21,11 @@ Nothing is subtracted: the solver time is pimpleFoam's final ExecutionTime
 Writes output/bench_cost.csv and prints a table.
 
     .venv/bin/python scripts/bench_cost.py [--cells 20 20 20] [--steps 40]
-                                           [--repeat 3]
+                                           [--repeat 3] [--callgrind STEPS]
+
+--callgrind STEPS runs only the default variant (ST exact), once, for STEPS
+steps under valgrind's callgrind and prints the instructions it executed:
+a figure that, unlike CPU time, does not move with the load of the machine.
 """
 
 import argparse
@@ -208,6 +212,27 @@ def run_case(case):
     return wall, cpu[-1], steps
 
 
+def callgrind(args, case):
+    """Instructions of one pimpleFoam run of case over args.callgrind steps."""
+    dt = args.strain_step/args.rate
+    ctrl = case / "system" / "controlDict"
+    ctrl.write_text(re.sub(r"endTime [^;]*;", f"endTime {args.callgrind*dt!r};",
+                           ctrl.read_text(), count=1))
+    out = case / "callgrind.out"
+    with open(case / "log.pimpleFoam", "w") as log:
+        r = subprocess.run(["valgrind", "--tool=callgrind",
+                            f"--callgrind-out-file={out}",
+                            "pimpleFoam", "-case", str(case)],
+                           stdout=log, stderr=subprocess.STDOUT, env=foam_env())
+    text = (case / "log.pimpleFoam").read_text()
+    m = re.search(r"Collected : (\d+)", text)
+    steps = len(re.findall(r"^Time = ", text, re.M))
+    if r.returncode != 0 or not m or steps != args.callgrind:
+        sys.exit(f"bench_cost: callgrind run failed in {case}")
+    print(f"ST exact, {steps} steps, {args.cells[0]}x{args.cells[1]}x{args.cells[2]}"
+          f" cells: {int(m.group(1))} instructions (callgrind, start-up included)")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cells", type=int, nargs=3, default=[20, 20, 20])
@@ -219,6 +244,8 @@ def main():
     ap.add_argument("--strain-step", type=float, default=0.005,
                     help="strain per time step")
     ap.add_argument("-o", "--output", default=str(ROOT / "output" / "bench_cost.csv"))
+    ap.add_argument("--callgrind", type=int, metavar="STEPS",
+                    help="instruction count of ST exact over STEPS steps")
     args = ap.parse_args()
 
     lib = ROOT / "platforms" / "lib" / "libshearThickeningStress.so"
@@ -233,6 +260,10 @@ def main():
                   args.strain_step/args.rate, args.rate,
                   write_end="writeFields all" in name)
         cases[name] = case
+
+    if args.callgrind:
+        callgrind(args, cases["ST exact"])
+        return
 
     samples = {name: [] for name in cases}
     for rep in range(args.repeat):          # interleaved: drift hits all
