@@ -3,6 +3,8 @@
     correct().  The pieces live in files of one concern each, included
     here (template class):
       shearThickeningCoeffs.C            choice names, readCoeffs() and checks
+      shearThickeningInitial.C           initialNN, checks of the start state
+      shearThickeningChecks.C            checks of deltaT, nu and L per step
       shearThickeningVelocityGradient.C  L seen by the model
       shearThickeningUpdate.C            steps 1 and 3 of correct() per cell
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
