@@ -19,7 +19,7 @@ Description
         steadyOnly  no;          // yes: no time marching; one row per
                                  // segment (at its end time) with the
                                  // steady nn of its L and its stress
-        csvFile  "postProcessing/homogeneous.csv";
+        csvFile  "postProcessing/homogeneous.csv";   // or an absolute path
 
     steadyOnly: the Pi branch of segment 1 is the smallest root (as a
     march from rest), of each later one the root nearest the previous
@@ -28,7 +28,10 @@ Description
     Each CSV row is flushed, so a run stopped by an error leaves whole rows.
 
     Every duration must be a whole number of deltaT (controlDict; with
-    steadyOnly any positive duration); endTime is set to the total.
+    steadyOnly any positive duration); endTime is set to the total.  Every
+    L must be traceless and bounded (checked before the first step).  The
+    model is built with U = L.x of the first step, so that its initialNN
+    steady sees it.  Every fatal error ends as its message and exit 1.
 \*---------------------------------------------------------------------------*/
 
 #include "fvCFD.H"

@@ -235,7 +235,7 @@ wordList coeffReader::getWords(const word& key, const wordList& allowed)
         {
             FatalIOErrorInFunction(dict_)
                 << "Unknown " << key << " entry " << w << "; allowed: "
-                << joinWords(allowed) << exit(FatalIOError);
+                << joinWords(allowed).c_str() << exit(FatalIOError);
         }
     }
     return ws;
@@ -253,7 +253,7 @@ void coeffReader::warnUnknown() const
                 << owner_ << "Coeffs: unknown entry " << key
                 << " (ignored); did you mean "
                 << closestName(key, known_) << "?  Known: "
-                << joinWords(known_) << endl;
+                << joinWords(known_).c_str() << endl;
         }
     }
 }

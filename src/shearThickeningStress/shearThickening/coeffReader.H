@@ -140,7 +140,7 @@ EnumType coeffReader::choice
     {
         FatalIOErrorInFunction(dict_)
             << key << ' ' << w << ": unknown; allowed: "
-            << joinWords(names.toc()) << exit(FatalIOError);
+            << joinWords(names.toc()).c_str() << exit(FatalIOError);
     }
     return names[w];
 }
