@@ -3,6 +3,8 @@
     correct().  The pieces live in files of one concern each, included
     here (template class):
       shearThickeningCoeffs.C            choice names, readCoeffs() and checks
+      shearThickeningInitial.C           initialNN, checks of the start state
+      shearThickeningChecks.C            checks of deltaT, nu and L per step
       shearThickeningVelocityGradient.C  L seen by the model
       shearThickeningUpdate.C            steps 1 and 3 of correct() per cell
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
@@ -13,8 +15,11 @@
 #include "fvm.H"
 #include "wordRes.H"
 #include "gaussGrad.H"
+#include "coeffReader.H"
 
 #include "shearThickeningCoeffs.C"
+#include "shearThickeningInitial.C"
+#include "shearThickeningChecks.C"
 #include "shearThickeningVelocityGradient.C"
 #include "shearThickeningUpdate.C"
 #include "shearThickeningCoupling.C"
@@ -55,6 +60,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     implicitMaxStrainStep_(0.02),
     planar_(planarMode::automatic),
     friction_(frictionModel::pressure),
+    initialNN_(initialNNType::read),
     nn_
     (
         IOobject
@@ -62,10 +68,19 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             IOobject::groupName("nn", alphaRhoPhi.group()),
             this->runTime_.timeName(),
             this->mesh_,
-            IOobject::MUST_READ,
+            IOobject::NO_READ,
             IOobject::AUTO_WRITE
         ),
-        this->mesh_
+        readOrZeroNN
+        (
+            IOobject
+            (
+                IOobject::groupName("nn", alphaRhoPhi.group()),
+                this->runTime_.timeName(),
+                this->mesh_
+            ),
+            this->mesh_
+        )
     ),
     Pi_
     (
@@ -110,12 +125,22 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         IOobject::MUST_READ
     ).typeHeaderOk<volScalarField>(true);
 
+    const bool nnFound = IOobject
+    (
+        nn_.name(),
+        this->runTime_.timeName(),
+        this->mesh_,
+        IOobject::MUST_READ
+    ).typeHeaderOk<volSymmTensorField>(false);
+
+    readCoeffs();
+    initialiseNN(nnFound);
+    checkStartState();
+
     // Keep old-time copies: each correct() restarts from the old state, so
     // repeated calls within one time step (outer correctors) are consistent
     nn_.oldTime();
     Pi_.oldTime();
-
-    readCoeffs();
 
     if (type == typeName)
     {
@@ -131,6 +156,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " planar " << planarModeNames[planar_]
             << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
             << " friction " << frictionModelNames[friction_]
+            << " initialNN " << initialNNNames[initialNN_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
     }
@@ -178,6 +204,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
     // L = T(gradU) seen by the model, frozen over the step
     tmp<volTensorField> tgradU(velocityGradient());
     const volTensorField& gradU = tgradU();
+    checkInputs(gradU, this->nu()(), dt);
 
     // 1. Local microstructure update from the old state, L frozen
     DimensionedField<symmTensor, volMesh> nnLocal
