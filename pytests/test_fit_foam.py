@@ -33,7 +33,7 @@ def test_wide_gap_fit_torque_on_the_openfoam_wedge(tmp_path):
     # away from the paper's values in alpha, chi0 and the jamming points; 1 % noise
     # on the torque over Omega 0.002..0.4. phi and beta (which alone set the steady
     # <nn>) are the paper's, because the case starts from the paper's steady <nn>:
-    # with beta = 40 the torque still drifted 3 % over the last 0.2/Omega of the run.
+    # with beta = 40 the torque still fell 3 % over the last 0.1/Omega of the run.
     # The wedge's steady torque is first order in dt (measured at Omega = 0.1 on
     # the paper's parameters: 2.7 % at 200 steps per 1/Omega, 0.71 % at 800); the
     # Richardson value from 200 and 800 steps leaves the mesh error (n = 20,
