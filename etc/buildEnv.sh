@@ -1,9 +1,12 @@
 # Build environment for compiling this project against Debian's OpenFOAM v1912
 # (binaries/libraries in /usr, no headers, no wmake). Sourced by Allwmake.
 # Headers and wmake come from Debian's own source package of the installed
-# version, unpacked once under build/openfoam-src; libraries are linked from
+# version (or the upstream tarball it is built from, etc/getOpenFOAMSource),
+# unpacked once under build/openfoam-src; libraries are linked from
 # /usr/lib so the ABI matches what Debian's solvers load.
-# Flags match debian/rules: Gcc, linux64, DP, 32-bit labels, Opt.
+# Flags match debian/rules: Gcc, linux64, DP, 32-bit labels, Opt, and the
+# compiler flags of dpkg-buildflags with hardening=+all (Debian's patch adds
+# them to wmake's c++ rule; the upstream rules get them here instead).
 
 STS_DIR="${STS_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)}"
 export STS_DIR
@@ -33,3 +36,9 @@ export FOAM_APPBIN=/usr/bin
 export FOAM_USER_LIBBIN="$STS_DIR/platforms/lib"
 export FOAM_USER_APPBIN="$STS_DIR/platforms/bin"
 export PATH="$WM_DIR:$STS_SRCDIR/bin:$PATH"
+export DEB_BUILD_MAINT_OPTIONS=hardening=+all
+if ! grep -qs dpkg-buildflags "$WM_DIR/rules/General/Gcc/c++"
+then
+    FOAM_EXTRA_CXXFLAGS="$(dpkg-buildflags --get CXXFLAGS) ${FOAM_EXTRA_CXXFLAGS:-}"
+    export FOAM_EXTRA_CXXFLAGS
+fi
