@@ -15,7 +15,7 @@ NCOMP = {"scalar": 1, "vector": 3, "symmTensor": 6, "tensor": 9}
 def runCase(name, dest, *settings, timeout=900):
     """Copy cases/<name> to dest (fresh) and run its Allrun with key=value settings.
 
-    Returns (dest, wall seconds of the solver runs as measured by /usr/bin/time)."""
+    Returns (dest, wall seconds of the solver runs as the case Allrun timed them)."""
     dest = Path(dest)
     if dest.exists():
         shutil.rmtree(dest)
