@@ -19,9 +19,10 @@
                           in the inner loop of the pressure solve)
       pressure.C          the self-consistent Pi solve (pressure.py)
       tangent.C           tangent viscosity (tangent.py)
-      microstructure.C    M(L), s(L), exact and backward-Euler updates,
-                          steady state (microstructure.py)
-      dense.C             matrix exponential and LU solve for n <= 7
+      microstructure.C    M(L), s(L), exact (augmented 6x6 exponential) and
+                          backward-Euler updates, steady state
+                          (microstructure.py)
+      dense.C, denseI.H   matrix exponential and LU solve for n <= 7
 \*---------------------------------------------------------------------------*/
 
 #ifndef shearThickeningLocal_H
@@ -57,6 +58,12 @@ struct parameters
 // not inf, so that OpenFOAM's floating-point traps never fire; callers test
 // for it instead of using it in arithmetic.
 static const scalar jammedChi = VGREAT;
+
+// Bound on the magnitude of the inputs (coefficients, nu, the components
+// of L, nn): the model forms products of a few of them (nu chi |E|^2 in
+// the stress power, beta |L| dt in the exponential), which stay far inside
+// double precision below it; larger inputs are refused, not computed
+static const scalar maxMagnitude = 1e50;
 
 typedef scalar Mat6[6][6];
 typedef scalar Vec6[6];
@@ -244,10 +251,6 @@ scalar steadyShearXi(const scalar beta, const scalar phiV);
 //  a Taylor polynomial of degree <= 12 chosen from the scaled 1-norm (first
 //  neglected term below 1e-16); X and result row-major n*n
 void expm(const scalar* X, scalar* expX, const label n);
-
-//- exp([[X, x], [0, 0]]) = [[R, r], [0, 1]] for a 6x6 X, the same
-//  arithmetic as expm(.., 7) on the augmented matrix, bit for bit
-void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r);
 
 //- Solve a x = b (n <= 7) by LU with partial pivoting; false if singular
 bool solveDense(const scalar* a, const scalar* b, scalar* x, const label n);
