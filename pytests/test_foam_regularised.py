@@ -108,12 +108,12 @@ def test_regularised_thickened_2d_is_well_posed(tmp_path):
     ({**REG, "ell": -0.1}, "is out of range; allowed: 0 <= ell <= 1e50 [m]"),
     ({"regularisation": "xiRelaxation", "ell": 0}, "Entry gammaXi missing: regularisation xiRelaxation"),
     ({"regularisation": "xiRelaxation", "gammaXi": 0.005}, "Entry ell missing: regularisation xiRelaxation"),
-    ({"regularisation": "lagPi"}, "regularisation lagPi: unknown; allowed: \"none xiRelaxation\""),
+    ({"regularisation": "lagPi"}, "regularisation lagPi: unknown; allowed: none xiRelaxation"),
 ])
 def test_bad_entries(tmp_path, coeffs, msg):
     c = homogeneousCase(tmp_path / "c", [(1.0, shearL(0.1))], 0.1, "exact", coeffs=coeffs)
     code, log = runHomogeneous(c, check=False)
-    assert code != 0 and msg in log, log[-1500:]
+    assert code != 0 and msg in log.replace('"', ''), log[-1500:]  # word lists with or without quotes
 
 
 def test_needs_exact_integration(tmp_path):

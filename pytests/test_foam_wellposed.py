@@ -86,14 +86,14 @@ def test_stop_names_cell_time_and_stiffness(tmp_path):
 
 
 @pytest.mark.parametrize("coeffs, msg", [
-    ({"illPosed": "maybe"}, "illPosed maybe: unknown; allowed: \"warn stop off\""),
+    ({"illPosed": "maybe"}, "illPosed maybe: unknown; allowed: warn stop off"),
     ({"illPosedCheck": 0}, "illPosedCheck = 0 is out of range"),
     ({"illPosed": "off"}, "writeFields wellPosed/modeStiffness: needs illPosed warn or stop"),
 ])
 def test_bad_entries(tmp_path, coeffs, msg):
     c = steadyCase(tmp_path, 0.1, planar=True, coeffs=coeffs)
     code, log = runHomogeneous(c, check=False)
-    assert code != 0 and msg in log, log[-1500:]
+    assert code != 0 and msg in log.replace('"', ''), log[-1500:]  # word lists with or without quotes
 
 
 def test_off_costs_nothing_and_says_nothing(tmp_path):
