@@ -142,15 +142,30 @@ boundaryField { lid { type zeroGradient; } walls { type zeroGradient; } frontAnd
 }
 
 
-def test_diverging_cavity_names_cell_and_time(tmp_path):
-    """A 2D lid-driven cavity at Courant number 40 (lid speed 100, 8x8 cells, deltaT 0.05, nu 0.001) diverges
-    within a few steps; it used to end in SIGFPE inside advanceExact. The velocity gradient now stops it
-    with a message naming the cell and the time. No 0/nn: initialNN steady."""
+def cavity(tmp_path):
     case = tmp_path / "cavity"
     for name, text in CAVITY.items():
         (case / name).parent.mkdir(parents=True, exist_ok=True)
         (case / name).write_text(text)
     run("blockMesh > log.blockMesh 2>&1", case)
+    return case
+
+
+def test_velocity_of_wrong_dimensions_in_pimpleFoam(tmp_path):
+    """pimpleFoam would abort (SIGABRT) in its momentum equation; the model names the field first."""
+    case = cavity(tmp_path)
+    u = case / "0" / "U"
+    u.write_text(u.read_text().replace("[0 1 -1 0 0 0 0]", "[0 1 0 0 0 0 0]"))
+    r = run("pimpleFoam > log.run 2>&1", case, check=False)
+    msg = fatalMessage((case / "log.run").read_text())
+    assert r.returncode == 1 and "Field U has dimensions [0 1 0 0 0 0 0]" in msg, msg
+
+
+def test_diverging_cavity_names_cell_and_time(tmp_path):
+    """A 2D lid-driven cavity at Courant number 40 (lid speed 100, 8x8 cells, deltaT 0.05, nu 0.001) diverges
+    within a few steps; it used to end in SIGFPE inside advanceExact. The velocity gradient now stops it
+    with a message naming the cell and the time. No 0/nn: initialNN steady."""
+    case = cavity(tmp_path)
     r = run("pimpleFoam > log.run 2>&1", case, check=False)
     msg = fatalMessage((case / "log.run").read_text())
     assert r.returncode == 1 and "Velocity gradient diverging at cell" in msg and "at time" in msg, msg

@@ -202,7 +202,7 @@ protected:
     void initialiseNN(const bool nnFound);
 
     // Stop on a start state no run can use: nn of wrong dimensions, not
-    // finite or not positive semidefinite; Pi of wrong dimensions
+    // finite or not positive semidefinite; Pi or U of wrong dimensions
     void checkStartState() const;
 
     // Stop on deltaT <= 0, a solvent viscosity out of range, or a velocity

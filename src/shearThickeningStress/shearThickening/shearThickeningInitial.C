@@ -128,6 +128,15 @@ void shearThickening<BasicTurbulenceModel>::checkStartState() const
             << "Field nn has dimensions " << nn_.dimensions()
             << "; it is dimensionless ([0 0 0 0 0 0 0])" << exit(FatalError);
     }
+    // A solver would abort (a signal) on a velocity of wrong dimensions
+    // in its first equation; name the field here instead
+    if (this->U_.dimensions() != dimVelocity)
+    {
+        FatalErrorInFunction
+            << "Field " << this->U_.name() << " has dimensions "
+            << this->U_.dimensions() << "; the model needs a velocity"
+            << " ([0 1 -1 0 0 0 0])" << exit(FatalError);
+    }
     if (PiRead_ && Pi_.dimensions() != sqr(dimVelocity))
     {
         FatalErrorInFunction
