@@ -1,14 +1,30 @@
-"""Running the project's OpenFOAM cases from Python: copy a case, set entries, run, read CSV."""
+"""Reading, writing and running OpenFOAM cases, on top of PyFoam.
+
+Copy a shipped tutorial, change its entries (PyFoam's ParsedParameterFile),
+run utilities with the project's environment, read fields and function-object
+output back.  The homogeneous driver's cases and the steady Couette case are
+built here too, since the library tests use them.
+"""
 import re
 import shutil
 import subprocess
 from pathlib import Path
+
 import numpy as np
+from PyFoam.Basics.DataStructures import FixedLength
+from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from .flows import shearL  # noqa: F401  (the cases' callers use it from here)
 
 ROOT = Path(__file__).resolve().parents[2]  # the repository (editable install)
-HOMOGENEOUS_BASE = ROOT / "cases" / "homogeneous" / "base"
+CASES = ROOT / "cases"
+NCOMP = {"scalar": 1, "vector": 3, "symmTensor": 6, "tensor": 9}
+OUTPUTS = ("log.*", "postProcessing", "processor*", "[1-9]*", "0.[0-9]*", "polyMesh", "runs", "VTK",
+           "PyFoam*")
+
+# PyFoam writes the vectors and tensors it has parsed with %g (6 digits); an
+# edited case must keep every value it did not change exactly
+FixedLength.__str__ = lambda self: "(" + " ".join(repr(v) for v in self.vals) + ")"
 
 
 def run(cmd, cwd, check=True, timeout=900):
@@ -20,6 +36,141 @@ def run(cmd, cwd, check=True, timeout=900):
     return r
 
 
+def copyCase(src, dest):
+    """Fresh copy of a case without its results; 0.orig (if any) becomes 0."""
+    src, dest = Path(src), Path(dest)
+    if dest.exists():
+        shutil.rmtree(dest)
+    outputs = shutil.ignore_patterns(*OUTPUTS)
+
+    def ignore(d, names):  # a 0 next to 0.orig is output as well
+        return outputs(d, names) | ({"0"} if "0.orig" in names else set())
+    shutil.copytree(src, dest, ignore=ignore)
+    if (dest / "0.orig").is_dir():
+        shutil.copytree(dest / "0.orig", dest / "0")
+    return dest
+
+
+# ------------------------------------------------------------------ entries
+def foamValue(v):
+    """An OpenFOAM entry value as text: floats exact, arrays as (a b c), bools as yes/no."""
+    if isinstance(v, (bool, np.bool_)):
+        return "yes" if v else "no"
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, np.ndarray):
+        return "(" + " ".join(foamValue(x) for x in v.ravel()) + ")"
+    return str(v)
+
+
+def setEntries(path, entries):
+    """Set entries of a dictionary file; keys are paths 'sub/dict/key'; None removes the entry."""
+    f = ParsedParameterFile(str(path))
+    for key, v in entries.items():
+        *parents, last = key.split("/")
+        d = f.content
+        for p in parents:
+            d = d[p]
+        if v is None:
+            d.pop(last, None)
+        else:
+            d[last] = foamValue(v)
+    f.writeFile()
+
+
+def _find(d, key):
+    """The sub-dictionary holding key (depth first, in file order), or None."""
+    if key in d:
+        return d
+    for v in d.values():
+        if isinstance(v, dict):
+            hit = _find(v, key)
+            if hit is not None:
+                return hit
+    return None
+
+
+def setEntry(path, key, value):
+    """Replace the value of the first entry `key` anywhere in a dictionary file."""
+    f = ParsedParameterFile(str(path))
+    d = _find(f.content, key)
+    if d is None:
+        raise KeyError(f"{key} not found in {path}")
+    d[key] = foamValue(value)
+    f.writeFile()
+
+
+def removeEntry(path, key):
+    f = ParsedParameterFile(str(path))
+    d = _find(f.content, key)
+    if d is not None:
+        del d[key]
+    f.writeFile()
+
+
+def addCoeff(path, line):
+    """Add the entries of `line` ('key value; key value;') to shearThickeningCoeffs."""
+    f = ParsedParameterFile(str(path))
+    d = _find(f.content, "shearThickeningCoeffs")["shearThickeningCoeffs"]
+    for part in filter(str.strip, line.split(";")):
+        k, v = part.split(None, 1)
+        d[k] = v.strip()
+    f.writeFile()
+
+
+def coeffsEntries(**coeffs):
+    """Entry paths in constant/turbulenceProperties for model coefficients."""
+    return {f"laminar/shearThickeningCoeffs/{k}": v for k, v in coeffs.items()}
+
+
+def symmStr(A):
+    """A symmetric 3x3 tensor in OpenFOAM's component order (xx xy xz yy yz zz)."""
+    A = np.asarray(A, float)
+    return "(" + " ".join(repr(float(A[i, j])) for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))) + ")"
+
+
+# ------------------------------------------------------------------- fields
+def readField(path):
+    """internalField of an ASCII volField as an (N, ncomp) or (N,) array (uniform -> 1 row)."""
+    text = Path(path).read_text()
+    m = re.search(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(", text)
+    if not m:
+        u = re.search(r"internalField\s+uniform\s+([^;]+);", text).group(1)
+        return np.array([float(x) for x in u.strip("() ").split()])
+    kind, n = m.group(1), int(m.group(2))
+    depth, end = 1, m.end()
+    while depth:  # the list's own closing bracket (short lists are on one line)
+        depth += {"(": 1, ")": -1}.get(text[end], 0)
+        end += 1
+    vals = np.array(text[m.end():end - 1].replace("(", " ").replace(")", " ").split(), float)
+    return vals.reshape(n, NCOMP[kind]) if NCOMP[kind] > 1 else vals
+
+
+def writeInternalField(path, A, kind):
+    """Replace the internalField of an existing field file (A: (N,3,3) for symmTensor)."""
+    text = Path(path).read_text()
+    if kind == "symmTensor":
+        rows = [symmStr(a) for a in A]
+    else:
+        rows = ["(" + " ".join(repr(float(x)) for x in np.atleast_1d(a)) + ")" for a in A]
+    new = f"internalField   nonuniform List<{kind}>\n{len(rows)}\n(\n" + "\n".join(rows) + "\n)\n;"
+    text = re.sub(r"internalField\s+[^;]*;", lambda _: new, text, count=1)
+    Path(path).write_text(text)
+
+
+def latestTime(case):
+    times = [p.name for p in Path(case).iterdir()
+             if p.is_dir() and re.fullmatch(r"[0-9.eE+-]+", p.name) and p.name != "0"]
+    return max(times, key=float)
+
+
+def cellCentres(case, timeDir="0"):
+    if not (Path(case) / timeDir / "C").exists():
+        run(f"postProcess -func writeCellCentres -time {timeDir} > log.cellCentres 2>&1", case)
+    return readField(Path(case) / timeDir / "C")
+
+
+# --------------------------------------------------------- function objects
 def readCsv(path):
     """Columns of a CSV with a header row; a last line cut short (a run stopped mid-write) is dropped."""
     lines = Path(path).read_text().splitlines()
@@ -30,87 +181,22 @@ def readCsv(path):
     return {k: np.atleast_1d(data[k]) for k in data.dtype.names}
 
 
-def setEntry(path, key, value):
-    """Replace the value of a 'key value;' entry in an OpenFOAM dictionary file (first match)."""
-    text = Path(path).read_text()
-    new, n = re.subn(rf"(^\s*{re.escape(key)}\s+)[^;]*;", rf"\g<1>{value};", text, count=1, flags=re.M)
-    if n == 0:
-        raise KeyError(f"{key} not found in {path}")
-    Path(path).write_text(new)
-
-
-def removeEntry(path, key):
-    text = Path(path).read_text()
-    Path(path).write_text(re.sub(rf"^\s*{re.escape(key)}\s+[^;]*;.*\n", "", text, count=1, flags=re.M))
-
-
-def addCoeff(path, line):
-    """Append an entry to shearThickeningCoeffs."""
-    text = Path(path).read_text()
-    Path(path).write_text(re.sub(r"(shearThickeningCoeffs\s*\{)", rf"\1\n        {line}", text, count=1))
-
-
-def fmtL(L):
-    return "(" + " ".join(repr(float(x)) for x in np.asarray(L).ravel()) + ")"
-
-
-def homogeneousCase(dest, segments, deltaT, integration="exact", nn0=None, steady=False, coeffs=None,
-                    nCells=1):
-    """A homogeneous case in dest (nCells^3 identical cells; one is enough):
-    segments = [(duration, L 3x3)], nn0 = 6 components."""
-    dest = Path(dest)
-    shutil.copytree(HOMOGENEOUS_BASE, dest)
-    nn0 = "(0 0 0 0 0 0)" if nn0 is None else "(" + " ".join(repr(float(x)) for x in nn0) + ")"
-    for f, tok, val in (("system/controlDict", "DELTAT", repr(float(deltaT))),
-                        ("constant/turbulenceProperties", "INTEGRATION", integration),
-                        ("0/nn", "NN0", nn0)):
-        p = dest / f
-        p.write_text(p.read_text().replace(tok, val))
-    if nCells != 1:
-        bm = dest / "system" / "blockMeshDict"
-        bm.write_text(bm.read_text().replace("(1 1 1) simpleGrading", f"({nCells} {nCells} {nCells}) simpleGrading"))
-    tp = dest / "constant" / "turbulenceProperties"
-    for k, v in (coeffs or {}).items():
-        if v is None:  # drop the entry
-            removeEntry(tp, k)
+def readDat(path):
+    """Rows of a function-object .dat file: first column time, then numbers (brackets dropped)."""
+    rows = []
+    for line in Path(path).read_text().splitlines():
+        if line.startswith("#") or not line.strip():
             continue
-        try:
-            setEntry(tp, k, v)
-        except KeyError:
-            addCoeff(tp, f"{k} {v};")
-    seg = "\n".join(f"    ({float(d)!r} {fmtL(L)})" for d, L in segments)
-    (dest / "system" / "flowHistory").write_text(
-        "FoamFile { version 2.0; format ascii; class dictionary; object flowHistory; }\n"
-        f"initialSteadyState {'yes' if steady else 'no'};\n"
-        'csvFile "postProcessing/homogeneous.csv";\n'
-        f"segments\n(\n{seg}\n);\n")
-    return dest
+        rows.append([float(x) for x in line.replace("(", " ").replace(")", " ").split()])
+    return np.array(rows)
 
 
-def runHomogeneous(case, check=True):
-    run("blockMesh > log.blockMesh 2>&1", case)
-    r = run("shearThickeningHomogeneousFoam > log.run 2>&1", case, check=False)
-    if check and r.returncode != 0:
-        raise RuntimeError((Path(case) / "log.run").read_text()[-3000:])
-    if r.returncode != 0:
-        return r.returncode, (Path(case) / "log.run").read_text()
-    return 0, readCsv(Path(case) / "postProcessing" / "homogeneous.csv")
-
-
-COUETTE = ROOT / "cases" / "couette"
-
-
-def couetteCase(dest, gammaDot_r, nCells=20, strainPerStep=0.005, strain=10.0, **settings):
-    """Plane Couette (gap 1, nu = PiStar = 1) from cases/couette in dest; settings go to caseSettings
-    (integration, advection, stabilisation, ...)."""
-    dest = Path(dest)
-    shutil.copytree(COUETTE, dest, ignore=shutil.ignore_patterns("0", "[1-9]*", "log.*", "postProcessing"))
-    shutil.copytree(dest / "0.orig", dest / "0")
-    s = dict(Uwall=gammaDot_r, nCells=nCells, endTime=strain / gammaDot_r, deltaT=strainPerStep / gammaDot_r,
-             writeInterval=strain / gammaDot_r, integration="exact", advection="on", stabilisation=1)
-    s.update(settings)
-    (dest / "system" / "caseSettings").write_text("".join(f"{k} {v};\n" for k, v in s.items()))
-    return dest
+def readSeries(case, fo, file):
+    """Concatenate postProcessing/<fo>/<start>/<file> over restarts (time-sorted, unique)."""
+    parts = sorted((Path(case) / "postProcessing" / fo).iterdir(), key=lambda p: float(p.name))
+    d = np.vstack([readDat(p / file) for p in parts])
+    _, idx = np.unique(d[:, 0], return_index=True)
+    return d[idx]
 
 
 def wallShearStress(case):
@@ -125,3 +211,52 @@ def wallShearStress(case):
         out[patch][0].append(t)
         out[patch][1].append(vmin)
     return {k: (np.array(a), np.array(b)) for k, (a, b) in out.items()}
+
+
+# ------------------------------------------------------ the library's cases
+def fmtL(L):
+    return "(" + " ".join(repr(float(x)) for x in np.asarray(L).ravel()) + ")"
+
+
+def homogeneousCase(dest, segments, deltaT, integration="exact", nn0=None, steady=False, coeffs=None,
+                    nCells=1):
+    """A copy of cases/homogeneous in dest (nCells^3 identical cells; one is enough):
+    segments = [(duration, L 3x3)], nn0 = 6 components."""
+    dest = copyCase(CASES / "homogeneous", dest)
+    nn0 = "(0 0 0 0 0 0)" if nn0 is None else "(" + " ".join(repr(float(x)) for x in nn0) + ")"
+    setEntries(dest / "system" / "controlDict", {"deltaT": float(deltaT)})
+    setEntries(dest / "0" / "nn", {"internalField": "uniform " + nn0})
+    if nCells != 1:
+        setEntries(dest / "system" / "blockMeshDict",
+                   {"blocks": f"(hex (0 1 2 3 4 5 6 7) ({nCells} {nCells} {nCells}) simpleGrading (1 1 1))"})
+    setEntries(dest / "constant" / "turbulenceProperties",
+               coeffsEntries(integration=integration, **(coeffs or {})))
+    seg = "\n".join(f"    ({float(d)!r} {fmtL(L)})" for d, L in segments)
+    setEntries(dest / "system" / "flowHistory", {"initialSteadyState": bool(steady),
+                                                 "segments": f"(\n{seg}\n)"})
+    return dest
+
+
+def runHomogeneous(case, check=True):
+    run("blockMesh > log.blockMesh 2>&1", case)
+    r = run("shearThickeningHomogeneousFoam > log.run 2>&1", case, check=False)
+    if check and r.returncode != 0:
+        raise RuntimeError((Path(case) / "log.run").read_text()[-3000:])
+    if r.returncode != 0:
+        return r.returncode, (Path(case) / "log.run").read_text()
+    return 0, readCsv(Path(case) / "postProcessing" / "homogeneous.csv")
+
+
+def couetteCase(dest, gammaDot_r, nCells=20, strainPerStep=0.005, strain=10.0, **coeffs):
+    """Plane Couette (gap 1, nu = PiStar = 1) from cases/couette in dest; coeffs go to
+    shearThickeningCoeffs (integration, advection, stabilisation, ...)."""
+    dest = copyCase(CASES / "couette", dest)
+    T = strain / gammaDot_r
+    setEntries(dest / "system" / "controlDict", {"endTime": T, "deltaT": strainPerStep / gammaDot_r,
+                                                 "writeInterval": T})
+    setEntries(dest / "system" / "blockMeshDict",
+               {"blocks": f"(hex (0 1 2 3 4 5 6 7) (1 {nCells} 1) simpleGrading (1 1 1))"})
+    setEntries(dest / "0" / "U", {"boundaryField/top/value": f"uniform ({float(gammaDot_r)!r} 0 0)"})
+    if coeffs:
+        setEntries(dest / "constant" / "turbulenceProperties", coeffsEntries(**coeffs))
+    return dest
