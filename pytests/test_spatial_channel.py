@@ -10,22 +10,19 @@ part of the flow curve); the time step does not enter the steady state.
 Tolerances at n = 20: 8e-3 on Q, 6e-3 on the profile (scaled by the centre
 speed).
 """
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import foamio  # noqa: E402
-import channel_check  # noqa: E402
+from shearthickening.foamcase import latestTime, readField
+from shearthickening.cases import runCase
+from shearthickening import casecheck
 
 
 @pytest.mark.parametrize("G", [0.3, 1.0, 3.0])
 def test_channel_steady_profile_and_flow_rate(tmp_path, G):
-    case, _, _ = foamio.runCase("channel", tmp_path / "c", f"G={G}", "n=20")
-    c = channel_check.compare(case, G)
+    case, _, _ = runCase("channel", tmp_path / "c", f"G={G}", "n=20")
+    c = casecheck.channel(case, G)
     assert c["finite"]
     assert c["drift"] < 1e-6          # steady: per-step change of the mean speed at the end
     assert c["errQ"] < 8e-3, c["errQ"]
@@ -33,10 +30,10 @@ def test_channel_steady_profile_and_flow_rate(tmp_path, G):
 
 
 def test_channel_parallel_matches_serial(tmp_path):
-    s, _, _ = foamio.runCase("channel", tmp_path / "s", "G=1", "n=20")
-    p, _, _ = foamio.runCase("channel", tmp_path / "p", "G=1", "n=20", "np=2")
-    us = foamio.readField(s / foamio.latestTime(s) / "U")[:, 0]
-    up = foamio.readField(p / foamio.latestTime(p) / "U")[:, 0]
+    s, _, _ = runCase("channel", tmp_path / "s", "G=1", "n=20")
+    p, _, _ = runCase("channel", tmp_path / "p", "G=1", "n=20", "np=2")
+    us = readField(s / latestTime(s) / "U")[:, 0]
+    up = readField(p / latestTime(p) / "U")[:, 0]
     # linear solvers converge to 1e-12 absolute; the decomposition changes
     # only the preconditioner, so the fields agree far below the mesh error
     assert np.max(np.abs(us - up)) / us.max() < 1e-8
@@ -47,9 +44,9 @@ def test_channel_thickening_range(tmp_path):
     # cell-centred wall-normal velocity grew ~30x per 20 steps (face flux 0)
     # and Q ended 30-100 % off; with 4 (fvSolution) measured at n = 20: errQ
     # 7.1e-4, profile 6.3e-3, |Uy| 2.9e-5 (n = 40: 2.4e-4, 2.0e-3); G = 30 runs too
-    case, _, _ = foamio.runCase("channel", tmp_path / "c", "G=10", "n=20")
-    c = channel_check.compare(case, 10.0)
-    U = foamio.readField(case / foamio.latestTime(case) / "U")
+    case, _, _ = runCase("channel", tmp_path / "c", "G=10", "n=20")
+    c = casecheck.channel(case, 10.0)
+    U = readField(case / latestTime(case) / "U")
     assert c["finite"] and c["drift"] < 1e-6
     assert c["errQ"] < 8e-3, c["errQ"]
     assert c["errU"] < 1e-2, c["errU"]

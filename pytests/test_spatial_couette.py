@@ -12,24 +12,21 @@ every later step 1.6e-7 / 5.8e-7 / 5.7e-5.  Tolerances: 5e-4 start-up,
 which the tests used before, is off by O(1) on its first steps with this
 library (xfail below).
 """
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import foamio  # noqa: E402
-import couette_check  # noqa: E402
-from shearthickening import spatial as ref  # noqa: E402
+from shearthickening.foamcase import readSeries
+from shearthickening.cases import runCase
+from shearthickening import casecheck
+from shearthickening import spatial as ref
 
 
 @pytest.mark.parametrize("gr", [0.01, 0.1, 1.0])
 def test_couette_startup_reversal_matches_homogeneous(tmp_path, gr):
-    case, _, _ = foamio.runCase("couetteTransient", tmp_path / "c", f"gr={gr}", "strain1=1",
+    case, _, _ = runCase("couetteTransient", tmp_path / "c", f"gr={gr}", "strain1=1",
                                 "strain2=1", "n=10")
-    c = couette_check.compare(case, gr, 1, 1)
+    c = casecheck.couette(case, gr, 1, 1)
     assert np.all(np.isfinite(c["tau"]))
     assert c["errStart"] < 5e-4, c["errStart"]
     assert c["errRevFirst"] < 1e-2, c["errRevFirst"]
@@ -44,9 +41,9 @@ def test_couette_startup_reversal_matches_homogeneous(tmp_path, gr):
                           "first step after the restart off by 1.2 (gr 0.1), ~1e-2 for the next steps; "
                           "diverges at stabilisation >= 2; the table reversal above is exact", strict=False)
 def test_couette_flip_reversal(tmp_path):
-    case, _, _ = foamio.runCase("couetteTransient", tmp_path / "c", "gr=0.1", "strain1=1", "strain2=1",
+    case, _, _ = runCase("couetteTransient", tmp_path / "c", "gr=0.1", "strain1=1", "strain2=1",
                                 "n=10", "reversal=flip")
-    c = couette_check.compare(case, 0.1, 1, 1)
+    c = casecheck.couette(case, 0.1, 1, 1)
     assert c["errRev"] < 2e-3, c["errRev"]
 
 
@@ -54,10 +51,10 @@ def test_couette_inertia_gap_not_homogeneous(tmp_path):
     # h = 100 at gr = 1: Re = gr h^2 / nu_eff ~ 20 to 1000 (eta_r 10 to 500), so
     # momentum takes a strain of order 10 to cross the gap; at strain 2 the
     # walls disagree, at strain 20 both sit on the steady flow curve
-    case, _, _ = foamio.runCase("couetteTransient", tmp_path / "c", "gr=1", "h=100", "n=40",
+    case, _, _ = runCase("couetteTransient", tmp_path / "c", "gr=1", "h=100", "n=40",
                                 "strain1=20")
-    top = foamio.readSeries(case, "tauTop", "surfaceFieldValue.dat")
-    bot = foamio.readSeries(case, "tauBottom", "surfaceFieldValue.dat")
+    top = readSeries(case, "tauTop", "surfaceFieldValue.dat")
+    bot = readSeries(case, "tauBottom", "surfaceFieldValue.dat")
     i = np.argmin(np.abs(top[:, 0] - 2.0))
     assert abs(top[i, 1] + bot[i, 1]) / top[i, 1] > 0.1
     steady = 1 + ref.flowCurve(ref.params(), [1.0])[0]

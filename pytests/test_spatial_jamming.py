@@ -2,15 +2,13 @@
 chiMax 1e4': the runs reach their end time, stay finite, and report how
 many cells had chi capped (log line of the library and the 'jammed' field)."""
 import re
-import sys
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import foamio  # noqa: E402
-import couette_check  # noqa: E402
+from shearthickening.foamcase import latestTime, readField
+from shearthickening.cases import runCase
+from shearthickening import casecheck
 
 JAM = ("phi=0.58", "jamming=limit", "chiMax=1e4")
 
@@ -21,14 +19,14 @@ def limitedCounts(case):
 
 
 def test_jamming_couette_runs_and_reports(tmp_path):
-    case, _, _ = foamio.runCase("couetteTransient", tmp_path / "c", "gr=0.1", "strain1=1",
+    case, _, _ = runCase("couetteTransient", tmp_path / "c", "gr=0.1", "strain1=1",
                                 "strain2=1", "n=10", *JAM)
-    c = couette_check.compare(case, 0.1, 1, 1, phi=0.58, jamming="limit", chiMax=1e4)
+    c = casecheck.couette(case, 0.1, 1, 1, phi=0.58, jamming="limit", chiMax=1e4)
     assert np.all(np.isfinite(c["tau"]))
     n = limitedCounts(case)
-    T = foamio.latestTime(case)
+    T = latestTime(case)
     assert abs(float(T) - 20.0) < 1e-9                      # reached the end time
-    jammed = np.broadcast_to(foamio.readField(case / T / "jammed"), (10,))  # uniform when all equal
+    jammed = np.broadcast_to(readField(case / T / "jammed"), (10,))  # uniform when all equal
     print(f"\njamming Couette: steps with capped cells {np.count_nonzero(n)}/{n.size}, "
           f"max {n.max()} of 10 cells; at the end {int(jammed.sum())} capped; "
           f"error vs reference (also capped) start-up {c['errStart']:.1e}, reversal first step "
@@ -40,10 +38,10 @@ def test_jamming_couette_runs_and_reports(tmp_path):
 
 
 def test_jamming_channel_runs_and_reports(tmp_path):
-    case, _, _ = foamio.runCase("channel", tmp_path / "c", "G=0.3", "n=20", *JAM)
-    T = foamio.latestTime(case)
-    U = foamio.readField(case / T / "U")
-    jammed = foamio.readField(case / T / "jammed")
+    case, _, _ = runCase("channel", tmp_path / "c", "G=0.3", "n=20", *JAM)
+    T = latestTime(case)
+    U = readField(case / T / "U")
+    jammed = readField(case / T / "jammed")
     n = limitedCounts(case)
     print(f"\njamming channel G=0.3: capped cells max {n.max()}, at the end {int(jammed.sum())}")
     assert np.all(np.isfinite(U)) and n.size > 0

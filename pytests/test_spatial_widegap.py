@@ -18,16 +18,14 @@ a fault of the case.  Its Newtonian twin and the 2-rank check stay on the
 annulus (the wedge has one cell in theta).
 """
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import foamio  # noqa: E402
-from shearthickening import spatial as ref  # noqa: E402
+from shearthickening.foamcase import latestTime, readField, readSeries
+from shearthickening.cases import runCase
+from shearthickening import casecheck
+from shearthickening import spatial as ref
 
 
 def test_widegap_annulus_below_thickening(tmp_path):
@@ -36,9 +34,8 @@ def test_widegap_annulus_below_thickening(tmp_path):
     # Measured: tau1 from the torque 6.2e-3, u_theta 3.8e-3 of Omega R1, radial
     # velocity 3.4e-4, torque balance 8.5e-4.  Marginal: Omega = 0.003 jams
     # at step 333 and 0.03 at step 94 of the same run length.
-    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "c", "Omega=0.01", "t1=2", "mesh=annulus")
-    import widegap_check
-    c = widegap_check.compare(case)
+    case, _, _ = runCase("wideGapCouette", tmp_path / "c", "Omega=0.01", "t1=2", "mesh=annulus")
+    c = casecheck.wideGap(case)
     assert c["finite"]
     assert c["errTau"] < 1.5e-2, c["errTau"]
     assert c["errU"] < 1e-2, c["errU"]
@@ -46,7 +43,7 @@ def test_widegap_annulus_below_thickening(tmp_path):
 
 
 def torqueDensity(case, patch="torque"):
-    return foamio.readSeries(case, patch, "moment.dat")[-1, 3] / 0.1   # z-moment per depth
+    return readSeries(case, patch, "moment.dat")[-1, 3] / 0.1   # z-moment per depth
 
 
 def test_widegap_newtonian_twin_torque_and_parallel(tmp_path):
@@ -55,10 +52,10 @@ def test_widegap_newtonian_twin_torque_and_parallel(tmp_path):
     # the serial torque to 1e-15
     nu, Om, T = 300.0, 0.1, {}
     for n in (1, 2):
-        case, _, _ = foamio.runCase("wideGapCouette", tmp_path / f"n{n}", f"Omega={Om}", "t1=1",
+        case, _, _ = runCase("wideGapCouette", tmp_path / f"n{n}", f"Omega={Om}", "t1=1",
                                     "model=Stokes", f"nu={nu}", f"np={n}", "mesh=annulus")
         T[n] = torqueDensity(case), torqueDensity(case, "torqueOuter")
-        assert np.all(np.isfinite(foamio.readField(case / foamio.latestTime(case) / "U")))
+        assert np.all(np.isfinite(readField(case / latestTime(case) / "U")))
     exact = 4 * math.pi * nu * Om * 4.0 / 3.0
     assert abs(-T[1][0] / exact - 1) < 5e-3, -T[1][0] / exact - 1
     assert abs(T[1][1] / T[1][0] + 1) < 2e-3      # torques balance to the mesh error (8.1e-4)
@@ -67,11 +64,10 @@ def test_widegap_newtonian_twin_torque_and_parallel(tmp_path):
 
 def test_widegap_wedge_newtonian_torque(tmp_path):
     # same twin on the wedge: flat wall faces centred at R1, R2 (measured -1.4e-3, n = 20)
-    import widegap_check
     nu, Om = 300.0, 0.1
-    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "w", f"Omega={Om}", "t1=1",
+    case, _, _ = runCase("wideGapCouette", tmp_path / "w", f"Omega={Om}", "t1=1",
                                 "model=Stokes", f"nu={nu}")
-    t, tau = widegap_check.torqueSeries(case)
+    t, tau = casecheck.torqueSeries(case)
     exact = 2 * nu * Om * 4.0 / 3.0                 # tau1 = 2 nu Omega R2^2/(R2^2 - R1^2)
     assert abs(tau[-1] / exact - 1) < 2e-3, tau[-1] / exact - 1
 
@@ -81,12 +77,11 @@ def test_widegap_wedge_thickened_steady_first_order_in_dt(tmp_path):
     # the gap.  Measured (n = 20, t1 = 1): torque error 2.8e-2 at 200 steps
     # per 1/Omega, 8.1e-3 at 800; Richardson (first order) 1.5e-3; u_theta
     # 3.5e-3 at 800; torque balance 9e-5; radial velocity 8.8e-4.
-    import widegap_check
     err, c = {}, None
     for sp in (200, 800):
-        case, _, _ = foamio.runCase("wideGapCouette", tmp_path / f"s{sp}", "Omega=0.1", "t1=1",
+        case, _, _ = runCase("wideGapCouette", tmp_path / f"s{sp}", "Omega=0.1", "t1=1",
                                     f"stepsPerUnit={sp}")
-        c = widegap_check.compare(case)
+        c = casecheck.wideGap(case)
         assert c["finite"]
         err[sp] = c["tau1"]
     e200, e800 = (err[k] / c["tau1Ref"] - 1 for k in (200, 800))
@@ -101,8 +96,7 @@ def test_widegap_wedge_thickened_steady_first_order_in_dt(tmp_path):
 def test_widegap_wedge_torque_over_thickening_range(tmp_path, Om):
     # wall rates 0.0053..0.0013, 0.033..0.026 (steepest part), 1.05..0.28;
     # measured torque errors 1.9e-3, 1.8e-2, 7.5e-3 at 800 steps per 1/Omega
-    import widegap_check
-    rows = widegap_check.torqueCurve(tmp_path, omegas=(Om,))
+    rows = casecheck.torqueCurve(tmp_path, omegas=(Om,))
     assert rows[0]["errTau"] < 2.5e-2, rows[0]
     # the narrow-gap formula underestimates the viscosity of a wide gap
     # (measured eta_app / eta_true 0.78, 0.65, 0.78)
@@ -113,10 +107,9 @@ def test_widegap_wedge_reversal_narrow_gap(tmp_path):
     # R2/R1 = 1.05 at Omega = 0.005 (mid-gap rate 0.102), reversed at strain 4:
     # total stress at mid-gap against the homogeneous reversal; measured
     # within 8.9e-4 of the steady stress, drop to 0.730 (ref 0.728) at strain 0.10
-    import widegap_check
-    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "r", "Omega=0.005", "R2=1.05", "t1=0.2",
+    case, _, _ = runCase("wideGapCouette", tmp_path / "r", "Omega=0.005", "R2=1.05", "t1=0.2",
                                 "t2=0.3", "reversal=table", "stepsPerUnit=4000")
-    c = widegap_check.reversal(case)
+    c = casecheck.wideGapReversal(case)
     assert c["err"].max() < 3e-3, c["err"].max()
 
 
@@ -124,10 +117,9 @@ def test_widegap_wedge_reversal_wide_gap(tmp_path):
     # R2/R1 = 2 at Omega = 0.1: the same drop (measured 0.903 vs the homogeneous
     # 0.866 at the mid-gap rate 0.122 from 52.8 before), reached earlier (strain
     # 0.073 vs 0.104) and recovering faster (the inner, faster region leads)
-    import widegap_check
-    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "r", "Omega=0.1", "t1=0.5", "t2=1",
+    case, _, _ = runCase("wideGapCouette", tmp_path / "r", "Omega=0.1", "t1=0.5", "t2=1",
                                 "reversal=table", "stepsPerUnit=800")
-    c = widegap_check.reversal(case)
+    c = casecheck.wideGapReversal(case)
     assert c["minTau"] < 0.03 * c["tauBefore"]
     assert abs(c["minTau"] / c["minRef"] - 1) < 0.1
     assert c["strainMin"] < c["strainMinRef"] + 1e-9
@@ -137,8 +129,8 @@ def test_widegap_wedge_reversal_wide_gap(tmp_path):
 @pytest.mark.xfail(reason="2D annulus in the thickened regime: ill-posed (negative in-plane mode stiffness, "
                           "shearthickening.tangent); shear-jams at t = 3.4/Omega", raises=RuntimeError, strict=False)
 def test_widegap_annulus_thickened(tmp_path):
-    case, _, _ = foamio.runCase("wideGapCouette", tmp_path / "c", "Omega=0.1", "t1=2", "mesh=annulus")
-    M = foamio.readSeries(case, "torque", "moment.dat")
+    case, _, _ = runCase("wideGapCouette", tmp_path / "c", "Omega=0.1", "t1=2", "mesh=annulus")
+    M = readSeries(case, "torque", "moment.dat")
     sol = ref.wideGapSteady(ref.params(), 0.1, 1.0, 2.0)
     tau1 = -M[-1, 3] / (2 * math.pi * 1.0 ** 2 * 0.1)   # z-moment, depth 0.1
     assert np.isfinite(tau1) and abs(tau1 / sol["tau1"] - 1) < 3e-2

@@ -20,14 +20,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE / "spatial"))
-import foamio  # noqa: E402
-from shearthickening import spatial as ref  # noqa: E402
-import couette_check  # noqa: E402
-import channel_check  # noqa: E402
+from shearthickening import spatial as ref, casecheck  # noqa: E402
+from shearthickening.cases import runCase  # noqa: E402
+from shearthickening.foamcase import ROOT  # noqa: E402
 
-ROOT = foamio.ROOT
+sys.path.insert(0, str(Path(__file__).resolve().parent / "spatial"))  # the studies below
 
 
 def rel(p, OUT):
@@ -55,10 +52,10 @@ def couette(OUT, RUNS, md):
     p = ref.params()
     for gr in (0.01, 0.1, 1.0):
         args = (f"gr={gr}", "strain1=1", "strain2=1", "n=10")
-        case, ts, _ = foamio.runCase("couetteTransient", RUNS / f"couette_gr{gr}", *args)
-        c = couette_check.compare(case, gr, 1, 1)
+        case, ts, _ = runCase("couetteTransient", RUNS / f"couette_gr{gr}", *args)
+        c = casecheck.couette(case, gr, 1, 1)
         nuN = 1 + ref.flowCurve(p, [gr])[0]   # same steady wall stress
-        nc, tn, _ = foamio.runCase("couetteTransient", RUNS / f"couetteNewt_gr{gr}", *args,
+        nc, tn, _ = runCase("couetteTransient", RUNS / f"couetteNewt_gr{gr}", *args,
                                    "model=Stokes", f"nu={nuN}")
         cs, cn = stepCost(case), stepCost(nc)
         md.append(f"| {gr:g} | {c['errStart']:.1e} | {c['errRevFirst']:.1e} | {c['errRevLate']:.1e} | {nuN - 1:.1f} | {ts:.2f} s "
@@ -130,10 +127,10 @@ def channel(OUT, RUNS, md):
     fig, ax = plt.subplots(figsize=(5, 4))
     p = ref.params()
     for G in (0.1, 0.3, 1.0):
-        case, ts, _ = foamio.runCase("channel", RUNS / f"channel_G{G}", f"G={G}", "n=40")
-        c = channel_check.compare(case, G)
+        case, ts, _ = runCase("channel", RUNS / f"channel_G{G}", f"G={G}", "n=40")
+        c = casecheck.channel(case, G)
         nuApp = 2 * G / (3 * c["Q"])   # Newtonian Q = 2 G h^3 / (3 nu), h = 1
-        nc, tn, _ = foamio.runCase("channel", RUNS / f"channelNewt_G{G}", f"G={G}", "n=40",
+        nc, tn, _ = runCase("channel", RUNS / f"channelNewt_G{G}", f"G={G}", "n=40",
                                    "model=Stokes", f"nu={nuApp}")
         cs, cn = stepCost(case), stepCost(nc)
         sol = ref.channelSteady(p, G, 1.0)
@@ -155,9 +152,9 @@ def channel(OUT, RUNS, md):
 
 def jamming(OUT, RUNS, md):
     J = ("phi=0.58", "jamming=limit", "chiMax=1e4")
-    case, ts, _ = foamio.runCase("couetteTransient", RUNS / "jamming_couette", "gr=0.1", "strain1=1",
+    case, ts, _ = runCase("couetteTransient", RUNS / "jamming_couette", "gr=0.1", "strain1=1",
                                  "strain2=1", "n=10", *J)
-    c = couette_check.compare(case, 0.1, 1, 1, phi=0.58, jamming="limit", chiMax=1e4)
+    c = casecheck.couette(case, 0.1, 1, 1, phi=0.58, jamming="limit", chiMax=1e4)
     text = "".join(q.read_text() for q in sorted(case.glob("log.pimpleFoam*")))
     n = np.array([int(x) for x in re.findall(r"chi limited to chiMax in (\d+) cells", text)])
     md.append("### Jamming: Couette at phi = 0.58 (above frictional jamming 0.5732), `jamming limit; chiMax 1e4`\n")
@@ -186,7 +183,7 @@ def wideGapWedge(OUT, RUNS, md):
     import widegap_check as wg
     md.append("### Wide-gap cylindrical Couette on an axisymmetric wedge (R2/R1 = 2, 2 degrees, 20 cells, "
               "800 steps per 1/Omega)\n")
-    rows = wg.torqueCurve(RUNS / "widegap_wedge", omegas=(0.002, 0.02, 0.1, 0.4))
+    rows = casecheck.torqueCurve(RUNS / "widegap_wedge", omegas=(0.002, 0.02, 0.1, 0.4))
     md.append("| Omega | wall rates (inner..outer) | tau1 OpenFOAM | tau1 reference | rel. error | max error u_theta "
               "| apparent rate (narrow gap) | apparent eta_r | true eta_r there | run time |\n|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
@@ -194,15 +191,15 @@ def wideGapWedge(OUT, RUNS, md):
                   f"| {r['errTau']:.1e} | {r['errU']:.1e} | {r['gApp']:.3g} | {r['etaApp']:.1f} | {r['etaTrue']:.1f} "
                   f"| {r['time']:.2f} s |")
     png1 = wg.plotTorque(rows, OUT / "widegap_torque_curve.png")
-    c = wg.compare(RUNS / "widegap_wedge" / "Om0.1")
+    c = casecheck.wideGap(RUNS / "widegap_wedge" / "Om0.1")
     fig, ax = plt.subplots(1, 2, figsize=(9, 3.6))
     ax[0].plot(c["sol"]["r"], c["sol"]["u"] / 0.1, "k-", lw=1, label="inverted flow curve")
     ax[0].plot(c["r"], c["ut"] / 0.1, "o", ms=3, label="pimpleFoam wedge")
     ax[0].set(xlabel="r / R1", ylabel=r"$u_\theta / (\Omega R_1)$", title=r"$\Omega$ = 0.1: profile")
     ax[0].legend(fontsize=8)
-    rn = wg.reversal(foamio.runCase("wideGapCouette", RUNS / "widegap_rev_narrow", "Omega=0.005", "R2=1.05",
+    rn = casecheck.wideGapReversal(runCase("wideGapCouette", RUNS / "widegap_rev_narrow", "Omega=0.005", "R2=1.05",
                                     "t1=0.2", "t2=0.3", "reversal=table", "stepsPerUnit=4000")[0])
-    rw = wg.reversal(foamio.runCase("wideGapCouette", RUNS / "widegap_rev_wide", "Omega=0.1", "t1=0.5", "t2=1",
+    rw = casecheck.wideGapReversal(runCase("wideGapCouette", RUNS / "widegap_rev_wide", "Omega=0.1", "t1=0.5", "t2=1",
                                     "reversal=table", "stepsPerUnit=800")[0])
     for d, lab in ((rn, "R2/R1 = 1.05"), (rw, "R2/R1 = 2")):
         line, = ax[1].semilogy(d["strain"], d["ref"], lw=1)
@@ -228,7 +225,7 @@ def wideGapWedge(OUT, RUNS, md):
 def wideGap(OUT, RUNS, md):
     md.append("### Wide-gap Couette on the full 2D annulus (20 x 96 cells, Omega = 0.01: wall rates 0.022 to 0.0077)\n")
     try:
-        case, ts, _ = foamio.runCase("wideGapCouette", RUNS / "widegap", "Omega=0.01", "t1=2", "mesh=annulus",
+        case, ts, _ = runCase("wideGapCouette", RUNS / "widegap", "Omega=0.01", "t1=2", "mesh=annulus",
                                      timeout=300)
     except RuntimeError as e:
         lines = str(e).splitlines()
@@ -236,8 +233,7 @@ def wideGap(OUT, RUNS, md):
         why = " ".join(ln.strip() for ln in lines[i + 1:i + 2])[:300]
         md.append(f"Does not run to the end: `{why}`\n")
         return None
-    import widegap_check
-    c = widegap_check.compare(case)
+    c = casecheck.wideGap(case)
     md.append("Thickened (Omega = 0.1) the annulus shear-jams: in-plane modes that are not simple shear have "
               "negative stiffness there (`shearthickening.tangent`), so the 2D problem is ill-posed; the wedge "
               "above is the well-posed 1D flow.\n")

@@ -23,20 +23,17 @@ saves a CSV and a PNG (error against resolution and against run time).
 """
 import csv
 import sys
-from pathlib import Path
 
 import numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import foamio  # noqa: E402
-from shearthickening import spatial as ref  # noqa: E402
-import couette_check  # noqa: E402
-import channel_check  # noqa: E402
+from shearthickening import spatial as ref, casecheck  # noqa: E402
+from shearthickening.cases import runCase  # noqa: E402
+from shearthickening.foamcase import ROOT, readSeries  # noqa: E402
 
-OUT = foamio.ROOT / "output" / "spatial" / "convergence"
+OUT = ROOT / "output" / "spatial" / "convergence"
 
 
 def orders(x, e):
@@ -74,9 +71,9 @@ def table(header, rows):
 def couetteDt(runs):
     gr, rows = 0.1, []
     for sps in (10, 20, 50, 100, 200, 400, 800):  # integer steps to the reversal
-        case, ts, _ = foamio.runCase("couetteTransient", runs / f"cdt{sps:g}", f"gr={gr}", "strain1=1",
+        case, ts, _ = runCase("couetteTransient", runs / f"cdt{sps:g}", f"gr={gr}", "strain1=1",
                                      "strain2=1", "n=10", f"stepsPerStrain={sps}")
-        c = couette_check.compare(case, gr, 1, 1)
+        c = casecheck.couette(case, gr, 1, 1)
         rows.append([1 / sps, c["errStart"], c["errRevFirst"], c["errRevLate"], ts])
     ds = [r[0] for r in rows]
     o1, o2 = orders(ds, [r[1] for r in rows]), orders(ds, [r[3] for r in rows])
@@ -96,12 +93,12 @@ def couetteMesh(runs):
     ns = (5, 10, 20, 40, 80, 160)
     for n in ns:
         try:
-            case, ts, _ = foamio.runCase("couetteTransient", runs / f"cmesh{n}", f"gr={gr}", f"h={h}",
+            case, ts, _ = runCase("couetteTransient", runs / f"cmesh{n}", f"gr={gr}", f"h={h}",
                                          f"n={n}", "strain1=1", "stepsPerStrain=200")
         except RuntimeError as e:   # 160 cells shear-jammed with the cell-centred gradient
             print(f"{n} cells: fails: " + next((ln for ln in str(e).splitlines() if "jammed" in ln), "?"))
             break
-        d = foamio.readSeries(case, "tauTop", "surfaceFieldValue.dat")
+        d = readSeries(case, "tauTop", "surfaceFieldValue.dat")
         tau.append(d[-1, 1])
         rows.append([n, d[-1, 1], ts])
     ns = ns[:len(tau)]
@@ -131,8 +128,8 @@ def couetteMesh(runs):
 def channelMesh(runs, G=1.0):
     rows = []
     for n in (10, 20, 40, 80):
-        case, ts, _ = foamio.runCase("channel", runs / f"chmesh{n}", f"G={G}", f"n={n}")
-        c = channel_check.compare(case, G)
+        case, ts, _ = runCase("channel", runs / f"chmesh{n}", f"G={G}", f"n={n}")
+        c = casecheck.channel(case, G)
         rows.append([n, c["errQ"], c["errU"], ts])
     o = orders([1 / r[0] for r in rows], [r[1] for r in rows])
     rows = [r[:3] + [q, r[3]] for r, q in zip(rows, o)]
@@ -148,13 +145,13 @@ def channelDt(runs, G=1.0):
     spd = (5, 10, 20, 40, 80, 320)
     qT, drift, times, errSteady = [], [], [], []
     for s in spd:
-        case, ts, _ = foamio.runCase("channel", runs / f"chdt{s}", f"G={G}", "n=40", f"stepsPerDiff={s}")
-        m = foamio.readSeries(case, "meanU", "volFieldValue.dat")
+        case, ts, _ = runCase("channel", runs / f"chdt{s}", f"G={G}", "n=40", f"stepsPerDiff={s}")
+        m = readSeries(case, "meanU", "volFieldValue.dat")
         tEnd = m[-1, 0]
-        tau = tEnd / 12.0                      # nDiff = 12 diffusion times (casesetup default)
+        tau = tEnd / 12.0                      # nDiff = 12 diffusion times (shearthickening.cases default)
         i = np.argmin(np.abs(m[:, 0] - tau))
         qT.append(m[i, 1])
-        c = channel_check.compare(case, G)
+        c = casecheck.channel(case, G)
         errSteady.append(c["errQ"])
         drift.append(c["drift"])   # per-step change of Q at the end: not steady yet if large
         times.append(ts)

@@ -6,7 +6,7 @@ with meshio, from foamToVTK's output (internal mesh, cell data).
 Symmetric tensors (nn, Sigma) are written as full 9-component tensors
 (row-major xx xy xz yx ...), which ParaView reads unambiguously; foamToVTK
 itself writes 6 components in VTK's order xx yy zz xy yz xz.  The export is
-checked against the ASCII OpenFOAM fields read directly (foamio.readField):
+checked against the ASCII OpenFOAM fields read directly (shearthickening.foamcase.readField):
 `check` is the largest difference in nn, U and Sigma over all exported times,
 relative to each field's largest magnitude (foamToVTK writes 32-bit floats,
 so expect ~1e-7).
@@ -20,8 +20,7 @@ from pathlib import Path
 import meshio
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import foamio  # noqa: E402
+from shearthickening.foamcase import readField, run
 
 VTK6 = ((0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2))   # foamToVTK's order
 FOAM6 = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))  # OpenFOAM's order
@@ -41,7 +40,7 @@ def foamToVTK(case, latest=False):
     case = Path(case)
     series = next(iter(case.glob("VTK/*.vtm.series")), None)
     if series is None:
-        foamio.bash("foamToVTK -noZero " + ("-latestTime " if latest else "")
+        run("foamToVTK -noZero " + ("-latestTime " if latest else "")
                     + "-no-boundary -no-point-data > log.foamToVTK 2>&1", case)
         series = next(case.glob("VTK/*.vtm.series"))
     out = []
@@ -93,7 +92,7 @@ def export(case, outdir=None, latest=False):
             for f, six in (("nn", True), ("Sigma", True), ("U", False)):
                 if not (d / f).exists() or f not in m.cell_data:
                     continue
-                direct = foamio.readField(d / f)
+                direct = readField(d / f)
                 direct = full9(np.atleast_2d(direct), FOAM6) if six else np.atleast_2d(direct)
                 scale = max(float(np.max(np.abs(direct))), 1e-300)
                 check = max(check, float(np.max(np.abs(m.cell_data[f][0] - direct))) / scale)

@@ -3,12 +3,10 @@
     .venv/bin/python scripts/spatial/sweep.py couette [outdir]   # gammaDot_r 0.01 .. 1
     .venv/bin/python scripts/spatial/sweep.py channel [outdir]   # flow rate vs G
 
-Each series writes one template case with casesetup.py, then for every
-member clones it, sets the entries of system/caseSettings with PyFoam's
-ParsedParameterFile and runs blockMesh/setFields/pimpleFoam with PyFoam's
-BasicRunner, printing progress (simulated time) as the solver runs.
-PyFoam writes floats it has parsed with 6 significant digits, so every entry
-that matters is set again here as an exact string.
+For every member the tutorial is copied and its entries are set with PyFoam's
+ParsedParameterFile (shearthickening.cases.setup), then blockMesh, setFields
+and pimpleFoam run under PyFoam's BasicRunner, printing progress (simulated
+time) as the solver runs.
 
 couette: plane Couette (h = 0.1, 10 cells) started from the steady <nn> and
 run to strain 3; the steady top-wall stress gives eta_r = tau/gammaDot - 1,
@@ -18,22 +16,15 @@ inverted flow curve (shearthickening.spatial.channelSteady).
 """
 import os
 import re
-import shutil
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from PyFoam.Execution.BasicRunner import BasicRunner
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import foamio  # noqa: E402
-from shearthickening import spatial as ref  # noqa: E402
-import channel_check  # noqa: E402
-
-from PyFoam.Execution.BasicRunner import BasicRunner  # noqa: E402
-from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile  # noqa: E402
-
-ROOT = foamio.ROOT
+from shearthickening import spatial as ref, casecheck, cases
+from shearthickening.foamcase import ROOT, CASES, copyCase, readSeries
 
 
 def foamEnv():
@@ -61,30 +52,12 @@ class ProgressRunner(BasicRunner):
             self.next += 0.1
 
 
-def template(kind, dest, *settings):
-    """Fresh copy of cases/<kind> with caseSettings written by casesetup.py."""
-    dest = Path(dest)
-    if dest.exists():
-        shutil.rmtree(dest)
-    shutil.copytree(ROOT / "cases" / kind, dest, ignore=shutil.ignore_patterns(
-        "log.*", "postProcessing", "processor*", "[1-9]*", "0.[0-9]*", "polyMesh", "runs", "VTK"))
-    foamio.bash(f"'{ROOT}/.venv/bin/python' '{ROOT}/scripts/spatial/casesetup.py' {kind} . "
-                + " ".join(settings), dest)
-    return dest
-
-
-def clone(tmpl, dest, entries):
-    """Copy the template and set caseSettings entries (all values given as strings)."""
-    dest = Path(dest)
-    if dest.exists():
-        shutil.rmtree(dest)
-    shutil.copytree(tmpl, dest)
-    f = ParsedParameterFile(str(dest / "system" / "caseSettings"), noHeader=True)
-    for k, v in entries.items():
-        f[k] = v
-    f.writeFile()
-    shutil.copytree(dest / "0.orig", dest / "0")
-    return dest
+def member(kind, dest, *settings):
+    """A copy of the tutorial with the entries of these settings; returns (case, endTime)."""
+    case = copyCase(CASES / kind, dest)
+    s = cases.settings(kind, *settings)
+    cases.setup(kind, case, s)
+    return case, cases.ENTRIES[kind](s)[0]["system/controlDict"]["endTime"]
 
 
 def runMember(case, endTime, label, quiet=False):
@@ -111,17 +84,12 @@ def couetteRates(out, png=None, rates=(0.01, 0.03, 0.1, 0.3, 1.0), strain=3.0, h
     foamEnv()
     out = Path(out)
     p = ref.params()
-    tmpl = template("couetteTransient", out / "template", "gr=1", f"h={h}", "n=10",
-                    f"strain1={strain}", "stepsPerStrain=100", "nn0=steady")
-    nn0 = re.search(r"^nn0 (.*);$", (tmpl / "system" / "caseSettings").read_text(), re.M).group(1)
     rows = []
     for k, g in enumerate(rates):
-        U, T = repr(g * h), strain / g
-        case = clone(tmpl, out / f"gr{g:g}", {
-            "Utable": f"((0 ({U} 0 0)) (1e30 ({U} 0 0)))", "nn0": nn0,
-            "deltaT": repr(0.01 / g), "endTime": repr(T), "writeInterval": repr(T)})
+        case, T = member("couetteTransient", out / f"gr{g:g}", f"gr={g}", f"h={h}", "n=10",
+                         f"strain1={strain}", "stepsPerStrain=100", "nn0=steady")
         wall = runMember(case, T, f"[{k + 1}/{len(rates)}] Couette gammaDot_r = {g:g}", quiet)
-        tau = foamio.readSeries(case, "tauTop", "surfaceFieldValue.dat")[-1, 1]
+        tau = readSeries(case, "tauTop", "surfaceFieldValue.dat")[-1, 1]
         eta, etaRef = tau / g - 1, ref.flowCurve(p, [g])[0]
         rows.append({"gr": g, "eta": eta, "etaRef": etaRef, "err": abs(eta / etaRef - 1), "time": wall})
     if png:
@@ -145,14 +113,12 @@ def channelForces(out, png=None, forces=(0.1, 0.3, 1.0, 3.0, 10.0), n=20, quiet=
     out = Path(out)
     p = ref.params()
     extra = [f"{k}={v}" for k, v in kw.items()]
-    tmpl = template("channel", out / "template", "G=1", f"n={n}", *extra)
-    T = float(re.search(r"endTime ([^;]+);", (tmpl / "system" / "caseSettings").read_text()).group(1))
     rows = []
     for k, G in enumerate(forces):
-        case = clone(tmpl, out / f"G{G:g}", {"G": repr(float(G))})
+        case, T = member("channel", out / f"G{G:g}", f"G={G}", f"n={n}", *extra)
         try:
             wall = runMember(case, T, f"[{k + 1}/{len(forces)}] channel G = {G:g}", quiet)
-            c = channel_check.compare(case, G)
+            c = casecheck.channel(case, G)
             rows.append({"G": G, "Q": c["Q"], "Qref": c["Qref"], "errQ": c["errQ"], "errU": c["errU"],
                          "gw": ref.channelSteady(p, G, 1.0)["gdot"][0], "time": wall, "ok": c["finite"]})
         except RuntimeError as e:
