@@ -1,4 +1,5 @@
-"""Regression subset of the stability map (scripts/stability_map.py --quick), run for real.
+"""Regression subset of the stability map (shearthickening.stability.QUICK, scripts/stability_map.py --quick),
+run for real.
 
 beta in {3.5, 500}, phi in {0.40, 0.56, 0.60}, gammaDot_r in {0.01, 1},
 strain per step in {0.01, 1, 10}, start-up and reversal, both integrations,
@@ -7,13 +8,8 @@ every run must finish, or stop with the jamming message exactly where the
 reference jams too, or (implicit only) stop at the accuracy guard; no NaN or inf anywhere; the exact integration is exact
 (piecewise-constant L) whatever the step.
 """
-import importlib.util
 import numpy as np
-from shearthickening.foamcase import ROOT
-
-spec = importlib.util.spec_from_file_location("stability_map", ROOT / "scripts" / "stability_map.py")
-smap = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(smap)
+from shearthickening import stability as smap
 
 
 def test_quick_stability_map():

@@ -72,7 +72,8 @@ def setEntries(path, entries):
         for p in parents:
             d = d[p]
         if v is None:
-            d.pop(last, None)
+            if last in d:
+                del d[last]
         else:
             d[last] = foamValue(v)
     f.writeFile()
