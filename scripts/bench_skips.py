@@ -32,9 +32,7 @@ import time
 from pathlib import Path
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "python"))
-from shearthickening.foamcase import homogeneousCase, couetteCase, run, readCsv, shearL, addCoeff, setEntry  # noqa: E402
+from shearthickening.foamcase import ROOT, homogeneousCase, couetteCase, run, readCsv, shearL, addCoeff, setEntry
 
 WORK = ROOT / "output" / "bench_skips"
 COLS = ["Sigma_xx", "Sigma_xy", "Sigma_yy", "Sigma_zz", "nn_xx", "nn_xy", "nn_yy", "nn_zz", "Pi", "eta_r"]
