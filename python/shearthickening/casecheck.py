@@ -4,7 +4,8 @@ couette: the wall stress of a start-up (and reversal) against the homogeneous
 transient; channel: the steady profile and flow rate against the inverted flow
 curve; wideGap: torque, torque balance and u_theta(r) against wideGapSteady;
 wideGapReversal: the mid-gap stress after a reversal against the homogeneous
-reversal.  Each reads what it needs from the case itself.
+reversal; pipe: the steady flow rate and profile against the inverted flow
+curve; pipeStartupReversal: the mean velocity against the 1D radial solver.  Each reads what it needs from the case itself.
 """
 import math
 import re
@@ -14,7 +15,8 @@ import numpy as np
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from . import spatial, protocols
-from .cases import runCase
+from .cases import runCase, pipeCase, runPipe
+from .radial import pipeTransient
 from .foamcase import readSeries, readField, latestTime, cellCentres
 
 DEPTH = 0.1  # of every spatial mesh (one cell in z)
@@ -163,3 +165,48 @@ def torqueCurve(out, omegas=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4), **s
                      "gInner": c["sol"]["gdot"][0], "gOuter": c["sol"]["gdot"][-1],
                      "etaTrue": spatial.flowCurve(p, [gApp])[0], "time": ts})
     return rows
+
+
+# --------------------------------------------------------------------- pipe
+def pipe(case, G, R=1.0):
+    """Flow-rate and profile errors of the last time against the inversion."""
+    t = latestTime(case)
+    U = readField(Path(case) / t / "U")
+    mean = readSeries(case, "meanU", "volFieldValue.dat")
+    sol = spatial.pipeSteady(spatial.params(), G, R)
+    Ubar = mean[-1, 3]
+    n = U.shape[0]
+    # cell centroids of the wedge: prism on the axis at 2/3 dr, others at the
+    # area centroid of the annular sector, (2/3)(r2^3 - r1^3)/(r2^2 - r1^2)
+    e = np.linspace(0, R, n + 1)
+    rc = 2 / 3 * (e[1:] ** 3 - e[:-1] ** 3) / (e[1:] ** 2 - e[:-1] ** 2)
+    uref = spatial.interpProfile(rc, sol["r"], sol["u"])
+    xi = readField(Path(case) / t / "xi") if (Path(case) / t / "xi").exists() else None
+    return {"Ubar": Ubar, "UbarRef": sol["Ubar"], "errQ": abs(Ubar / sol["Ubar"] - 1),
+            "errU": float(np.max(np.abs(U[:, 2] - uref)) / sol["u"][0]),
+            "Ur": float(np.max(np.abs(U[:, 0])) / sol["Ubar"]),
+            "drift": abs(mean[-1, 3] - mean[-2, 3]) / abs(mean[-1, 3]),
+            "xiAxis": None if xi is None else float(xi[0]), "time": float(t), "mean": mean}
+
+
+def pipeStartupReversal(out, G=10.0, n=10, deltaT=4e-5, t1=0.01, t2=0.014, nRef=20, times=None):
+    """Start-up to t1 and reversal of G to t2: OpenFOAM's mean velocity against the 1D reference.
+
+    Returns the times, both mean velocities, the steady inversion's Ubar and the
+    largest differences over the start-up (t <= t1) and the reversal, both
+    scaled by the steady Ubar."""
+    case = pipeCase(Path(out), G=G, n=n, deltaT=deltaT, t1=t1, t2=t2)
+    runPipe(case)
+    m = readSeries(case, "meanU", "volFieldValue.dat")
+    p = spatial.params()
+    if times is None:  # on the OpenFOAM steps (no interpolation of either answer)
+        k = max(1, int(round(2.5e-4 / deltaT)))
+        times = m[k - 1::k, 0]
+    ts = np.asarray(times)
+    r = pipeTransient(p, [(t1, G), (t2, -G)], ts, n=nRef, rtol=1e-6, atol=1e-12)
+    Uf = np.interp(ts, m[:, 0], m[:, 3])
+    Us = spatial.pipeSteady(p, G)["Ubar"]
+    d = np.abs(Uf - r["Ubar"]) / Us
+    up = ts <= t1 + 1e-12
+    return {"t": ts, "Ufoam": Uf, "Uref": r["Ubar"], "Us": Us, "errStartup": float(d[up].max()),
+            "errReversal": float(d[~up].max()) if (~up).any() else np.nan}

@@ -11,6 +11,7 @@ time, wall-speed tables, initial microstructure) are computed here.  Reduced
 units: nu = PiStar = 1, so gammaDot_r = gammaDot.
 """
 import math
+import shutil
 import time
 from pathlib import Path
 
@@ -318,3 +319,41 @@ def runCase(kind, dest, *argv, timeout=900):
             run("rm -rf processor*", case)
         solver += solve(case, s["np"], "log.pimpleFoam.2", timeout)
     return case, solver, time.perf_counter() - t0
+
+
+# --------------------------------------------------------------------- pipe
+def pipeCase(dest, G=10.0, n=20, deltaT=1.6e-4, t1=0.04, t2=None, np_=1, **coeffs):
+    """Copy cases/pipe to dest: n radial cells, body force G up to t1, then -G up to t2
+    (t2 None: no reversal, the run ends at t1); coeffs go to shearThickeningCoeffs."""
+    dest = copyCase(CASES / "pipe", dest)
+    shutil.rmtree(dest / "0")  # the tutorial's Allrun restores it
+    setEntries(dest / "system" / "blockMeshDict", {"blocks": blocks(f"({int(n)} 1 1)").replace(
+        "(0 1 2 3 4 5 6 7)", "(0 1 2 0 3 4 5 3)")})
+    ts = t1 + 0.5 * deltaT if t2 is not None else 1e30  # the switch half a step after t1, as in the tutorial
+    setEntries(dest / "constant" / "fvOptions", {
+        "drivingForce/duration": ts, "drivingForce/injectionRateSuSp/U": f"((0 0 {float(G)!r}) 0)",
+        "reversedForce/timeStart": ts, "reversedForce/injectionRateSuSp/U": f"((0 0 {-float(G)!r}) 0)"})
+    setEntries(dest / "system" / "controlDict", {"deltaT": float(deltaT),
+                                                 "endTime": float(t2 if t2 is not None else t1),
+                                                 "writeInterval": float(t1)})
+    if coeffs:
+        setEntries(dest / "constant" / "turbulenceProperties", coeffsEntries(**coeffs))
+    setEntries(dest / "system" / "decomposeParDict", {"numberOfSubdomains": np_, "coeffs/n": f"({np_} 1 1)"})
+    return dest
+
+
+def runPipe(case, np_=1, check=True):
+    """Allrun (serial) or the same steps on np_ ranks; returns (returncode, log text, seconds)."""
+    t0 = time.perf_counter()
+    if np_ > 1:
+        cmd = ("./Allclean && cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1 && "
+               "decomposePar > log.decomposePar 2>&1 && "
+               f"mpirun --allow-run-as-root --oversubscribe -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1 && "
+               "reconstructPar > log.reconstructPar 2>&1")
+    else:
+        cmd = "./Allrun"
+    r = run(cmd, case, check=False)
+    log = (Path(case) / "log.pimpleFoam").read_text() if (Path(case) / "log.pimpleFoam").exists() else ""
+    if check and r.returncode != 0:
+        raise RuntimeError(f"pipe run failed in {case}:\n{r.stdout[-2000:]}{log[-2000:]}")
+    return r.returncode, log, time.perf_counter() - t0

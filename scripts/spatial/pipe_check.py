@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Pipe flow (cases/pipe) against the inversion of the flow curve.
+
+    pipe_check.py [study]      G = 5..30 on 10..80 radial cells, flow-rate
+                               error and its order, |U_r|, xi on the axis
+    pipe_check.py transient    start-up and reversal: library and the 1D
+                               reference (shearthickening.radial) on 3 meshes
+
+A copy of the tutorial gets its radial cell count, body force G, time step
+and end time set in its dictionaries (shearthickening.cases.pipeCase), runs, and is compared with
+u(r) = int_r^R gammaDot(G s/2) ds (shearthickening.casecheck.pipe).
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from shearthickening import spatial as ref
+from shearthickening.casecheck import pipe as compare
+from shearthickening.cases import pipeCase, runPipe
+from shearthickening.foamcase import ROOT, readSeries
+from shearthickening.radial import pipeTransient
+
+
+def study(out=ROOT / "output" / "spatial" / "pipe"):
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for G in (5.0, 10.0, 15.0, 20.0, 25.0, 30.0):
+        for n in (10, 20, 40, 80):
+            case = pipeCase(out / f"G{G:g}_n{n}", G=G, n=n)
+            rc, log, sec = runPipe(case, check=False)
+            if rc != 0:
+                msg = [l for l in log.splitlines() if "jammed" in l or "FATAL" in l]
+                print(f"G {G:4g} n {n:3d}: FAILED {msg[:2]}", flush=True)
+                rows.append((G, n, np.nan, np.nan, np.nan, np.nan))
+                continue
+            c = compare(case, G)
+            print(f"G {G:4g} n {n:3d}: errQ {c['errQ']:.2e}  profile {c['errU']:.2e}  |U_r|/Ubar {c['Ur']:.1e}"
+                  f"  xi(axis) {c['xiAxis']:.4f}  drift {c['drift']:.1e}  {sec:.1f} s", flush=True)
+            rows.append((G, n, c["errQ"], c["errU"], c["Ur"], c["xiAxis"]))
+    rows = np.array(rows)
+    for G in np.unique(rows[:, 0]):
+        e = rows[rows[:, 0] == G, 2]
+        print(f"G {G:g}: observed orders " + " ".join(f"{np.log2(a / b):.2f}" for a, b in zip(e[:-1], e[1:])))
+    np.savetxt(out / "pipe_study.csv", rows, delimiter=",", header="G,n,errQ,errU,Ur_over_Ubar,xiAxis",
+               comments="")
+
+
+
+
+def transientStudy(out=ROOT / "output" / "spatial" / "pipeTransient", G=10.0):
+    """Mean velocity / steady Ubar at a few times of the start-up (t1 = 0.01) and reversal
+    (to 0.014): the 1D reference on 20, 40, 80 cells, the library on 10, 20, 40 cells at dt 4e-5, 1e-5."""
+    p = ref.params()
+    ts = np.array([0.002, 0.005, 0.01, 0.011, 0.012, 0.014])
+    Us = ref.pipeSteady(p, G)["Ubar"]
+    print("t      " + " ".join(f"{t:9.3f}" for t in ts))
+    for n in (20, 40, 80):
+        r = pipeTransient(p, [(0.01, G), (0.014, -G)], ts, n=n, rtol=1e-7, atol=1e-13)
+        print(f"1D {n:3d}   " + " ".join(f"{u / Us:+.5f}" for u in r["Ubar"]), flush=True)
+    for n in (10, 20, 40):
+        for dt in (4e-5, 1e-5):
+            c = pipeCase(Path(out) / f"n{n}_dt{dt:g}", G=G, n=n, deltaT=dt, t1=0.01, t2=0.014)
+            runPipe(c)
+            m = readSeries(c, "meanU", "volFieldValue.dat")
+            print(f"FOAM {n:3d} dt {dt:g} " + " ".join(f"{u / Us:+.5f}" for u in np.interp(ts, m[:, 0], m[:, 3])),
+                  flush=True)
+
+
+if __name__ == "__main__":
+    {"study": study, "transient": transientStudy}[sys.argv[1] if len(sys.argv) > 1 else "study"]()
