@@ -298,14 +298,17 @@ def solve(case, np_, log, timeout):
     return wall
 
 
-def runCase(kind, dest, *argv, timeout=900):
-    """Copy cases/<kind> to dest, apply the 'key=value' settings and run it.
+def runCase(kind, dest, *argv, timeout=900, edit=None):
+    """Copy cases/<kind> to dest, apply the 'key=value' settings (then edit(case), if
+    given, e.g. foamcase.pasteCoeffs) and run it.
 
     Returns (dest, seconds in pimpleFoam, seconds in all)."""
     t0 = time.perf_counter()
     s = settings(kind, *argv)
     case = copyCase(CASES / kind, dest)
     flipAt = setup(kind, case, s)
+    if edit is not None:
+        edit(case)
     run("blockMesh > log.blockMesh 2>&1", case, timeout=timeout)
     if kind == "channel":
         run("setFields > log.setFields 2>&1", case, timeout=timeout)
