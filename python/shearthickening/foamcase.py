@@ -79,44 +79,28 @@ def setEntries(path, entries):
     f.writeFile()
 
 
-def _find(d, key):
-    """The sub-dictionary holding key (depth first, in file order), or None."""
-    if key in d:
-        return d
-    for v in d.values():
-        if isinstance(v, dict):
-            hit = _find(v, key)
-            if hit is not None:
-                return hit
-    return None
-
-
+# Text edits that keep a file as it is written, for values PyFoam would not read
+# back (the bad-input and fuzz tests write NaN, wrong types, malformed lists)
 def setEntry(path, key, value):
-    """Replace the value of the first entry `key` anywhere in a dictionary file."""
-    f = ParsedParameterFile(str(path))
-    d = _find(f.content, key)
-    if d is None:
+    """Replace the value of the first 'key value;' entry (at the start of a line) in a dictionary file."""
+    text = Path(path).read_text()
+    new, n = re.subn(rf"(^\s*{re.escape(key)}\s+)[^;]*;", lambda m: f"{m.group(1)}{foamValue(value)};", text,
+                     count=1, flags=re.M)
+    if n == 0:
         raise KeyError(f"{key} not found in {path}")
-    d[key] = foamValue(value)
-    f.writeFile()
+    Path(path).write_text(new)
 
 
 def removeEntry(path, key):
-    f = ParsedParameterFile(str(path))
-    d = _find(f.content, key)
-    if d is not None:
-        del d[key]
-    f.writeFile()
+    text = Path(path).read_text()
+    Path(path).write_text(re.sub(rf"^\s*{re.escape(key)}\s+[^;]*;.*\n", "", text, count=1, flags=re.M))
 
 
 def addCoeff(path, line):
-    """Add the entries of `line` ('key value; key value;') to shearThickeningCoeffs."""
-    f = ParsedParameterFile(str(path))
-    d = _find(f.content, "shearThickeningCoeffs")["shearThickeningCoeffs"]
-    for part in filter(str.strip, line.split(";")):
-        k, v = part.split(None, 1)
-        d[k] = v.strip()
-    f.writeFile()
+    """Append an entry to shearThickeningCoeffs."""
+    text = Path(path).read_text()
+    Path(path).write_text(re.sub(r"(shearThickeningCoeffs\s*\{)", lambda m: f"{m.group(1)}\n        {line}", text,
+                                 count=1))
 
 
 COEFF_KEYS = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
@@ -246,19 +230,26 @@ def fmtL(L):
 def homogeneousCase(dest, segments, deltaT, integration="exact", nn0=None, steady=False, coeffs=None,
                     nCells=1):
     """A copy of cases/homogeneous in dest (nCells^3 identical cells; one is enough):
-    segments = [(duration, L 3x3)], nn0 = 6 components."""
+    segments = [(duration, L 3x3)], nn0 = 6 components; coeffs: value None removes the entry."""
     dest = copyCase(CASES / "homogeneous", dest)
-    nn0 = "(0 0 0 0 0 0)" if nn0 is None else "(" + " ".join(repr(float(x)) for x in nn0) + ")"
-    setEntries(dest / "system" / "controlDict", {"deltaT": float(deltaT)})
-    setEntries(dest / "0" / "nn", {"internalField": "uniform " + nn0})
+    setEntry(dest / "system" / "controlDict", "deltaT", float(deltaT))
+    if nn0 is not None:
+        setEntry(dest / "0" / "nn", "internalField", "uniform (" + " ".join(repr(float(x)) for x in nn0) + ")")
     if nCells != 1:
-        setEntries(dest / "system" / "blockMeshDict",
-                   {"blocks": f"(hex (0 1 2 3 4 5 6 7) ({nCells} {nCells} {nCells}) simpleGrading (1 1 1))"})
-    setEntries(dest / "constant" / "turbulenceProperties",
-               coeffsEntries(integration=integration, **(coeffs or {})))
-    seg = "\n".join(f"    ({float(d)!r} {fmtL(L)})" for d, L in segments)
-    setEntries(dest / "system" / "flowHistory", {"initialSteadyState": bool(steady),
-                                                 "segments": f"(\n{seg}\n)"})
+        setEntry(dest / "system" / "blockMeshDict", "blocks",
+                 f"(hex (0 1 2 3 4 5 6 7) ({nCells} {nCells} {nCells}) simpleGrading (1 1 1))")
+    tp = dest / "constant" / "turbulenceProperties"
+    for k, v in dict(integration=integration, **(coeffs or {})).items():
+        if v is None:
+            removeEntry(tp, k)
+            continue
+        try:
+            setEntry(tp, k, v)
+        except KeyError:
+            addCoeff(tp, f"{k} {foamValue(v)};")
+    fh = dest / "system" / "flowHistory"
+    setEntry(fh, "initialSteadyState", bool(steady))
+    setEntry(fh, "segments", "(\n" + "\n".join(f"    ({float(d)!r} {fmtL(L)})" for d, L in segments) + "\n)")
     return dest
 
 
@@ -277,11 +268,13 @@ def couetteCase(dest, gammaDot_r, nCells=20, strainPerStep=0.005, strain=10.0, *
     shearThickeningCoeffs (integration, advection, stabilisation, ...)."""
     dest = copyCase(CASES / "couette", dest)
     T = strain / gammaDot_r
-    setEntries(dest / "system" / "controlDict", {"endTime": T, "deltaT": strainPerStep / gammaDot_r,
-                                                 "writeInterval": T})
-    setEntries(dest / "system" / "blockMeshDict",
-               {"blocks": f"(hex (0 1 2 3 4 5 6 7) (1 {nCells} 1) simpleGrading (1 1 1))"})
-    setEntries(dest / "0" / "U", {"boundaryField/top/value": f"uniform ({float(gammaDot_r)!r} 0 0)"})
-    if coeffs:
-        setEntries(dest / "constant" / "turbulenceProperties", coeffsEntries(**coeffs))
+    cd = dest / "system" / "controlDict"
+    for k, v in (("endTime", T), ("deltaT", strainPerStep / gammaDot_r), ("writeInterval", T)):
+        setEntry(cd, k, float(v))
+    setEntry(dest / "system" / "blockMeshDict", "blocks",
+             f"(hex (0 1 2 3 4 5 6 7) (1 {nCells} 1) simpleGrading (1 1 1))")
+    U = dest / "0" / "U"
+    U.write_text(U.read_text().replace("value uniform (1 0 0)", f"value uniform ({float(gammaDot_r)!r} 0 0)"))
+    for k, v in coeffs.items():
+        setEntry(dest / "constant" / "turbulenceProperties", k, v)
     return dest
