@@ -8,24 +8,13 @@ fit`, pasted into a case, reproduces what the fit predicts.
   CSV in docs/fit_example/ to the steady wall stress.
 """
 import math
-import shutil
-import sys
-from pathlib import Path
 
 import numpy as np
 
-from shearthickening import fit, fitreport, rheodata, spatial, foamcase
+from shearthickening import fit, fitreport, rheodata, spatial, foamcase, casecheck
+from shearthickening import fitexample as ex
+from shearthickening.cases import runCase
 import shearthickening as st
-
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-sys.path.insert(0, str(ROOT / "scripts"))
-
-
-def copyCase(name, dest):
-    shutil.copytree(ROOT / "cases" / name, dest, ignore=shutil.ignore_patterns(
-        "log.*", "postProcessing", "processor*", "[1-9]*", "0.[0-9]*", "polyMesh", "runs"))
-    return dest
 
 
 def test_wide_gap_fit_torque_on_the_openfoam_wedge(tmp_path):
@@ -41,7 +30,6 @@ def test_wide_gap_fit_torque_on_the_openfoam_wedge(tmp_path):
     # PiStar is not 1, so the case runs at the same reduced rate as the data.
     # Measured: -2.25 % at 200, -0.67 % at 800, Richardson -1.4e-3 of the fitted
     # model's torque.
-    import widegap_check
     true = dict(phi=0.56, alpha=100.0, chi0=3.0, beta=50.0, xiJ1=0.9, xiJ2=0.785, PiStar=1.0)
     p = st.Parameters(etaS=1.0, **true)
     Om = np.array([0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4])
@@ -53,10 +41,9 @@ def test_wide_gap_fit_torque_on_the_openfoam_wedge(tmp_path):
     block = fitreport.coeffsBlock(res, 1.0, 1.0)
     tau = {}
     for sp in (200, 800):
-        case = copyCase("wideGapCouette", tmp_path / f"s{sp}")
-        foamcase.pasteCoeffs(case, block)
-        foamcase.run(f"./Allrun Omega=0.1 t1=1 stepsPerUnit={sp}", case)
-        t, tauSeries = widegap_check.torqueSeries(case)
+        case, _, _ = runCase("wideGapCouette", tmp_path / f"s{sp}", "Omega=0.1", "t1=1", f"stepsPerUnit={sp}",
+                             edit=lambda c: foamcase.pasteCoeffs(c, block))
+        t, tauSeries = casecheck.torqueSeries(case)
         assert np.all(np.isfinite(tauSeries))
         tau[sp] = tauSeries[-1]
     want = spatial.wideGapTorque(res.params, [0.1], 1.0, 2.0, 1.0)[0] / (2 * math.pi)   # tau1
@@ -73,7 +60,6 @@ def test_worked_example_csv_to_couette(tmp_path):
     # linear profile, uniform stress), so the wall stress times the density is the
     # fitted model's stress to the decay of the start-up by strain 10 (measured
     # 3.7e-9); the data there scatter by their 2 % noise.
-    import fit_example as ex
     assert ex.make(tmp_path / "again.csv").read_text() == ex.CSV.read_text()
     coeffs, js, text = ex.fitCsv(tmp_path)
     assert "PiStar" in text
