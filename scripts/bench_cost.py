@@ -19,6 +19,9 @@ own initial field) differ:
   ST illPosed every step  illPosedCheck 1: the diagnostic's cost per check,
                      so the cost when it runs every 10 steps is
                      (every step - off)/10 on top of off
+  ST regularised     regularisation xiRelaxation, gammaXi 0.005, ell 0
+                     (the 8x8 exact update and xi's advection)
+  ST regularised ell ... with ell 0.05 (xi's implicit gradient term too)
 
 Each variant is run REPEAT times, interleaved, and the median is reported.
 Nothing is subtracted: the solver time is pimpleFoam's final ExecutionTime
@@ -82,6 +85,14 @@ VARIANTS = [
     ("ST illPosed every step", "shearThickening",
      "shearThickeningCoeffs {" + COEFFS_ST.format(
          integ="exact", adv="on", fields="") + " illPosedCheck 1; }"),
+    ("ST regularised", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on", fields="")
+     + " regularisation xiRelaxation; gammaXi 0.005; ell 0; }"),
+    ("ST regularised ell", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on", fields="")
+     + " regularisation xiRelaxation; gammaXi 0.005; ell 0.05; }"),
 ]
 
 
@@ -144,8 +155,8 @@ solvers
 {
     p { solver GAMG; smoother GaussSeidel; tolerance 1e-10; relTol 0; }
     pFinal { $p; relTol 0; }
-    "(U|nn|sigma)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-10; relTol 0; }
-    "(U|nn|sigma)Final" { $U; }
+    "(U|nn|sigma|xi)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-10; relTol 0; }
+    "(U|nn|sigma|xi)Final" { $U; }
 }
 PIMPLE { nOuterCorrectors 1; nCorrectors 2; nNonOrthogonalCorrectors 0;
          pRefCell 0; pRefValue 0; }
@@ -254,6 +265,8 @@ def main():
                     "the 3D box jams at gammaDot_r >= 0.1 (see the report)")
     ap.add_argument("--strain-step", type=float, default=0.005,
                     help="strain per time step")
+    ap.add_argument("--variants", nargs="+", default=None,
+                    help="run only these variants (names as in the table; Maxwell and Newtonian always)")
     ap.add_argument("-o", "--output", default=str(ROOT / "output" / "bench_cost.csv"))
     ap.add_argument("--callgrind", type=int, metavar="STEPS",
                     help="instruction count of ST exact over STEPS steps")
@@ -266,6 +279,8 @@ def main():
     work = ROOT / "output" / "bench_cost"
     cases = {}
     for name, model, coeffs in VARIANTS:
+        if args.variants and name not in args.variants + ["Newtonian", "Maxwell"]:
+            continue
         case = work / name.replace(" ", "_")
         make_case(case, model, coeffs, args.cells, args.steps,
                   args.strain_step/args.rate, args.rate,
@@ -316,13 +331,20 @@ def main():
         print(f"{r['variant']:20s} {r['solver_cpu_s']:12.3f} {r['wall_s']:8.3f} "
               f"{r['us_per_cell_step']:13.3f} {r['ratio_vs_Maxwell']:9.2f} "
               f"{r['ratio_vs_Newtonian']:10.2f}")
-    st = ref["ST exact"]["ratio_vs_Maxwell"]
-    print(f"goal: ST exact <= 1.5x Maxwell per step: {st:.2f}x "
-          f"({'met' if st <= 1.5 else 'NOT met'})")
-    off, every = ref["ST illPosed off"]["solver_cpu_s"], ref["ST illPosed every step"]["solver_cpu_s"]
-    per10 = 1 + (every - off)/10/off
-    print(f"ill-posedness diagnostic: every step {every/off:.3f}x, so every 10 steps {per10:.3f}x "
-          f"the model without it (goal <= 1.05x: {'met' if per10 <= 1.05 else 'NOT met'})")
+    if "ST exact" in ref:
+        st = ref["ST exact"]["ratio_vs_Maxwell"]
+        print(f"goal: ST exact <= 1.5x Maxwell per step: {st:.2f}x "
+              f"({'met' if st <= 1.5 else 'NOT met'})")
+    if "ST illPosed off" in ref and "ST illPosed every step" in ref:
+        off, every = ref["ST illPosed off"]["solver_cpu_s"], ref["ST illPosed every step"]["solver_cpu_s"]
+        per10 = 1 + (every - off)/10/off
+        print(f"ill-posedness diagnostic: every step {every/off:.3f}x, so every 10 steps {per10:.3f}x "
+              f"the model without it (goal <= 1.05x: {'met' if per10 <= 1.05 else 'NOT met'})")
+    for name in ("ST regularised", "ST regularised ell"):
+        if name in ref and "ST exact" in ref:
+            r = ref[name]["solver_cpu_s"]/ref["ST exact"]["solver_cpu_s"]
+            print(f"{name}: {r:.3f}x the published model per step, both with the default diagnostic "
+                  f"(goal <= 1.15x: {'met' if r <= 1.15 else 'NOT met'})")
     print(f"CSV: {out}")
 
 

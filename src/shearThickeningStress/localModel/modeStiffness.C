@@ -265,6 +265,60 @@ struct acousticForm
     }
 };
 
+// Whether the symmetric part of the tangent is positive definite on
+// traceless tensors (Cholesky in an orthonormal basis of them): then every
+// mode, dE = sym(u k) being traceless, has Q > 0
+bool deviatoricPositive(const Mat6& C)
+{
+    const scalar r2 = 1/Foam::sqrt(2.0), r6 = 1/Foam::sqrt(6.0);
+    const symmTensor B[5] =
+    {
+        symmTensor(r2, 0, 0, -r2, 0, 0),
+        symmTensor(r6, 0, 0, r6, 0, -2*r6),
+        symmTensor(0, r2, 0, 0, 0, 0),
+        symmTensor(0, 0, r2, 0, 0, 0),
+        symmTensor(0, 0, 0, 0, r2, 0)
+    };
+    symmTensor CB[5];
+    for (label b = 0; b < 5; ++b)
+    {
+        for (label a = 0; a < 6; ++a)
+        {
+            scalar sum = 0;
+            for (label c = 0; c < 6; ++c) sum += C[a][c]*B[b][c];
+            CB[b][a] = sum;
+        }
+    }
+    scalar K[5][5];
+    for (label a = 0; a < 5; ++a)
+    {
+        for (label b = 0; b <= a; ++b)
+        {
+            K[a][b] = 0.5*((B[a] && CB[b]) + (B[b] && CB[a]));
+        }
+    }
+    // Cholesky: every pivot positive
+    for (label j = 0; j < 5; ++j)
+    {
+        scalar d = K[j][j];
+        for (label k = 0; k < j; ++k) d -= sqr(K[j][k]);
+        if (!(d > 0))
+        {
+            return false;
+        }
+        d = Foam::sqrt(d);
+        K[j][j] = d;
+        for (label i = j + 1; i < 5; ++i)
+        {
+            scalar sum = K[i][j];
+            for (label k = 0; k < j; ++k) sum -= K[i][k]*K[j][k];
+            K[i][j] = sum/d;
+        }
+    }
+    return true;
+}
+
+
 // An orthonormal basis of the unit u perpendicular to k within the solved
 // components (0, 1 or 2 vectors)
 label uBasis(const vector& k, const modeSpace& modes, vector b[2])
@@ -311,7 +365,13 @@ inline scalar minOverU(const acousticForm& C, const vector& k, const modeSpace& 
 // half a circle: k and -k are the same mode), then a pattern search down
 // to a step of 0.1 degree: Q is quadratic near its minimum, so within
 // about 1e-5 of it
-scalar searchK(const acousticForm& C, const modeSpace& modes, const bool exact)
+scalar searchK
+(
+    const acousticForm& C,
+    const modeSpace& modes,
+    const bool exact,
+    const bool positive
+)
 {
     label ax[3];
     label nk = 0;
@@ -366,9 +426,9 @@ scalar searchK(const acousticForm& C, const modeSpace& modes, const bool exact)
             }
         }
     }
-    if (!exact && best < 0)
+    if (!exact && (best < 0 || positive))
     {
-        return best;    // a negative mode found: enough for the sign
+        return best;    // the sign is certain: the grid's value will do
     }
     // refine: k + h t, t in the tangent plane of k (within the k axes)
     // (the step is kept while it improves, else halved, down to 0.1 degree)
@@ -476,7 +536,25 @@ scalar minModeStiffness
     (
         es.kink ? tb.dSigma(symmTensor::zero, symmTensor(sqr(e))) : symmTensor::zero
     );
-    const scalar best = searchK(acousticForm(C, es.kink, e, R), modes, exact);
+    // Positive definite on traceless tensors (both branches): every mode is
+    // stiff, and without exact the grid's value is returned unrefined
+    bool positive = false;
+    if (!exact)
+    {
+        positive = deviatoricPositive(C);
+        if (positive && es.kink)
+        {
+            Mat6 Cm;
+            for (label b = 0; b < 6; ++b)
+            {
+                const scalar dmm = e & (basis[b] & e);
+                for (label a = 0; a < 6; ++a) Cm[a][b] = C[a][b] + R[a]*dmm;
+            }
+            positive = deviatoricPositive(Cm);
+        }
+    }
+    const scalar best =
+        searchK(acousticForm(C, es.kink, e, R), modes, exact, positive);
     return best;
 }
 

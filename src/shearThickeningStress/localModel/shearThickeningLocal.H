@@ -267,9 +267,10 @@ struct frozenState
 //  k and u in the plane of a 2D mesh: the exact minimum of a 2x2 form;
 //  otherwise a search over k (grid plus pattern refinement) with the exact
 //  minimum over u for each k.  GREAT where there is no mode, E = 0 or the
-//  state is jammed.  exact = false: the search may stop at the first
-//  negative value on its grid (the sign is then certain, the value an upper
-//  bound of the minimum); a positive result is always the refined minimum.
+//  state is jammed.  exact = false: the search may stop once the sign is
+//  certain, at its grid (30 degrees apart) when it finds a negative value
+//  there or when the tangent is positive definite on traceless tensors; the
+//  value is then the grid's smallest, an upper bound of the minimum.
 scalar minModeStiffness
 (
     const frozenState& fs,

@@ -6,6 +6,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "shearThickeningLocal.H"
+#include "denseI.H"
 
 namespace Foam
 {
@@ -40,37 +41,130 @@ symmTensor advanceExactXi
     const scalar r = xiRelaxationRate(E, p);
 
     // G = [[M, 0, s], [r c, -r, 0], [0, 0, 0]] dt on [a, xi, 1], with
-    // c.a = -A:Ec/|Ec| (off-diagonal components count twice); 0 for Ec = 0
-    static const scalar w[6] = {1, 2, 2, 1, 2, 1};
-    scalar G[64] = {0}, X[64];
-    for (label i = 0; i < 6; ++i)
-    {
-        for (label j = 0; j < 6; ++j) G[i*8 + j] = M[i][j]*dt;
-        G[i*8 + 7] = s[i]*dt;
-    }
+    // c.a = -A:Ec/|Ec| (off-diagonal components count twice; 0 for Ec = 0).
+    // Its exponential has the same block form [[E, 0, e], [z, q, y], [0, 0, 1]]
+    // (xi does not act on A): the algorithm of expm() (norm, degree,
+    // Horner, squaring) on the blocks, so the xi row costs a 6-vector per
+    // product on top of the 6x6 of the published update
+    static const scalar w6[6] = {1, 2, 2, 1, 2, 1};
+    Vec6 wv = {0, 0, 0, 0, 0, 0};
     if (magEc > VSMALL)
     {
         for (label j = 0; j < 6; ++j)
         {
-            G[6*8 + j] = -r*dt*w[j]*Ec.component(j)/magEc;
+            wv[j] = -r*dt*w6[j]*Ec.component(j)/magEc;
         }
     }
-    G[6*8 + 6] = -r*dt;
-    expm(G, X, 8);
+    const scalar rho = -r*dt;
 
-    scalar x0[8];
-    for (label j = 0; j < 6; ++j) x0[j] = A0.component(j);
-    x0[6] = xi0;
-    x0[7] = 1;
+    constexpr label n = 6;
+    scalar nrm = mag(rho);
+    for (label j = 0; j < n; ++j)
+    {
+        scalar c = mag(wv[j]);
+        for (label i = 0; i < n; ++i) c += mag(M[i][j]*dt);
+        nrm = max(nrm, c);
+    }
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(s[i]*dt);
+        nrm = max(nrm, c);
+    }
+    label sq, degree;
+    scalar scale;
+    scalingAndDegree(nrm, sq, scale, degree);
+
+    scalar Y[n][n], y[n], yw[n];
+    const scalar yq = rho*scale;
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) Y[i][j] = M[i][j]*dt*scale;
+        y[i] = s[i]*dt*scale;
+        yw[i] = wv[i]*scale;
+    }
+    // R = [[R11, 0, r1], [r2, r22, r23], [0, 0, 1]], from I
+    scalar R11[n][n], r1[n], r2[n], r22 = 1, r23 = 0;
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) R11[i][j] = (i == j ? 1 : 0);
+        r1[i] = 0;
+        r2[i] = 0;
+    }
+    scalar T[n][n], t1[n], t2[n];
+    for (label deg = degree; deg >= 1; --deg)
+    {
+        // R <- I + Y R/deg
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j)
+            {
+                scalar sum = 0;
+                for (label k = 0; k < n; ++k) sum += Y[i][k]*R11[k][j];
+                T[i][j] = sum/deg + (i == j ? 1 : 0);
+            }
+            scalar sum = y[i];
+            for (label k = 0; k < n; ++k) sum += Y[i][k]*r1[k];
+            t1[i] = sum/deg;
+        }
+        for (label j = 0; j < n; ++j)
+        {
+            scalar sum = yq*r2[j];
+            for (label k = 0; k < n; ++k) sum += yw[k]*R11[k][j];
+            t2[j] = sum/deg;
+        }
+        scalar wr = yq*r23;
+        for (label k = 0; k < n; ++k) wr += yw[k]*r1[k];
+        r23 = wr/deg;
+        r22 = 1 + yq*r22/deg;
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j) R11[i][j] = T[i][j];
+            r1[i] = t1[i];
+            r2[i] = t2[i];
+        }
+    }
+    for (label q = 0; q < sq; ++q)
+    {
+        // R <- R R
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j)
+            {
+                scalar sum = 0;
+                for (label k = 0; k < n; ++k) sum += R11[i][k]*R11[k][j];
+                T[i][j] = sum;
+            }
+            scalar sum = r1[i];
+            for (label k = 0; k < n; ++k) sum += R11[i][k]*r1[k];
+            t1[i] = sum;
+        }
+        for (label j = 0; j < n; ++j)
+        {
+            scalar sum = r22*r2[j];
+            for (label k = 0; k < n; ++k) sum += r2[k]*R11[k][j];
+            t2[j] = sum;
+        }
+        scalar zr = r22*r23 + r23;
+        for (label k = 0; k < n; ++k) zr += r2[k]*r1[k];
+        r23 = zr;
+        r22 = r22*r22;
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j) R11[i][j] = T[i][j];
+            r1[i] = t1[i];
+            r2[i] = t2[i];
+        }
+    }
+
     symmTensor A(Zero);
+    xi = r22*xi0 + r23;
     for (direction i = 0; i < 6; ++i)
     {
-        scalar sum = 0;
-        for (label j = 0; j < 8; ++j) sum += X[i*8 + j]*x0[j];
+        scalar sum = r1[i];
+        for (direction j = 0; j < 6; ++j) sum += R11[i][j]*A0.component(j);
         A.component(i) = sum;
+        xi += r2[i]*A0.component(i);
     }
-    xi = 0;
-    for (label j = 0; j < 8; ++j) xi += X[6*8 + j]*x0[j];
 
     if (dAds)
     {

@@ -76,7 +76,7 @@ void shearThickening<BasicTurbulenceModel>::checkWellPosedness
     const volScalarField& nu = tnu();
 
     // The exact (refined) minimum where it is written; elsewhere the sign
-    // suffices and the search may stop at its first negative value
+    // suffices and the search may stop once it is certain
     const bool exactAll =
         modeStiffness_.writeOpt() == IOobject::AUTO_WRITE
      && this->runTime_.writeTime();
