@@ -3,12 +3,10 @@ inverting the reference flow curve with tau = T/(2 pi r^2 L).
 
 Axisymmetric wedge (mesh=wedge, default: u_theta(r) only, the 1D shear flow
 the model is well-posed in) over the thickening range, and the full 2D
-annulus (mesh=annulus) below it.  On the wedge the steady torque has a
-first-order time error from the splitting of the nn update and its
-advection (the advection carries the rotation of the Cartesian components):
-at Omega = 0.1, n = 40, measured 10.1 %, 2.69 %, 0.71 % at 50, 200, 800
-steps per 1/Omega; the mesh error is small (n = 20, 40, 80 at 200 steps:
-2.78 %, 2.69 %, 2.67 %).
+annulus (mesh=annulus) below it.  The steady torque does not depend on the
+time step (balanced split of the nn update and its advection; the plain
+split made it first order in dt: 10.1 %, 2.69 %, 0.71 % low at 50, 200, 800
+steps per 1/Omega, Omega = 0.1).
 
 The annulus at Omega = 0.1 still shear-jams (torque drifts 2 %, jams at
 t = 3.4/Omega): the thickened model has negative stiffness for in-plane
@@ -76,24 +74,26 @@ def test_widegap_wedge_newtonian_torque(tmp_path):
     assert abs(tau[-1] / exact - 1) < 2e-3, tau[-1] / exact - 1
 
 
-def test_widegap_wedge_thickened_steady_first_order_in_dt(tmp_path):
+def test_widegap_wedge_thickened_steady_independent_of_dt(tmp_path):
     # Omega = 0.1: wall rates 0.25 (inner) to 0.077 (outer), thickened across
-    # the gap.  Measured (n = 20, t1 = 1): torque error 2.8e-2 at 200 steps
-    # per 1/Omega, 8.1e-3 at 800; Richardson (first order) 1.5e-3; u_theta
-    # 3.5e-3 at 800; torque balance 9e-5; radial velocity 8.8e-4.
+    # the gap, nn advected through the wedge faces.  With the balanced split
+    # (shearThickening.C, correct()) the steady state is the discrete steady
+    # equation whatever dt; measured (n = 20, t1 = 1): torque error -1.48e-3
+    # at 50 steps per 1/Omega and -1.42e-3 at 200 (ratio - 1 = -6.6e-5; the
+    # plain split gave -10.2 % and -2.8 %), the mesh error of the Newtonian
+    # twin being 1.4e-3; u_theta 2.2e-3.
     import widegap_check
-    err, c = {}, None
-    for sp in (200, 800):
+    tau = {}
+    c = None
+    for sp in (50, 200):
         case, _, _ = foamio.runCase("wideGapCouette", tmp_path / f"s{sp}", "Omega=0.1", "t1=1",
                                     f"stepsPerUnit={sp}")
         c = widegap_check.compare(case)
         assert c["finite"]
-        err[sp] = c["tau1"]
-    e200, e800 = (err[k] / c["tau1Ref"] - 1 for k in (200, 800))
-    assert 3.0 < e200 / e800 < 5.0, (e200, e800)          # first order
-    rich = (4 * err[800] - err[200]) / 3
-    assert abs(rich / c["tau1Ref"] - 1) < 4e-3, rich / c["tau1Ref"] - 1
-    assert abs(e800) < 1e-2 and c["errU"] < 5e-3, (e800, c["errU"])
+        tau[sp] = c["tau1"]
+    assert abs(tau[50] / tau[200] - 1) < 1e-4, tau
+    assert abs(tau[200] / c["tau1Ref"] - 1) < 2e-3, tau[200] / c["tau1Ref"] - 1
+    assert c["errU"] < 3e-3, c["errU"]
     assert c["torqueBalance"] < 2e-4 and c["urMax"] < 2e-3
 
 

@@ -87,20 +87,21 @@ symmTensor advanceExact
     const tensor& L,
     const scalar dt,
     const parameters& p,
-    symmTensor* dAds
+    symmTensor* dAds,
+    const symmTensor& source
 )
 {
     Mat6 M;
     Vec6 s;
     microstructureSystem(L, p, M, s);
 
-    // [[M s],[0 0]] dt: its exponential carries the forced response too
+    // [[M s+source],[0 0]] dt: its exponential carries the forced response too
     Mat6 X, R;
     Vec6 x, r;
     for (label i = 0; i < 6; ++i)
     {
         for (label j = 0; j < 6; ++j) X[i][j] = M[i][j]*dt;
-        x[i] = s[i]*dt;
+        x[i] = (s[i] + source.component(i))*dt;
     }
     expmAugmented6(X, x, R, r);
 
@@ -131,7 +132,8 @@ symmTensor advanceImplicit
     const tensor& L,
     const scalar dt,
     const parameters& p,
-    symmTensor* dAds
+    symmTensor* dAds,
+    const symmTensor& source
 )
 {
     Mat6 M;
@@ -142,7 +144,7 @@ symmTensor advanceImplicit
     for (label i = 0; i < 6; ++i)
     {
         for (label j = 0; j < 6; ++j) a[i*6 + j] = (i == j ? 1 : 0) - dt*M[i][j];
-        b[i] = A0.component(i) + dt*s[i];
+        b[i] = A0.component(i) + dt*(s[i] + source.component(i));
     }
     if (!solveDense(a, b, x, 6))
     {
@@ -169,7 +171,13 @@ symmTensor advanceImplicit
 }
 
 
-symmTensor steadyMicrostructure(const tensor& L, const parameters& p)
+bool steadyMicrostructure
+(
+    const tensor& L,
+    const parameters& p,
+    const symmTensor& source,
+    symmTensor& A
+)
 {
     Mat6 M;
     Vec6 s;
@@ -178,16 +186,26 @@ symmTensor steadyMicrostructure(const tensor& L, const parameters& p)
     for (label i = 0; i < 6; ++i)
     {
         for (label j = 0; j < 6; ++j) a[i*6 + j] = M[i][j];
-        b[i] = -s[i];
+        b[i] = -s[i] - source.component(i);
     }
     if (!solveDense(a, b, x, 6))
+    {
+        return false;
+    }
+    for (direction i = 0; i < 6; ++i) A.component(i) = x[i];
+    return true;
+}
+
+
+symmTensor steadyMicrostructure(const tensor& L, const parameters& p)
+{
+    symmTensor A(Zero);
+    if (!steadyMicrostructure(L, p, symmTensor::zero, A))
     {
         FatalErrorInFunction
             << "No unique steady microstructure for L = " << L
             << abort(FatalError);
     }
-    symmTensor A;
-    for (direction i = 0; i < 6; ++i) A.component(i) = x[i];
     return A;
 }
 

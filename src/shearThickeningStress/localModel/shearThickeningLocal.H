@@ -207,14 +207,16 @@ symmTensor microstructureRate
 );
 
 //- Exact update over dt with L frozen (augmented 7x7 matrix exponential;
-//  valid for singular M, e.g. E = 0)
+//  valid for singular M, e.g. E = 0).  source: a constant rate added to
+//  dA/dt over the step (the balancing term of the split with advection)
 symmTensor advanceExact
 (
     const symmTensor& A0,
     const tensor& L,
     const scalar dt,
     const parameters& p,
-    symmTensor* dAds = nullptr
+    symmTensor* dAds = nullptr,
+    const symmTensor& source = symmTensor::zero
 );
 
 //- Backward-Euler update: (I - dt M) A = A0 + dt s
@@ -227,11 +229,22 @@ symmTensor advanceImplicit
     const tensor& L,
     const scalar dt,
     const parameters& p,
-    symmTensor* dAds = nullptr
+    symmTensor* dAds = nullptr,
+    const symmTensor& source = symmTensor::zero
 );
 
 //- Steady state M A + s = 0 (FatalError if M is singular)
 symmTensor steadyMicrostructure(const tensor& L, const parameters& p);
+
+//- Steady state M A + s + source = 0 in A; false (A untouched) if M is
+//  singular (E = 0: no relaxation)
+bool steadyMicrostructure
+(
+    const tensor& L,
+    const parameters& p,
+    const symmTensor& source,
+    symmTensor& A
+);
 
 //- Steady simple-shear jamming coordinate at volume fraction phiV
 //  (rate independent); used to convert phiJ to xiJ

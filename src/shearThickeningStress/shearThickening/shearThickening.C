@@ -55,6 +55,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     implicitMaxStrainStep_(0.02),
     planar_(planarMode::automatic),
     friction_(frictionModel::pressure),
+    steady_(false),
     nn_
     (
         IOobject
@@ -131,6 +132,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " planar " << planarModeNames[planar_]
             << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
             << " friction " << frictionModelNames[friction_]
+            << (steady_ ? " steadyState yes" : "")
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
     }
@@ -179,7 +181,6 @@ void shearThickening<BasicTurbulenceModel>::correct()
     tmp<volTensorField> tgradU(velocityGradient());
     const volTensorField& gradU = tgradU();
 
-    // 1. Local microstructure update from the old state, L frozen
     DimensionedField<symmTensor, volMesh> nnLocal
     (
         IOobject("nnLocal", runTime.timeName(), this->mesh_),
@@ -193,21 +194,81 @@ void shearThickening<BasicTurbulenceModel>::correct()
         this->mesh_,
         dimensionedSymmTensor(dimless, Zero)
     );
-    advanceLocal(gradU, dt, nnLocal, dAds);
+    // Balanced splitting (Speth, Green, MacNamara & Strang, SIAM J. Numer.
+    // Anal. 51, 2013): the local step carries minus the advection of the
+    // old state as a constant source, the transport step only the change
+    // of the advection over the step.  A plain split (local step, then
+    // transport) has a steady state that depends on dt: the exact local
+    // relaxation over dt and the implicit transport over dt do not cancel,
+    // an O(beta gammaDot dt) error wherever nn is advected (the wide-gap
+    // wedge's steady torque was 10 % low at 50 steps per 1/Omega).  Here,
+    // at a steady state (nn = nn.oldTime()) the transport step is the
+    // identity and the local step's fixed point is M nn + s = div(phi nn)
+    // - nn div(phi), the discrete steady equation, whatever dt.  Transients
+    // stay first order in dt.
+    const surfaceScalarField& phi = this->phi_;
+    const word divScheme("div(" + phi.name() + ',' + nn_.name() + ')');
+    tmp<volSymmTensorField> tadv0;
+    if (advection_)
+    {
+        const volSymmTensorField& nn0 = nn_.oldTime();
+        tadv0 = fvc::div(phi, nn0, divScheme) - fvc::div(phi)*nn0;
+        tadv0.ref().rename("advection0");
+    }
 
-    // 2. Advection, split after the local step: (nn - nnLocal)/dt
-    //    + div(phi nn) - nn div(phi) = 0, backward Euler over the step
+    if (steady_)
+    {
+        // Steady path (simpleFoam): each iteration puts nn at the steady
+        // state of its cell's L, M nn + s = [div(phi nn) - nn div(phi)] of
+        // the previous iterate: one 6x6 solve per cell, exact where nothing
+        // is advected (simple shear: nn does not depend on the rate, so
+        // the consistent tangent's dAds is zero), a fixed-point iteration
+        // along with the SIMPLE one where something is.  A cell with E = 0
+        // (no relaxation) keeps its nn.
+        const volSymmTensorField& nn0 = nn_.oldTime();
+        forAll(nn_, celli)
+        {
+            const symmTensor c
+            (
+                advection_ ? symmTensor(-tadv0()[celli]) : symmTensor::zero
+            );
+            symmTensor A(nn0[celli]);
+            shearThickeningLocal::steadyMicrostructure
+            (
+                gradU[celli].T(), params_, c, A
+            );
+            nn_[celli] = A;
+        }
+        nn_.correctBoundaryConditions();
+        evaluateStress(gradU, dAds, havePrev);
+        return;
+    }
+
+    // 1. Local microstructure update from the old state, L frozen (minus
+    //    the old state's advection as a constant source)
+    tmp<volSymmTensorField> tsource;
+    if (advection_)
+    {
+        tsource = -tadv0();
+    }
+    advanceLocal
+    (
+        gradU, dt, nnLocal, dAds, advection_ ? &tsource() : nullptr
+    );
+
+    // 2. Advection: (nn - nnLocal)/dt + div(phi nn) - nn div(phi)
+    //    = [div(phi nn) - nn div(phi)] of the old state, backward Euler
     if (advection_)
     {
         const dimensionedScalar rDt("rDt", inv(dimTime), 1.0/dt);
-        const surfaceScalarField& phi = this->phi_;
         fvSymmTensorMatrix nnEqn
         (
             fvm::Sp(rDt, nn_)
-          + fvm::div(phi, nn_)
+          + fvm::div(phi, nn_, divScheme)
           - fvm::Sp(fvc::div(phi), nn_)
          ==
             rDt*nnLocal
+          + tadv0()
         );
         nnEqn.relax();
         nnEqn.solve();

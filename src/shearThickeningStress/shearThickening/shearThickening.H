@@ -16,7 +16,8 @@ Description
       1. local update of nn over dt with L = T(grad U) frozen
          (integration exact: matrix exponential; implicit: backward Euler)
          (advanceLocal)
-      2. optional advection (operator split, backward-Euler transport solve)
+      2. optional advection (balanced operator split, backward-Euler
+         transport solve; the steady state does not depend on dt)
       3. per cell and boundary face: eigen-split of E, jamming coordinate,
          Pi solve, particle stress Sigma and effective viscosity nuP
          (evaluateStress)
@@ -95,6 +96,9 @@ Usage (constant/turbulenceProperties)
             tangent     consistent;  // consistent | frozen (optional)
             velocityGradient fluxConsistent; // | cellCentred (optional)
             stabilisationStencil wide;       // | compact (optional)
+            steadyState auto;    // auto | yes | no: steady path, nn at
+                                 // its local steady state each iteration
+                                 // (auto: when ddt(U) is steadyState)
             maxTangentGain 100;  // cap on the pressure gain in nu_d (fold
                                  // of an S-curve); optional, >= 1
             writeFields (Sigma xi f chi nuP nuStab jammed);   // optional
@@ -128,6 +132,7 @@ public:
     enum class stabilisationStencil { wide, compact };
     enum class planarMode { automatic, yes, no };
     enum class frictionModel { pressure, fixed };
+    enum class steadyMode { automatic, yes, no };
 
     static const Enum<jammingPolicy> jammingPolicyNames;
     static const Enum<integrationMethod> integrationMethodNames;
@@ -136,6 +141,7 @@ public:
     static const Enum<stabilisationStencil> stabilisationStencilNames;
     static const Enum<planarMode> planarModeNames;
     static const Enum<frictionModel> frictionModelNames;
+    static const Enum<steadyMode> steadyModeNames;
 
 protected:
 
@@ -152,6 +158,7 @@ protected:
     scalar implicitMaxStrainStep_;   // bound on beta*gammaDot*dt (implicit)
     planarMode planar_;              // 2x2 split of E on 2D meshes
     frictionModel friction_;         // self-consistent or fixed f
+    bool steady_;                    // steady path: nn at its steady state
 
     // State
     volSymmTensorField nn_;
@@ -183,12 +190,15 @@ protected:
 
     // Step 1 of correct(): nn from the old state over dt with L frozen,
     // and its response dAds to the rate (consistent tangent; else zero)
+    //  source: a constant rate added to dnn/dt in every cell (the
+    //  balancing term of the split with advection; null: none)
     void advanceLocal
     (
         const volTensorField& gradU,
         const scalar dt,
         DimensionedField<symmTensor, volMesh>& nnLocal,
-        DimensionedField<symmTensor, volMesh>& dAds
+        DimensionedField<symmTensor, volMesh>& dAds,
+        const volSymmTensorField* source = nullptr
     ) const;
 
     // grad U for the model (transpose of L): fluxConsistent or cellCentred

@@ -70,6 +70,16 @@ shearThickening<BasicTurbulenceModel>::frictionModelNames
 });
 
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::steadyMode>
+shearThickening<BasicTurbulenceModel>::steadyModeNames
+({
+    { steadyMode::automatic, "auto" },
+    { steadyMode::yes, "yes" },
+    { steadyMode::no, "no" },
+});
+
+
 // * * * * * * * * * * * * * * * Reading helpers * * * * * * * * * * * * * * //
 
 namespace
@@ -262,6 +272,21 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         false
     );
     advection_ = readSwitch(d, "advection", true);
+
+    // Steady path: automatic with a steady-state ddt for U (simpleFoam)
+    {
+        ITstream& is =
+            this->mesh_.ddtScheme("ddt(" + this->U_.name() + ')');
+        const token t(is);
+        is.rewind();
+        const bool ddtSteady = t.isWord() && t.wordToken() == "steadyState";
+        const steadyMode sm = readChoice
+        (
+            d, "steadyState", steadyModeNames, steadyMode::automatic, false
+        );
+        steady_ =
+            sm == steadyMode::yes || (sm == steadyMode::automatic && ddtSteady);
+    }
     stabilisation_ = d.getOrDefault<scalar>("stabilisation", 1);
     if (!(stabilisation_ >= 0))
     {

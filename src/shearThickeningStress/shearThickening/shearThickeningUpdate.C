@@ -64,7 +64,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     const volTensorField& gradU,
     const scalar dt,
     DimensionedField<symmTensor, volMesh>& nnLocal,
-    DimensionedField<symmTensor, volMesh>& dAds
+    DimensionedField<symmTensor, volMesh>& dAds,
+    const volSymmTensorField* source
 ) const
 {
     using namespace shearThickeningLocal;
@@ -80,10 +81,11 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     {
         const tensor L(gradU[celli].T());
         symmTensor* d = consistent ? &dAds[celli] : nullptr;
+        const symmTensor c(source ? (*source)[celli] : symmTensor::zero);
         nnLocal[celli] =
             exact
-          ? advanceExact(nn0[celli], L, dt, params_, d)
-          : advanceImplicit(nn0[celli], L, dt, params_, d);
+          ? advanceExact(nn0[celli], L, dt, params_, d, c)
+          : advanceImplicit(nn0[celli], L, dt, params_, d, c);
     }
 }
 

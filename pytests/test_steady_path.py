@@ -1,0 +1,88 @@
+"""The steady path: simpleFoam (steadyState ddt) with the library, which
+then puts nn at its local steady state every iteration (steadyState auto;
+one 6x6 solve per cell, the old state's advection as a source where nn is
+advected).  Against the flow curve (Couette: exact on any mesh), the
+inversions (channel, pipe, wedge: within the mesh error, the same as the
+marching's) and the marching's own steady answer.  Converged iterates change
+by less than 1e-12 per iteration here, so the 1e-6 tolerances are the
+linear solvers' and the residual control's, not the mesh's.
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
+import foamio  # noqa: E402
+import pipe_check  # noqa: E402
+import steady_check  # noqa: E402
+from shearthickening import spatial as ref  # noqa: E402
+from shearthickening.foamcase import couetteCase, run, wallShearStress, addCoeff  # noqa: E402
+
+
+@pytest.mark.parametrize("gr", [0.01, 1.0])
+def test_steady_couette_wall_stress(tmp_path, gr):
+    c = couetteCase(tmp_path / "c", gr, nCells=20)
+    steady_check.toSimple(c, 60)
+    run("blockMesh > log.blockMesh 2>&1 && simpleFoam > log.simpleFoam 2>&1", c)
+    assert "steadyState yes" in (c / "log.simpleFoam").read_text()
+    exp = gr * (1 + ref.flowCurve(ref.params(), [gr])[0])
+    w = wallShearStress(c)
+    for patch in ("top", "bottom"):
+        assert abs(abs(w[patch][1][-1, 0]) / exp - 1) < 1e-6, (patch, w[patch][1][-1])
+
+
+def test_steady_state_choice_is_checked(tmp_path):
+    c = couetteCase(tmp_path / "c", 0.1, nCells=4)
+    addCoeff(c / "constant" / "turbulenceProperties", "steadyState sometimes;")
+    r = run("blockMesh > log.blockMesh 2>&1 && pimpleFoam", c, check=False)
+    assert r.returncode != 0
+    assert "steadyState sometimes: unknown; allowed:" in r.stderr and "auto yes no" in r.stderr
+
+
+def test_steady_pipe_tutorial_matches_marching(tmp_path):
+    # cases/pipeSteady (simpleFoam, G = 10, 20 cells) against the inversion
+    # (mesh error 1.2e-4, as the marching's) and against pimpleFoam marched
+    # to t = 0.04 on the same mesh: measured 1.2e-7 apart
+    import shutil
+    s = tmp_path / "s"
+    shutil.copytree(ROOT / "cases" / "pipeSteady", s)
+    run("./Allrun", s)
+    m = foamio.readSeries(s, "meanU", "volFieldValue.dat")
+    assert abs(m[-1, 3] / m[-2, 3] - 1) < 1e-12
+    Us = ref.pipeSteady(ref.params(), 10.0)["Ubar"]
+    assert abs(m[-1, 3] / Us - 1) < 2e-4
+    xi = foamio.readField(s / foamio.latestTime(s) / "xi")
+    assert np.max(np.abs(xi - 0.7621)) < 5e-4
+    t = pipe_check.pipeCase(tmp_path / "t", G=10.0, n=20)
+    pipe_check.runPipe(t)
+    mt = foamio.readSeries(t, "meanU", "volFieldValue.dat")
+    assert abs(m[-1, 3] / mt[-1, 3] - 1) < 1e-6
+
+
+def test_steady_channel(tmp_path):
+    # G = 10 (wall rate 0.04): errQ 7.08e-4 on 20 cells, as the marching's 7.1e-4
+    import channel_check
+    c = steady_check.prepare("channel", tmp_path / "c", "G=10", "n=20")
+    steady_check.toSimple(c, 400)
+    steady_check.solve(c)
+    r = channel_check.compare(c, 10.0)
+    assert r["drift"] < 1e-9 and r["errQ"] < 1e-3, r
+
+
+@pytest.mark.parametrize("Om, tol", [(0.02, 1e-3), (0.1, 2e-3), (0.4, 2e-3)])
+def test_steady_wedge_torque_curve(tmp_path, Om, tol):
+    # nn advected through the wedge faces: the fixed point of the steady
+    # solve with the lagged advection.  Measured torque errors on 20 cells:
+    # 3.2e-4 (Omega 0.02), 1.39e-3 (0.1); the marching's at 50 or 200
+    # steps per 1/Omega agree (1.48e-3, 1.42e-3 at 0.1)
+    import widegap_check
+    c = steady_check.prepare("wideGapCouette", tmp_path / "c", f"Omega={Om}", "n=20")
+    steady_check.toSimple(c, 150)
+    steady_check.solve(c)
+    M = foamio.readSeries(c, "torque", "moment.dat")
+    assert abs(M[-1, 3] / M[-2, 3] - 1) < 1e-9
+    r = widegap_check.compare(c)
+    assert r["errTau"] < tol, r["errTau"]
