@@ -34,13 +34,12 @@ def test_wide_gap_fit_torque_on_the_openfoam_wedge(tmp_path):
     # on the torque over Omega 0.002..0.4. phi and beta (which alone set the steady
     # <nn>) are the paper's, because the case starts from the paper's steady <nn>:
     # with beta = 40 the torque still drifted 3 % over the last 0.2/Omega of the run.
-    # The wedge's steady torque is first order in dt (measured at Omega = 0.1 on
-    # the paper's parameters: 2.7 % at 200 steps per 1/Omega, 0.71 % at 800); the
-    # Richardson value from 200 and 800 steps leaves the mesh error (n = 20,
-    # 1.5e-3 measured there), hence the 4e-3 of test_spatial_widegap. The fitted
-    # PiStar is not 1, so the case runs at the same reduced rate as the data.
-    # Measured: -2.25 % at 200, -0.67 % at 800, Richardson -1.4e-3 of the fitted
-    # model's torque.
+    # The wedge's steady torque does not depend on dt (balanced split of the nn
+    # update and its advection), so what is left is the mesh error (n = 20, 1.5e-3
+    # measured on the paper's parameters). The fitted PiStar is not 1, so the case
+    # runs at the same reduced rate as the data. Measured: -1.41e-3 at 200 steps
+    # per 1/Omega, -1.40e-3 at 800 of the fitted model's torque (before the
+    # balanced split -2.25 % and -0.67 %).
     import widegap_check
     true = dict(phi=0.56, alpha=100.0, chi0=3.0, beta=50.0, xiJ1=0.9, xiJ2=0.785, PiStar=1.0)
     p = st.Parameters(etaS=1.0, **true)
@@ -61,9 +60,8 @@ def test_wide_gap_fit_torque_on_the_openfoam_wedge(tmp_path):
         tau[sp] = tauSeries[-1]
     want = spatial.wideGapTorque(res.params, [0.1], 1.0, 2.0, 1.0)[0] / (2 * math.pi)   # tau1
     e200, e800 = tau[200] / want - 1, tau[800] / want - 1
-    assert 3.0 < e200 / e800 < 5.0, (e200, e800)                 # first order in dt
-    rich = (4 * tau[800] - tau[200]) / 3
-    assert abs(rich / want - 1) < 4e-3, (rich / want - 1, e200, e800)
+    assert abs(tau[200] / tau[800] - 1) < 1e-4, (e200, e800)     # no time-step error
+    assert abs(e800) < 3e-3, (e200, e800)                          # the mesh error
 
 
 def test_worked_example_csv_to_couette(tmp_path):
