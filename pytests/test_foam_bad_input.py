@@ -145,7 +145,10 @@ boundaryField { lid { type zeroGradient; } walls { type zeroGradient; } frontAnd
 def test_diverging_cavity_names_cell_and_time(tmp_path):
     """A 2D lid-driven cavity at Courant number 40 (lid speed 100, 8x8 cells, deltaT 0.05, nu 0.001) diverges
     within a few steps; it used to end in SIGFPE inside advanceExact. The velocity gradient now stops it
-    with a message naming the cell and the time. No 0/nn: initialNN steady."""
+    with a message naming the cell and the time. No 0/nn: initialNN steady. Since the balanced split of
+    the nn update and its advection, the local step carries the old state's advection at Courant number 40
+    as a source, and the first step already stops, with the jamming message (cell, xi, time); either stop
+    is a clear one."""
     case = tmp_path / "cavity"
     for name, text in CAVITY.items():
         (case / name).parent.mkdir(parents=True, exist_ok=True)
@@ -153,4 +156,5 @@ def test_diverging_cavity_names_cell_and_time(tmp_path):
     run("blockMesh > log.blockMesh 2>&1", case)
     r = run("pimpleFoam > log.run 2>&1", case, check=False)
     msg = fatalMessage((case / "log.run").read_text())
-    assert r.returncode == 1 and "Velocity gradient diverging at cell" in msg and "at time" in msg, msg
+    assert r.returncode == 1 and "at time" in msg, msg
+    assert "Velocity gradient diverging at cell" in msg or "Shear jammed at cell" in msg, msg
