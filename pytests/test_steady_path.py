@@ -15,11 +15,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import foamio  # noqa: E402
-import pipe_check  # noqa: E402
 import steady_check  # noqa: E402
-from shearthickening import spatial as ref  # noqa: E402
-from shearthickening.foamcase import couetteCase, run, wallShearStress, addCoeff  # noqa: E402
+from shearthickening import casecheck, spatial as ref  # noqa: E402
+from shearthickening.cases import pipeCase, runPipe  # noqa: E402
+from shearthickening.foamcase import (couetteCase, run, wallShearStress, addCoeff, readSeries, readField,  # noqa: E402
+                                      latestTime)
 
 
 @pytest.mark.parametrize("gr", [0.01, 1.0])
@@ -50,25 +50,24 @@ def test_steady_pipe_tutorial_matches_marching(tmp_path):
     s = tmp_path / "s"
     shutil.copytree(ROOT / "cases" / "pipeSteady", s)
     run("./Allrun", s)
-    m = foamio.readSeries(s, "meanU", "volFieldValue.dat")
+    m = readSeries(s, "meanU", "volFieldValue.dat")
     assert abs(m[-1, 3] / m[-2, 3] - 1) < 1e-12
     Us = ref.pipeSteady(ref.params(), 10.0)["Ubar"]
     assert abs(m[-1, 3] / Us - 1) < 2e-4
-    xi = foamio.readField(s / foamio.latestTime(s) / "xi")
+    xi = readField(s / latestTime(s) / "xi")
     assert np.max(np.abs(xi - 0.7621)) < 5e-4
-    t = pipe_check.pipeCase(tmp_path / "t", G=10.0, n=20)
-    pipe_check.runPipe(t)
-    mt = foamio.readSeries(t, "meanU", "volFieldValue.dat")
+    t = pipeCase(tmp_path / "t", G=10.0, n=20)
+    runPipe(t)
+    mt = readSeries(t, "meanU", "volFieldValue.dat")
     assert abs(m[-1, 3] / mt[-1, 3] - 1) < 1e-6
 
 
 def test_steady_channel(tmp_path):
     # G = 10 (wall rate 0.04): errQ 7.08e-4 on 20 cells, as the marching's 7.1e-4
-    import channel_check
     c = steady_check.prepare("channel", tmp_path / "c", "G=10", "n=20")
     steady_check.toSimple(c, 400)
     steady_check.solve(c)
-    r = channel_check.compare(c, 10.0)
+    r = casecheck.channel(c, 10.0)
     assert r["drift"] < 1e-9 and r["errQ"] < 1e-3, r
 
 
@@ -78,11 +77,10 @@ def test_steady_wedge_torque_curve(tmp_path, Om, tol):
     # solve with the lagged advection.  Measured torque errors on 20 cells:
     # 3.2e-4 (Omega 0.02), 1.39e-3 (0.1); the marching's at 50 or 200
     # steps per 1/Omega agree (1.48e-3, 1.42e-3 at 0.1)
-    import widegap_check
     c = steady_check.prepare("wideGapCouette", tmp_path / "c", f"Omega={Om}", "n=20")
     steady_check.toSimple(c, 150)
     steady_check.solve(c)
-    M = foamio.readSeries(c, "torque", "moment.dat")
+    M = readSeries(c, "torque", "moment.dat")
     assert abs(M[-1, 3] / M[-2, 3] - 1) < 1e-9
-    r = widegap_check.compare(c)
+    r = casecheck.wideGap(c)
     assert r["errTau"] < tol, r["errTau"]

@@ -29,11 +29,10 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import foamio  # noqa: E402
-import pipe_check  # noqa: E402
 import steady_check  # noqa: E402
-import widegap_check  # noqa: E402
 from shearthickening import spatial as ref  # noqa: E402
+from shearthickening.cases import pipeCase  # noqa: E402
+from shearthickening.foamcase import readSeries, run  # noqa: E402
 
 TOLS = (1e-4, 1e-6)
 
@@ -41,14 +40,14 @@ TOLS = (1e-4, 1e-6)
 def setUp(kind, dest, steady):
     if kind == "couette":
         c = steady_check.prepare("couetteTransient", dest, "gr=0.1", "n=20", "strain1=20", "stepsPerStrain=20")
-        quantity = lambda: foamio.readSeries(c, "tauTop", "surfaceFieldValue.dat")[:, :2]  # noqa: E731
+        quantity = lambda: readSeries(c, "tauTop", "surfaceFieldValue.dat")[:, :2]  # noqa: E731
     elif kind == "pipe":
-        c = pipe_check.pipeCase(dest, G=10.0, n=20)
-        foamio.bash("cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1", c)
-        quantity = lambda: foamio.readSeries(c, "meanU", "volFieldValue.dat")[:, [0, 3]]  # noqa: E731
+        c = pipeCase(dest, G=10.0, n=20)
+        run("cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1", c)
+        quantity = lambda: readSeries(c, "meanU", "volFieldValue.dat")[:, [0, 3]]  # noqa: E731
     else:
         c = steady_check.prepare("wideGapCouette", dest, "Omega=0.1", "n=20", "t1=3", "stepsPerUnit=50")
-        quantity = lambda: foamio.readSeries(c, "torque", "moment.dat")[:, [0, 3]]  # noqa: E731
+        quantity = lambda: readSeries(c, "torque", "moment.dat")[:, [0, 3]]  # noqa: E731
     if steady:
         steady_check.toSimple(c, 300)
     return c, quantity

@@ -14,16 +14,15 @@ A Newtonian twin (Stokes) shows the mesh error alone.
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent / "spatial"))
-import foamio  # noqa: E402
-import widegap_check  # noqa: E402
+from shearthickening import casecheck
+from shearthickening.cases import runCase
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def torque(out, *settings):
-    case, sec, _ = foamio.runCase("wideGapCouette", out, *settings)
-    c = widegap_check.compare(case)
+    case, sec, _ = runCase("wideGapCouette", out, *settings)
+    c = casecheck.wideGap(case)
     return c, sec
 
 
@@ -51,9 +50,9 @@ def transientOrder(out, steps=(200, 400, 800)):
     import numpy as np
     series = {}
     for sp in steps:
-        case, _, _ = foamio.runCase("wideGapCouette", out / f"rev{sp}", "Omega=0.1", "t1=0.5", "t2=0.3",
+        case, _, _ = runCase("wideGapCouette", out / f"rev{sp}", "Omega=0.1", "t1=0.5", "t2=0.3",
                                     "reversal=table", f"stepsPerUnit={sp}")
-        series[sp] = widegap_check.torqueSeries(case)
+        series[sp] = casecheck.torqueSeries(case)
     t = series[steps[0]][0]
     t = t[t > 0.5 / 0.1 + 1e-9]  # after the reversal
     v = [np.interp(t, *series[sp]) for sp in steps]

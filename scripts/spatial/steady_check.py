@@ -2,20 +2,19 @@
 """The steady path: simpleFoam (ddt steadyState) with the library, nn at its
 local steady state each iteration (steadyState auto in the model).
 
-toSimple(case, iterations) turns a copy of a pimpleFoam case into a
-simpleFoam one (steadyState ddt, SIMPLEC, relaxation); history(case, kind)
-reads the quantity the reference fixes (wall stress, mean velocity, torque)
-at every iteration, with the solver's execution time.
+toSimple(case, iterations) turns a copy of a pimpleFoam tutorial into a
+simpleFoam one (steadyState ddt, SIMPLEC, U relaxation 0.999); prepare()
+sets up a parameterised tutorial without solving; executionTimes() reads the
+solver's time per iteration.
 """
 import re
-import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import foamio  # noqa: E402
-from shearthickening.foamcase import setEntry  # noqa: E402
+from shearthickening import cases
+from shearthickening.foamcase import CASES, copyCase, run, setEntry
 
 SIMPLE = """
 SIMPLE
@@ -40,51 +39,36 @@ relaxationFactors
 def toSimple(case, iterations, relaxU=0.999):
     """simpleFoam, steadyState ddt, deltaT 1 (pseudo time), `iterations` iterations, SIMPLEC."""
     case = Path(case)
-    cs = case / "system" / "caseSettings"   # cases still written with $-macros
-    times = cs if cs.exists() else case / "system" / "controlDict"
-    text = times.read_text()
-    for k, v in (("endTime", iterations), ("deltaT", 1), ("writeInterval", iterations)):
-        text, n = re.subn(rf"\b{k}\s+[^;]*;", f"{k} {v};", text, count=1)  # several entries on a line
-        if n == 0:
-            raise KeyError(f"{k} not in {times}")
-    times.write_text(text)
+    cd = case / "system" / "controlDict"
+    for k, v in (("endTime", iterations), ("deltaT", 1), ("writeInterval", iterations), ("application", "simpleFoam")):
+        setEntry(cd, k, v)
     fs = case / "system" / "fvSchemes"
     fs.write_text(re.sub(r"ddtSchemes\s*\{[^}]*\}", "ddtSchemes      { default steadyState; }", fs.read_text()))
-    setEntry(case / "system" / "controlDict", "application", "simpleFoam")
     fv = case / "system" / "fvSolution"
     fv.write_text(fv.read_text() + SIMPLE.replace("RELAXU", repr(float(relaxU))))
     return case
 
 
-def executionTimes(log):
-    """Cumulative ExecutionTime of every iteration in a solver log."""
-    return np.array([float(x) for x in re.findall(r"^ExecutionTime = ([0-9.eE+-]+) s", Path(log).read_text(), re.M)])
-
-
-def prepare(kind, dest, *settings):
-    """Copy cases/<kind> (channel, wideGapCouette) and run its Allrun's set-up steps (no solve)."""
-    import shutil
-    from shearthickening.foamcase import ROOT, run
-    dest = Path(dest)
-    if dest.exists():
-        shutil.rmtree(dest)
-    shutil.copytree(ROOT / "cases" / kind, dest, ignore=shutil.ignore_patterns(
-        "log.*", "postProcessing", "processor*", "[1-9]*", "0", "0.[0-9]*", "polyMesh"))
-    setup = f"'{ROOT}/.venv/bin/python' '{ROOT}/scripts/spatial/casesetup.py'"
-    args = " ".join(settings)
-    steps = [f"{setup} {kind} . {args}", "cp -r 0.orig 0", "blockMesh > log.blockMesh 2>&1"]
+def prepare(kind, dest, *argv):
+    """cases.runCase's set-up of a tutorial (couetteTransient, channel, wideGapCouette) without the solve."""
+    s = cases.settings(kind, *argv)
+    case = copyCase(CASES / kind, dest)
+    cases.setup(kind, case, s)
+    run("blockMesh > log.blockMesh 2>&1", case)
+    if kind == "channel":
+        run("setFields > log.setFields 2>&1", case)
     if kind == "wideGapCouette":
-        steps += ["postProcess -func writeCellCentres -time 0 > log.cellCentres 2>&1",
-                  f"{setup} initNN . 0 {args}"]
-    steps += ["if [ -f system/setFieldsDict ]; then setFields > log.setFields 2>&1; fi"]
-    run(" && ".join(steps), dest)
-    return dest
+        cases.wideGapInitialFields(case, s)
+    return case
 
 
 def solve(case, solver="simpleFoam"):
     """Run the solver in case (log.<solver>); returns its wall seconds."""
-    import time
-    from shearthickening.foamcase import run
     t0 = time.perf_counter()
     run(f"{solver} > log.{solver} 2>&1", case)
     return time.perf_counter() - t0
+
+
+def executionTimes(log):
+    """Cumulative ExecutionTime of every iteration in a solver log."""
+    return np.array([float(x) for x in re.findall(r"^ExecutionTime = ([0-9.eE+-]+) s", Path(log).read_text(), re.M)])
