@@ -103,6 +103,18 @@ def test_dimensioned_coefficient_of_wrong_dimensions(tmp_path):
     stops(case, "Entry PiStar", "dimensions [0 1 0 0 0 0 0]")
 
 
+@pytest.mark.parametrize("form", ["[0 2 -2 0 0 0 0] 2", "PiStar [0 2 -2 0 0 0 0] 2", "2"])
+def test_dimensioned_coefficient_forms(tmp_path, form):
+    """PiStar with dimensions, with its name and dimensions (the older dimensioned form), or bare: the same run."""
+    case = homogeneousCase(tmp_path / "c", [(1.0, shearL(1.0))], 0.1, coeffs={"PiStar": form})
+    _, res = runHomogeneous(case)
+    ref = homogeneousCase(tmp_path / "r", [(2.0, shearL(0.5))], 0.2, coeffs={"PiStar": "1"})
+    _, b = runHomogeneous(ref)
+    # eta_r depends on the strain and on gammaDot nu/PiStar only: PiStar 2 at rate 1 is PiStar 1 at
+    # rate 0.5 over the same strain (round-off of the different numbers only)
+    assert np.allclose(res["eta_r"], b["eta_r"], rtol=1e-12), (res["eta_r"], b["eta_r"])
+
+
 CAVITY = {
     "system/blockMeshDict": """FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }
 vertices ((0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 0.1) (1 0 0.1) (1 1 0.1) (0 1 0.1));

@@ -103,6 +103,10 @@ scalar coeffReader::readScalar
     ITstream& is = e->stream();
     is.rewind();
     token t(is);
+    if (dims && t.isWord() && t.wordToken() == key)
+    {
+        is >> t;    // the old form "PiStar PiStar [dims] value"
+    }
     if (dims && t.isPunctuation() && t.pToken() == token::BEGIN_SQR)
     {
         // OpenFOAM's own dimensioned read aborts (a signal) on a mismatch
