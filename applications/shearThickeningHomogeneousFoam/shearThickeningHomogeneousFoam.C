@@ -380,6 +380,7 @@ int runDriver(const argList& args)
             model.nn().primitiveFieldRef() = Ass;
             model.nn().correctBoundaryConditions();
             setVelocity(L);
+            model.initialiseXi(true);   // regularised: the steady xi
             model.updateStress(segi > 0);
             strain += strainRate(L)*segments[segi].first();
             writeRow(L);
@@ -396,6 +397,10 @@ int runDriver(const argList& args)
     {
         const tensor& L = segments[segmentOf(step0 + 1)].second();
         setVelocity(L);
+        if (step0 == 0 && !model.xiRead())
+        {
+            model.initialiseXi(true);   // regularised: xi_inst under this L
+        }
         model.updateStress();
         writeRow(L);
     }

@@ -1,7 +1,7 @@
 /*---------------------------------------------------------------------------*\
-    shearThickeningLocal: small dense linear algebra (n <= 7): the matrix
-    exponential and the LU solve (the augmented 6x6 exponential of the
-    exact update is in microstructure.C)
+    shearThickeningLocal: small dense linear algebra (expm for n <= 8, LU
+    for n <= 7): the matrix exponential and the LU solve (the augmented 6x6
+    exponential of the exact update is in microstructure.C)
 \*---------------------------------------------------------------------------*/
 
 #include "shearThickeningLocal.H"
@@ -30,7 +30,7 @@ void expm(const scalar* X, scalar* expX, const label n)
     scalar scale;
     scalingAndDegree(nrm, sq, scale, degree);
 
-    scalar Y[49], R[49], T[49];
+    scalar Y[64], R[64], T[64];
     for (label k = 0; k < n*n; ++k)
     {
         Y[k] = X[k]*scale;

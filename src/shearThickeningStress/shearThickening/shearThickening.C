@@ -8,6 +8,8 @@
       shearThickeningVelocityGradient.C  L seen by the model
       shearThickeningUpdate.C            steps 1 and 3 of correct() per cell
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
+      shearThickeningWellPosedness.C     the ill-posedness diagnostic
+      shearThickeningRegularisation.C    the regularised model's xi
 \*---------------------------------------------------------------------------*/
 
 #include "shearThickening.H"
@@ -23,6 +25,8 @@
 #include "shearThickeningVelocityGradient.C"
 #include "shearThickeningUpdate.C"
 #include "shearThickeningCoupling.C"
+#include "shearThickeningWellPosedness.C"
+#include "shearThickeningRegularisation.C"
 
 namespace Foam
 {
@@ -62,6 +66,13 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     friction_(frictionModel::pressure),
     steady_(false),
     initialNN_(initialNNType::read),
+    regularisation_(regularisationType::none),
+    xiRead_(false),
+    xiSet_(false),
+    illPosed_(illPosedPolicy::warn),
+    illPosedCheck_(10),
+    modes_(),
+    illPosedWarned_(false),
     nn_
     (
         IOobject
@@ -104,12 +115,25 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         this->mesh_,
         dimensionedSymmTensor(sqr(dimVelocity), Zero)
     ),
-    xi_(diagnosticIO("xi", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
+    xi_
+    (
+        diagnosticIO("xi", this->mesh_),
+        this->mesh_,
+        dimensionedScalar(dimless, Zero),
+        xiPatchType(this->coeffDict())
+    ),
     f_(diagnosticIO("f", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
     chi_(diagnosticIO("chi", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
     nuP_(diagnosticIO("nuP", this->mesh_), this->mesh_, dimensionedScalar(dimViscosity, Zero)),
     nuStab_(diagnosticIO("nuStab", this->mesh_), this->mesh_, dimensionedScalar(dimViscosity, Zero)),
     jammed_(diagnosticIO("jammed", this->mesh_), this->mesh_, dimensionedScalar(dimless, Zero)),
+    wellPosed_(diagnosticIO("wellPosed", this->mesh_), this->mesh_, dimensionedScalar("one", dimless, 1)),
+    modeStiffness_
+    (
+        diagnosticIO("modeStiffness", this->mesh_),
+        this->mesh_,
+        dimensionedScalar("great", dimViscosity, GREAT)
+    ),
     stabFlux_
     (
         diagnosticIO("stabFlux", this->mesh_),
@@ -143,6 +167,23 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     nn_.oldTime();
     Pi_.oldTime();
 
+    // Regularised model: xi is state, read if present (else xi_inst of
+    // the first state evaluated, initialiseXi())
+    if (regularised())
+    {
+        IOobject xiIO
+        (
+            xi_.name(), this->runTime_.timeName(), this->mesh_,
+            IOobject::MUST_READ, IOobject::NO_WRITE, false
+        );
+        xiRead_ = xiIO.typeHeaderOk<volScalarField>(true);
+        if (xiRead_)
+        {
+            xi_ == volScalarField(xiIO, this->mesh_);
+        }
+        xi_.oldTime();
+    }
+
     if (type == typeName)
     {
         this->printCoeffs(type);
@@ -159,6 +200,9 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " friction " << frictionModelNames[friction_]
             << (steady_ ? " steadyState yes" : "")
             << " initialNN " << initialNNNames[initialNN_]
+            << " regularisation " << regularisationTypeNames[regularisation_]
+            << (regularised() && xiRead_ ? " (xi read)" : "")
+            << " illPosed " << illPosedPolicyNames[illPosed_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
     }
@@ -193,6 +237,7 @@ template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::correct()
 {
     laminarModel<BasicTurbulenceModel>::correct();
+    initialiseXi();
 
     const Time& runTime = this->runTime_;
     if (firstTimeIndex_ < 0)
@@ -232,17 +277,33 @@ void shearThickening<BasicTurbulenceModel>::correct()
     // at a steady state (nn = nn.oldTime()) the transport step is the
     // identity and the local step's fixed point is M nn + s = div(phi nn)
     // - nn div(phi), the discrete steady equation, whatever dt.  Transients
-    // stay first order in dt.
+    // stay first order in dt.  The regularised model's (nn, xi) update has
+    // no source term yet: it keeps the plain split.
     const surfaceScalarField& phi = this->phi_;
     const word divScheme("div(" + phi.name() + ',' + nn_.name() + ')');
+    const bool balanced = advection_ && !regularised();
     tmp<volSymmTensorField> tadv0;
-    if (advection_)
+    if (balanced)
     {
         const volSymmTensorField& nn0 = nn_.oldTime();
         tadv0 = fvc::div(phi, nn0, divScheme) - fvc::div(phi)*nn0;
         tadv0.ref().rename("advection0");
     }
+    // regularised: xi over the step, L frozen
+    DimensionedField<scalar, volMesh> xiLocal
+    (
+        IOobject("xiLocal", runTime.timeName(), this->mesh_),
+        this->mesh_,
+        dimensionedScalar(dimless, Zero)
+    );
 
+    if (steady_ && regularised())
+    {
+        FatalErrorInFunction
+            << "steadyState yes (or auto with a steadyState ddt) is not"
+            << " available with regularisation xiRelaxation; set steadyState"
+            << " no to march in pseudo time" << exit(FatalError);
+    }
     if (steady_)
     {
         // Steady path (simpleFoam): each iteration puts nn at the steady
@@ -257,7 +318,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
         {
             const symmTensor c
             (
-                advection_ ? symmTensor(-tadv0()[celli]) : symmTensor::zero
+                balanced ? symmTensor(-tadv0()[celli]) : symmTensor::zero
             );
             symmTensor A(nn0[celli]);
             shearThickeningLocal::steadyMicrostructure
@@ -274,13 +335,13 @@ void shearThickening<BasicTurbulenceModel>::correct()
     // 1. Local microstructure update from the old state, L frozen (minus
     //    the old state's advection as a constant source)
     tmp<volSymmTensorField> tsource;
-    if (advection_)
+    if (balanced)
     {
         tsource = -tadv0();
     }
     advanceLocal
     (
-        gradU, dt, nnLocal, dAds, advection_ ? &tsource() : nullptr
+        gradU, dt, nnLocal, dAds, xiLocal, balanced ? &tsource() : nullptr
     );
 
     // 2. Advection: (nn - nnLocal)/dt + div(phi nn) - nn div(phi)
@@ -295,8 +356,11 @@ void shearThickening<BasicTurbulenceModel>::correct()
           - fvm::Sp(fvc::div(phi), nn_)
          ==
             rDt*nnLocal
-          + tadv0()
         );
+        if (balanced)
+        {
+            nnEqn -= tadv0();   // onto the right-hand side
+        }
         nnEqn.relax();
         nnEqn.solve();
     }
@@ -306,8 +370,26 @@ void shearThickening<BasicTurbulenceModel>::correct()
         nn_.correctBoundaryConditions();
     }
 
+    if (regularised())
+    {
+        transportXi(gradU, xiLocal);
+    }
+
     // 3. Stress in cells and on non-coupled boundary faces
     evaluateStress(gradU, dAds, havePrev);
+
+    // 4. The ill-posedness diagnostic at steps 1, 2, 4, 8, ... below
+    //    illPosedCheck (a start-up is where thickening first appears), then
+    //    every illPosedCheck steps
+    const label n = runTime.timeIndex() - firstTimeIndex_ + 1;
+    if
+    (
+        illPosed_ != illPosedPolicy::off
+     && (((n & (n - 1)) == 0 && n < illPosedCheck_) || n % illPosedCheck_ == 0)
+    )
+    {
+        checkWellPosedness(gradU);
+    }
 }
 
 } // End namespace laminarModels

@@ -80,6 +80,23 @@ shearThickening<BasicTurbulenceModel>::frictionModelNames
     { frictionModel::fixed, "fixed" },
 });
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::regularisationType>
+shearThickening<BasicTurbulenceModel>::regularisationTypeNames
+({
+    { regularisationType::none, "none" },
+    { regularisationType::xiRelaxation, "xiRelaxation" },
+});
+
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::illPosedPolicy>
+shearThickening<BasicTurbulenceModel>::illPosedPolicyNames
+({
+    { illPosedPolicy::warn, "warn" },
+    { illPosedPolicy::stop, "stop" },
+    { illPosedPolicy::off, "off" },
+});
+
 
 template<class BasicTurbulenceModel>
 const Enum<typename shearThickening<BasicTurbulenceModel>::steadyMode>
@@ -97,7 +114,15 @@ namespace
 {
 
 const wordList diagnosticNames
-({"Sigma", "xi", "f", "chi", "nuP", "nuStab", "jammed"});
+({"Sigma", "xi", "f", "chi", "nuP", "nuStab", "jammed", "wellPosed", "modeStiffness"});
+
+// The regularised model transports xi: zero flux through walls
+inline word xiPatchType(const dictionary& d)
+{
+    return
+        d.getOrDefault<word>("regularisation", "none") == "xiRelaxation"
+      ? "zeroGradient" : "calculated";
+}
 
 inline IOobject diagnosticIO(const word& name, const fvMesh& mesh)
 {
@@ -217,6 +242,45 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     (
         "integration", integrationMethodNames, integrationMethod::exact
     );
+    regularisation_ = d.choice
+    (
+        "regularisation", regularisationTypeNames, regularisationType::none
+    );
+    p.gammaXi = 0;
+    p.ell = 0;
+    d.known("gammaXi");
+    d.known("ell");
+    if (regularised())
+    {
+        p.gammaXi = d.getRequired
+        (
+            "gammaXi", 0, false, big, true, "0 < gammaXi <= 1e50",
+            "regularisation xiRelaxation relaxes xi over the strain gammaXi"
+        );
+        p.ell = d.getRequired
+        (
+            "ell", 0, true, big, true, "0 <= ell <= 1e50 [m]",
+            "regularisation xiRelaxation needs the length of its gradient"
+            " term (0: none)"
+        );
+        if (integration_ != integrationMethod::exact)
+        {
+            FatalIOErrorInFunction(d.dict())
+                << "regularisation xiRelaxation: needs integration exact"
+                << " (the (nn, xi) update is the exact one)"
+                << exit(FatalIOError);
+        }
+        // xi's wall condition is set when the model is built
+        forAll(xi_.boundaryField(), patchi)
+        {
+            if (xi_.boundaryField()[patchi].type() == "calculated")
+            {
+                FatalIOErrorInFunction(d.dict())
+                    << "regularisation xiRelaxation: cannot be switched on"
+                    << " while running (restart the case)" << exit(FatalIOError);
+            }
+        }
+    }
     advection_ = d.getSwitch("advection", true);
 
     // Steady path: automatic with a steady-state ddt for U (simpleFoam)
@@ -292,6 +356,8 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         );
     }
 
+    readIllPosed(d);
+
     initialNN_ = d.choice("initialNN", initialNNNames, initialNNType::read);
 
     const wordList wf(d.getWords("writeFields", diagnosticNames));
@@ -307,6 +373,23 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     setWrite(nuP_, "nuP");
     setWrite(nuStab_, "nuStab");
     setWrite(jammed_, "jammed");
+    setWrite(wellPosed_, "wellPosed");
+    setWrite(modeStiffness_, "modeStiffness");
+    if (regularised())
+    {
+        // state, like nn and Pi: always written
+        xi_.writeOpt() = IOobject::AUTO_WRITE;
+    }
+    if
+    (
+        illPosed_ == illPosedPolicy::off
+     && (wf.found("wellPosed") || wf.found("modeStiffness"))
+    )
+    {
+        FatalIOErrorInFunction(d.dict())
+            << "writeFields wellPosed/modeStiffness: needs illPosed warn or"
+            << " stop (illPosed off computes neither)" << exit(FatalIOError);
+    }
 
     d.warnUnknown();
 }
