@@ -30,12 +30,13 @@ BAD_SCALARS = ["nan", "inf", "-inf", "1e300", "-1e300", "1e308", "1e-300", "-1e-
                "1e30", "1e-30", "abc", "(1 2)", "1 2", '"text"', "yes", "{ a 1; }", "()", ""]
 BAD_WORDS = ["maybe", "0", "1.5", "(a b)", '"exact"', "", "nan", "EXACT"]
 COEFFS = ["alpha", "chi0", "beta", "phi", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax", "stabilisation",
-          "maxTangentGain", "implicitMaxStrainStep", "fFixed"]
+          "maxTangentGain", "implicitMaxStrainStep", "fFixed", "gammaXi", "ell", "illPosedCheck"]
 CHOICES = ["jamming", "integration", "advection", "tangent", "velocityGradient", "stabilisationStencil", "planar",
-           "friction", "initialNN"]
+           "friction", "initialNN", "regularisation", "illPosed"]
 CHOICE_GOOD = {"jamming": ["stop", "limit"], "integration": ["exact", "implicit"], "advection": ["on", "off"],
                "friction": ["pressure", "fixed"], "initialNN": ["read", "steady", "isotropic", "zero"],
-               "planar": ["auto", "yes", "no"]}
+               "planar": ["auto", "yes", "no"], "regularisation": ["none", "xiRelaxation"],
+               "illPosed": ["warn", "stop", "off"]}
 TENSOR_BAD = ["(nan 0 0 0 0 0)", "(inf 0 0 0 0 0)", "(1e300 0 0 1e300 0 1e300)", "(-0.1 0 0 0.33 0 0.33)",
               "(0 1 0 0 0 0)", "(1 2 3)", "(0 0 0 0 0 0 0 0 0)", "1", "(1e-300 0 0 1e-300 0 1e-300)",
               "(0.2 0 0 0.2 0 0.2)", "(0.186 0.05 0 0.186 0 0.186)"]
@@ -61,7 +62,11 @@ def field_file(case, name, cls, dims, value):
 
 def mutate_coeffs(rng, case):
     tp = case / "constant" / "turbulenceProperties"
-    op = rng.choice(["remove", "scalar", "scalar", "choice", "misspell", "unknown", "subdict"])
+    op = rng.choice(["remove", "scalar", "scalar", "choice", "misspell", "unknown", "subdict", "regularised"])
+    if op == "regularised":   # the regularised model (xi a state) with good or bad parameters
+        g, l = rng.choice(["0.1", "1", "0", "-1", "nan", "1e300"]), rng.choice(["0", "0.1", "-1", "1e300"])
+        addCoeff(tp, f"regularisation xiRelaxation; gammaXi {g}; ell {l};")
+        return f"regularised gammaXi {g} ell {l}"
     if op == "remove":
         key = rng.choice(COEFFS[:7] + CHOICES[:2])
         removeEntry(tp, key)
