@@ -110,8 +110,14 @@ Usage (constant/turbulenceProperties)
                                  // 8) (optional)
             writeFields (Sigma xi f chi nuP nuStab jammed wellPosed
                          modeStiffness);   // optional
+            initialNN   read;    // read | steady | isotropic | zero: nn at
+                                 // the case's first time (optional)
         }
     }
+    Every entry is optional: the coefficients default to the paper's fit
+    at phi = 0.56, the choices to their first word, each default used is
+    printed; chiMax (jamming limit) and fFixed (friction fixed) have none.
+    Unknown entries are reported with the closest known name (coeffReader).
 
     Ill-posedness diagnostic (shearThickeningWellPosedness.C): at frozen
     state a velocity mode u exp(i k.x) is damped only if its mode stiffness
