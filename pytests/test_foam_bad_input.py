@@ -103,6 +103,18 @@ def test_dimensioned_coefficient_of_wrong_dimensions(tmp_path):
     stops(case, "Entry PiStar", "dimensions [0 1 0 0 0 0 0]")
 
 
+@pytest.mark.parametrize("form", ["[0 2 -2 0 0 0 0] 2", "PiStar [0 2 -2 0 0 0 0] 2", "2"])
+def test_dimensioned_coefficient_forms(tmp_path, form):
+    """PiStar with dimensions, with its name and dimensions (the older dimensioned form), or bare: the same run."""
+    case = homogeneousCase(tmp_path / "c", [(1.0, shearL(1.0))], 0.1, coeffs={"PiStar": form})
+    _, res = runHomogeneous(case)
+    ref = homogeneousCase(tmp_path / "r", [(2.0, shearL(0.5))], 0.2, coeffs={"PiStar": "1"})
+    _, b = runHomogeneous(ref)
+    # eta_r depends on the strain and on gammaDot nu/PiStar only: PiStar 2 at rate 1 is PiStar 1 at
+    # rate 0.5 over the same strain (round-off of the different numbers only)
+    assert np.allclose(res["eta_r"], b["eta_r"], rtol=1e-12), (res["eta_r"], b["eta_r"])
+
+
 CAVITY = {
     "system/blockMeshDict": """FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }
 vertices ((0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 0.1) (1 0 0.1) (1 1 0.1) (0 1 0.1));
@@ -164,8 +176,12 @@ def test_velocity_of_wrong_dimensions_in_pimpleFoam(tmp_path):
 def test_diverging_cavity_names_cell_and_time(tmp_path):
     """A 2D lid-driven cavity at Courant number 40 (lid speed 100, 8x8 cells, deltaT 0.05, nu 0.001) diverges
     within a few steps; it used to end in SIGFPE inside advanceExact. The velocity gradient now stops it
-    with a message naming the cell and the time. No 0/nn: initialNN steady."""
+    with a message naming the cell and the time. No 0/nn: initialNN steady. Since the balanced split of
+    the nn update and its advection, the local step carries the old state's advection at Courant number 40
+    as a source, and the first step may already stop, with the jamming message (cell, xi, time); either
+    stop is a clear one."""
     case = cavity(tmp_path)
     r = run("pimpleFoam > log.run 2>&1", case, check=False)
     msg = fatalMessage((case / "log.run").read_text())
-    assert r.returncode == 1 and "Velocity gradient diverging at cell" in msg and "at time" in msg, msg
+    assert r.returncode == 1 and "at time" in msg, msg
+    assert "Velocity gradient diverging at cell" in msg or "Shear jammed at cell" in msg, msg

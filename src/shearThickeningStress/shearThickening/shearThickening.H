@@ -17,7 +17,8 @@ Description
       1. local update of nn over dt with L = T(grad U) frozen
          (integration exact: matrix exponential; implicit: backward Euler)
          (advanceLocal)
-      2. optional advection (operator split, backward-Euler transport solve)
+      2. optional advection (balanced operator split, backward-Euler
+         transport solve; the steady state does not depend on dt)
       3. per cell and boundary face: eigen-split of E, jamming coordinate,
          Pi solve, particle stress Sigma and effective viscosity nuP
          (evaluateStress)
@@ -99,6 +100,9 @@ Usage (constant/turbulenceProperties)
             tangent     consistent;  // consistent | frozen (optional)
             velocityGradient fluxConsistent; // | cellCentred (optional)
             stabilisationStencil wide;       // | compact (optional)
+            steadyState auto;    // auto | yes | no: steady path, nn at
+                                 // its local steady state each iteration
+                                 // (auto: when ddt(U) is steadyState)
             maxTangentGain 100;  // cap on the pressure gain in nu_d (fold
                                  // of an S-curve); optional, >= 1
             regularisation none; // none | xiRelaxation (then gammaXi, ell):
@@ -110,8 +114,14 @@ Usage (constant/turbulenceProperties)
                                  // 8) (optional)
             writeFields (Sigma xi f chi nuP nuStab jammed wellPosed
                          modeStiffness);   // optional
+            initialNN   read;    // read | steady | isotropic | zero: nn at
+                                 // the case's first time (optional)
         }
     }
+    Every entry is optional: the coefficients default to the paper's fit
+    at phi = 0.56, the choices to their first word, each default used is
+    printed; chiMax (jamming limit) and fFixed (friction fixed) have none.
+    Unknown entries are reported with the closest known name (coeffReader).
 
     Ill-posedness diagnostic (shearThickeningWellPosedness.C): at frozen
     state a velocity mode u exp(i k.x) is damped only if its mode stiffness
@@ -157,6 +167,7 @@ public:
     enum class stabilisationStencil { wide, compact };
     enum class planarMode { automatic, yes, no };
     enum class frictionModel { pressure, fixed };
+    enum class steadyMode { automatic, yes, no };
     enum class initialNNType { read, steady, isotropic, zero };
     enum class illPosedPolicy { warn, stop, off };
     enum class regularisationType { none, xiRelaxation };
@@ -168,6 +179,7 @@ public:
     static const Enum<stabilisationStencil> stabilisationStencilNames;
     static const Enum<planarMode> planarModeNames;
     static const Enum<frictionModel> frictionModelNames;
+    static const Enum<steadyMode> steadyModeNames;
     static const Enum<initialNNType> initialNNNames;
     static const Enum<illPosedPolicy> illPosedPolicyNames;
     static const Enum<regularisationType> regularisationTypeNames;
@@ -187,6 +199,7 @@ protected:
     scalar implicitMaxStrainStep_;   // bound on beta*gammaDot*dt (implicit)
     planarMode planar_;              // 2x2 split of E on 2D meshes
     frictionModel friction_;         // self-consistent or fixed f
+    bool steady_;                    // steady path: nn at its steady state
     initialNNType initialNN_;        // nn at the case's first time
     regularisationType regularisation_;  // none: the published model
     bool xiRead_;                    // regularised: xi read at the start
@@ -264,13 +277,16 @@ protected:
 
     // Step 1 of correct(): nn from the old state over dt with L frozen,
     // and its response dAds to the rate (consistent tangent; else zero)
+    //  source: a constant rate added to dnn/dt in every cell (the
+    //  balancing term of the split with advection; null: none)
     void advanceLocal
     (
         const volTensorField& gradU,
         const scalar dt,
         DimensionedField<symmTensor, volMesh>& nnLocal,
         DimensionedField<symmTensor, volMesh>& dAds,
-        DimensionedField<scalar, volMesh>& xiLocal
+        DimensionedField<scalar, volMesh>& xiLocal,
+        const volSymmTensorField* source = nullptr
     ) const;
 
     // Regularised model: transport and gradient term of xi, implicit

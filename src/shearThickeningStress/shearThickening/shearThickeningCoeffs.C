@@ -98,6 +98,16 @@ shearThickening<BasicTurbulenceModel>::illPosedPolicyNames
 });
 
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::steadyMode>
+shearThickening<BasicTurbulenceModel>::steadyModeNames
+({
+    { steadyMode::automatic, "auto" },
+    { steadyMode::yes, "yes" },
+    { steadyMode::no, "no" },
+});
+
+
 // * * * * * * * * * * * * * * * Reading helpers * * * * * * * * * * * * * //
 
 namespace
@@ -272,6 +282,19 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         }
     }
     advection_ = d.getSwitch("advection", true);
+
+    // Steady path: automatic with a steady-state ddt for U (simpleFoam)
+    {
+        ITstream& is =
+            this->mesh_.ddtScheme("ddt(" + this->U_.name() + ')');
+        const token t(is);
+        is.rewind();
+        const bool ddtSteady = t.isWord() && t.wordToken() == "steadyState";
+        const steadyMode sm =
+            d.choice("steadyState", steadyModeNames, steadyMode::automatic);
+        steady_ =
+            sm == steadyMode::yes || (sm == steadyMode::automatic && ddtSteady);
+    }
     stabilisation_ = d.get
     (
         "stabilisation", 1, 0, false, big, true, "0 < stabilisation <= 1e50"

@@ -65,7 +65,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     const scalar dt,
     DimensionedField<symmTensor, volMesh>& nnLocal,
     DimensionedField<symmTensor, volMesh>& dAds,
-    DimensionedField<scalar, volMesh>& xiLocal
+    DimensionedField<scalar, volMesh>& xiLocal,
+    const volSymmTensorField* source
 ) const
 {
     using namespace shearThickeningLocal;
@@ -79,7 +80,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     }
     if (regularised())
     {
-        // (A, xi) together: the 8x8 exact update (exact integration only)
+        // (A, xi) together: the 8x8 exact update (exact integration only;
+        // no balancing source: correct() splits plainly here)
         const volScalarField& xi0 = xi_.oldTime();
         forAll(nnLocal, celli)
         {
@@ -96,10 +98,11 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     {
         const tensor L(gradU[celli].T());
         symmTensor* d = consistent ? &dAds[celli] : nullptr;
+        const symmTensor c(source ? (*source)[celli] : symmTensor::zero);
         nnLocal[celli] =
             exact
-          ? advanceExact(nn0[celli], L, dt, params_, d)
-          : advanceImplicit(nn0[celli], L, dt, params_, d);
+          ? advanceExact(nn0[celli], L, dt, params_, d, c)
+          : advanceImplicit(nn0[celli], L, dt, params_, d, c);
     }
 }
 
