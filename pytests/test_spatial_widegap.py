@@ -95,9 +95,10 @@ def test_widegap_wedge_thickened_steady_independent_of_dt(tmp_path):
 @pytest.mark.parametrize("Om", [0.002, 0.02, 0.4])
 def test_widegap_wedge_torque_over_thickening_range(tmp_path, Om):
     # wall rates 0.0053..0.0013, 0.033..0.026 (steepest part), 1.05..0.28;
-    # measured torque errors 1.9e-3, 1.8e-2, 7.5e-3 at 800 steps per 1/Omega
+    # measured torque errors 1.39e-3, 3.3e-4, 1.40e-3 at 800 steps per 1/Omega
+    # (the mesh error on 20 cells; 1.9e-3, 1.8e-2, 7.5e-3 before the balanced split)
     rows = casecheck.torqueCurve(tmp_path, omegas=(Om,))
-    assert rows[0]["errTau"] < 2.5e-2, rows[0]
+    assert rows[0]["errTau"] < 3e-3, rows[0]
     # the narrow-gap formula underestimates the viscosity of a wide gap
     # (measured eta_app / eta_true 0.78, 0.65, 0.78)
     assert rows[0]["etaApp"] < 0.9 * rows[0]["etaTrue"]
@@ -106,7 +107,8 @@ def test_widegap_wedge_torque_over_thickening_range(tmp_path, Om):
 def test_widegap_wedge_reversal_narrow_gap(tmp_path):
     # R2/R1 = 1.05 at Omega = 0.005 (mid-gap rate 0.102), reversed at strain 4:
     # total stress at mid-gap against the homogeneous reversal; measured
-    # within 8.9e-4 of the steady stress, drop to 0.730 (ref 0.728) at strain 0.10
+    # within 1.04e-3 of the steady stress (8.9e-4 before the balanced split),
+    # drop to 0.730 (ref 0.728) at strain 0.10
     case, _, _ = runCase("wideGapCouette", tmp_path / "r", "Omega=0.005", "R2=1.05", "t1=0.2",
                                 "t2=0.3", "reversal=table", "stepsPerUnit=4000")
     c = casecheck.wideGapReversal(case)
@@ -115,7 +117,7 @@ def test_widegap_wedge_reversal_narrow_gap(tmp_path):
 
 def test_widegap_wedge_reversal_wide_gap(tmp_path):
     # R2/R1 = 2 at Omega = 0.1: the same drop (measured 0.903 vs the homogeneous
-    # 0.866 at the mid-gap rate 0.122 from 52.8 before), reached earlier (strain
+    # 0.866 at the mid-gap rate 0.122 from 53.1 before), reached earlier (strain
     # 0.073 vs 0.104) and recovering faster (the inner, faster region leads)
     case, _, _ = runCase("wideGapCouette", tmp_path / "r", "Omega=0.1", "t1=0.5", "t2=1",
                                 "reversal=table", "stepsPerUnit=800")
