@@ -212,9 +212,9 @@ def wideGapWedge(OUT, RUNS, md):
     png2 = OUT / "widegap_profile_reversal.png"
     fig.savefig(png2, dpi=130)
     plt.close(fig)
-    md.append(f"\nThe torque error is first order in the time step (splitting of the nn update and its "
-              f"advection; 2.8 % at 200 steps per 1/Omega). The narrow-gap formula (rate Omega Rm/(R2 - R1), "
-              f"stress at Rm) underestimates eta_r of this gap by 20-35 %. Reversal: narrow gap within "
+    md.append(f"\nThe steady torque does not depend on the time step (balanced split of the nn update and "
+              f"its advection): what is left is the mesh error. The narrow-gap formula (rate Omega Rm/(R2 - R1), "
+              f"stress at Rm) underestimates eta_r of this gap by 18-34 %. Reversal: narrow gap within "
               f"{rn['err'].max():.1e} of the homogeneous reversal (relative to the steady stress); wide gap drops "
               f"from {rw['tauBefore']:.1f} to {rw['minTau']:.3f} at strain {rw['strainMin']:.3f} (homogeneous "
               f"{rw['minRef']:.3f} at {rw['strainMinRef']:.3f}) and recovers faster. "
