@@ -84,3 +84,21 @@ def test_steady_wedge_torque_curve(tmp_path, Om, tol):
     assert abs(M[-1, 3] / M[-2, 3] - 1) < 1e-9
     r = casecheck.wideGap(c)
     assert r["errTau"] < tol, r["errTau"]
+
+
+def test_steady_pipe_richardson_reaches_the_inversion(tmp_path):
+    # the steady path converges to the inversion itself, not to an offset:
+    # G = 10 on 20/40/80 cells (errors 1.18e-4, 3.07e-5, 7.8e-6), observed
+    # order ~2, and the Richardson value within 1e-6 (measured on 80/160/320
+    # by scripts/spatial/steady_richardson.py: order 1.99, 2.9e-9; here
+    # measured 1.94, -3.2e-7)
+    import steady_richardson
+    q = []
+    for n in (20, 40, 80):
+        v, Us, drift = steady_richardson.steady("pipe", tmp_path / f"n{n}", n)
+        assert drift < 1e-9
+        q.append(v)
+    p = np.log2((q[0] - q[1]) / (q[1] - q[2]))
+    ext = q[2] + (q[2] - q[1]) / (2 ** p - 1)
+    assert 1.8 < p < 2.2, p
+    assert abs(ext / Us - 1) < 1e-6, ext / Us - 1
