@@ -41,8 +41,8 @@ def etaZero(p):
 
 # ---------------------------------------------------------------- flow curve
 @lru_cache(maxsize=8)
-def _curve(phi, jamming, chiMax, lo=-9.0, hi=4.0, n=20001):
-    p = params(phi, jamming, chiMax)
+def _curve(p, lo=-9.0, hi=4.0, n=20001):
+    # keyed on all of p (a frozen dataclass): every coefficient shapes the curve
     g = np.logspace(lo, hi, n)
     rows = protocols.flowCurve(p, g)
     if len(rows) != n:
@@ -61,7 +61,7 @@ def flowCurve(p, gdot):
 
 def rateFromStress(p, tau, nu=1.0):
     """Local shear rate where the total steady shear stress is tau (kinematic, any sign)."""
-    g, eta, t = _curve(p.phi, "limit" if p.chiMax else "stop", p.chiMax or 0.0)
+    g, eta, t = _curve(p)
     tau = np.asarray(tau, float)
     a = np.abs(tau) / nu
     out = np.empty_like(a)
