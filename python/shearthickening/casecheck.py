@@ -175,11 +175,7 @@ def pipe(case, G, R=1.0):
     mean = readSeries(case, "meanU", "volFieldValue.dat")
     sol = spatial.pipeSteady(spatial.params(), G, R)
     Ubar = mean[-1, 3]
-    n = U.shape[0]
-    # cell centroids of the wedge: prism on the axis at 2/3 dr, others at the
-    # area centroid of the annular sector, (2/3)(r2^3 - r1^3)/(r2^2 - r1^2)
-    e = np.linspace(0, R, n + 1)
-    rc = 2 / 3 * (e[1:] ** 3 - e[:-1] ** 3) / (e[1:] ** 2 - e[:-1] ** 2)
+    rc = cellCentres(case, t)[:, 0]  # any radial grading
     uref = spatial.interpProfile(rc, sol["r"], sol["u"])
     xi = readField(Path(case) / t / "xi") if (Path(case) / t / "xi").exists() else None
     return {"Ubar": Ubar, "UbarRef": sol["Ubar"], "errQ": abs(Ubar / sol["Ubar"] - 1),

@@ -325,12 +325,13 @@ def runCase(kind, dest, *argv, timeout=900, edit=None):
 
 
 # --------------------------------------------------------------------- pipe
-def pipeCase(dest, G=10.0, n=20, deltaT=1.6e-4, t1=0.04, t2=None, np_=1, **coeffs):
-    """Copy cases/pipe to dest: n radial cells, body force G up to t1, then -G up to t2
-    (t2 None: no reversal, the run ends at t1); coeffs go to shearThickeningCoeffs."""
+def pipeCase(dest, G=10.0, n=20, deltaT=1.6e-4, t1=0.04, t2=None, np_=1, grading=1.0, **coeffs):
+    """Copy cases/pipe to dest: n radial cells (grading: blockMesh's expansion ratio, wall
+    cell over axis cell), body force G up to t1, then -G up to t2 (t2 None: no reversal,
+    the run ends at t1); coeffs go to shearThickeningCoeffs."""
     dest = copyCase(CASES / "pipe", dest)
     shutil.rmtree(dest / "0")  # the tutorial's Allrun restores it
-    setEntries(dest / "system" / "blockMeshDict", {"blocks": blocks(f"({int(n)} 1 1)").replace(
+    setEntries(dest / "system" / "blockMeshDict", {"blocks": blocks(f"({int(n)} 1 1)", f"({fmt(grading)} 1 1)").replace(
         "(0 1 2 3 4 5 6 7)", "(0 1 2 0 3 4 5 3)")})
     ts = t1 + 0.5 * deltaT if t2 is not None else 1e30  # the switch half a step after t1, as in the tutorial
     setEntries(dest / "constant" / "fvOptions", {

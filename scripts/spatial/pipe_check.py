@@ -5,6 +5,9 @@
                                error and its order, |U_r|, xi on the axis
     pipe_check.py transient    start-up and reversal: library and the 1D
                                reference (shearthickening.radial) on 3 meshes
+    pipe_check.py grading      10 cells graded towards the wall (expansion
+                               ratio 1 to 0.05): flow-rate error for G = 5..30,
+                               and 10..80 cells at the ratio 0.25
 
 A copy of the tutorial gets its radial cell count, body force G, time step
 and end time set in its dictionaries (shearthickening.cases.pipeCase), runs, and is compared with
@@ -22,12 +25,12 @@ from shearthickening.foamcase import ROOT, readSeries
 from shearthickening.radial import pipeTransient
 
 
-def study(out=ROOT / "output" / "spatial" / "pipe"):
+def study(out=ROOT / "output" / "spatial" / "pipe", grading=1.0):
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for G in (5.0, 10.0, 15.0, 20.0, 25.0, 30.0):
         for n in (10, 20, 40, 80):
-            case = pipeCase(out / f"G{G:g}_n{n}", G=G, n=n)
+            case = pipeCase(out / f"G{G:g}_n{n}", G=G, n=n, grading=grading)
             rc, log, sec = runPipe(case, check=False)
             if rc != 0:
                 msg = [l for l in log.splitlines() if "jammed" in l or "FATAL" in l]
@@ -46,6 +49,21 @@ def study(out=ROOT / "output" / "spatial" / "pipe"):
                comments="")
 
 
+
+
+def gradingStudy(out=ROOT / "output" / "spatial" / "pipeGrading"):
+    """Flow-rate error (signed) on 10 cells against the wall cell's share of the radius."""
+    Gs = (5.0, 10.0, 15.0, 20.0, 25.0, 30.0)
+    print("grading " + " ".join(f"G {G:<8g}" for G in Gs))
+    for g in (1.0, 0.5, 0.25, 0.15, 0.1, 0.05):
+        errs = []
+        for G in Gs:
+            case = pipeCase(Path(out) / f"g{g:g}_G{G:g}", G=G, n=10, grading=g)
+            runPipe(case)
+            c = compare(case, G)
+            errs.append(c["Ubar"] / c["UbarRef"] - 1)
+        print(f"{g:<7g} " + " ".join(f"{e:+.2e} " for e in errs), flush=True)
+    study(Path(out) / "g0.25", grading=0.25)
 
 
 def transientStudy(out=ROOT / "output" / "spatial" / "pipeTransient", G=10.0):
@@ -68,4 +86,4 @@ def transientStudy(out=ROOT / "output" / "spatial" / "pipeTransient", G=10.0):
 
 
 if __name__ == "__main__":
-    {"study": study, "transient": transientStudy}[sys.argv[1] if len(sys.argv) > 1 else "study"]()
+    {"study": study, "transient": transientStudy, "grading": gradingStudy}[sys.argv[1] if len(sys.argv) > 1 else "study"]()
