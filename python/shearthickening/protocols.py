@@ -67,13 +67,7 @@ def flowCurve(p, gammaDot_r, flow=None):
     rates = np.atleast_1d(_rate(gammaDot_r, p))
     if np.any(rates <= 0):
         raise ValueError("gammaDot_r must be > 0 for a flow curve")
-    A1, xi1 = _steady(flow.Lhat, p)
-    A = np.broadcast_to(A1, (rates.size, 3, 3))
-    xi = None if xi1 is None else np.full(rates.size, xi1)
-    L = rates[:, None, None] * flow.Lhat
-    E = 0.5 * (L + np.swapaxes(L, -1, -2))
-    Ec, _ = splitE(E)
-    roots, counts = solvePi(A, E, Ec, p, xi)
+    A, xi, L, roots, counts = _steadyRoots(p, rates, flow)
     rows = []
     for k in range(max(1, roots.shape[1])):
         sel = counts > k
@@ -105,11 +99,9 @@ def _steady(Lhat, p):
     return _mat(x[:6]), float(x[6])
 
 
-def steadyShearRoots(p, gammaDot_r, keys=("eta_r",)):
-    """Steady simple shear as arrays for fitting: {key: (N, K)} per rate and root
-    (ascending Pi, NaN-padded) and the root counts (N,); 0 roots: shear jammed."""
-    flow = _flows.shear()
-    rates = np.atleast_1d(_rate(gammaDot_r, p))
+def _steadyRoots(p, rates, flow):
+    """The steady state of flow at each rate (one A: it does not depend on the rate)
+    and every root of its pressure equation: A, xi, L per rate, roots, counts."""
     A1, xi1 = _steady(flow.Lhat, p)
     A = np.broadcast_to(A1, (rates.size, 3, 3))
     xi = None if xi1 is None else np.full(rates.size, xi1)
@@ -117,6 +109,14 @@ def steadyShearRoots(p, gammaDot_r, keys=("eta_r",)):
     E = 0.5 * (L + np.swapaxes(L, -1, -2))
     Ec, _ = splitE(E)
     roots, counts = solvePi(A, E, Ec, p, xi)
+    return A, xi, L, roots, counts
+
+
+def steadyShearRoots(p, gammaDot_r, keys=("eta_r",)):
+    """Steady simple shear as arrays for fitting: {key: (N, K)} per rate and root
+    (ascending Pi, NaN-padded) and the root counts (N,); 0 roots: shear jammed."""
+    flow = _flows.shear()
+    A, xi, L, roots, counts = _steadyRoots(p, np.atleast_1d(_rate(gammaDot_r, p)), flow)
     out = {k: np.full(roots.shape, np.nan) for k in keys}
     for k in range(roots.shape[1]):
         sel = counts > k
