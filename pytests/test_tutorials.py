@@ -54,7 +54,7 @@ def test_tutorial_holds_the_defaults(tmp_path, kind):
             assert np.allclose(readField(case / "0" / f), readField(shipped / "0.orig" / f), rtol=0, atol=1e-15)
 
 
-@pytest.mark.parametrize("name", ["homogeneous", "couette", "couetteTransient", "channel", "pipe", "pipeSteady",
+@pytest.mark.parametrize("name", ["homogeneous", "couette", "couetteTransient", "channel", "contraction", "pipe", "pipeSteady",
                                   "wideGapCouette", "jamming"])
 def test_tutorial_runs_as_shipped(tmp_path, name):
     # a copy of cases/ (jamming copies its neighbours), with the project's environment sourced (run)

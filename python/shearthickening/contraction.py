@@ -1,0 +1,85 @@
+"""The planar 2:1 contraction (cases/contraction) as parameterised runs.
+
+    case = contractionCase(dest, n=12, model="published", deltaT=0.025)
+    rc, log, seconds = runContraction(case, np_=2)
+    t, Q = flowRate(case)
+
+copies the tutorial, sets the mesh (n cells across, 9 n^2 in all), the model
+(the tutorial's regularised one, the published one, or a Newtonian fluid of a
+given viscosity), the time step and end time, then runs blockMesh and
+pimpleFoam (serial or decomposed on np_ ranks and reconstructed).  The
+global quantity is the flow rate through the outlet (half channel, depth
+0.1) at the fixed pressure drop of the tutorial.
+"""
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .foamcase import CASES, copyCase, setEntries, run
+
+MODELS = ("regularised", "published", "newtonian")
+
+
+def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, np_=1, nu=None, **coeffs):
+    """Copy cases/contraction to dest.  model: regularised (as shipped), published
+    (regularisation entries removed) or newtonian (laminar Stokes model, nu, default
+    the tutorial's nu); coeffs go to shearThickeningCoeffs (e.g. ell=0.05)."""
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, not {model!r}")
+    dest = copyCase(CASES / "contraction", dest)
+    n = int(n)
+    setEntries(dest / "system" / "blockMeshDict", {"n": n, "nUp": 3 * n, "nCon": 2 * n, "nDown": 4 * n})
+    control = {"deltaT": deltaT, "endTime": endTime}
+    setEntries(dest / "system" / "controlDict", {k: float(v) for k, v in control.items() if v is not None})
+    props = dest / "constant" / "turbulenceProperties"
+    sub = "laminar/shearThickeningCoeffs/"
+    if model == "published":
+        setEntries(props, {sub + k: None for k in ("regularisation", "gammaXi", "ell")})
+    if model == "newtonian":
+        setEntries(props, {"laminar/laminarModel": "Stokes"})
+        if nu is not None:
+            setEntries(dest / "constant" / "transportProperties", {"nu": float(nu)})
+    if coeffs:
+        setEntries(props, {sub + k: v for k, v in coeffs.items()})
+    setEntries(dest / "system" / "decomposeParDict", {"numberOfSubdomains": int(np_), "coeffs/n": f"({int(np_)} 1 1)"})
+    return dest
+
+
+def runContraction(case, np_=1, timeout=1800):
+    """Allrun (serial) or the same steps on np_ ranks; returns (returncode, log text, seconds)."""
+    t0 = time.perf_counter()
+    if np_ > 1:
+        cmd = ("./Allclean && cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1 && "
+               "decomposePar > log.decomposePar 2>&1 && "
+               f"mpirun --allow-run-as-root --oversubscribe -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1 && "
+               "reconstructPar > log.reconstructPar 2>&1")
+    else:
+        cmd = "./Allrun"
+    r = run(cmd, case, check=False, timeout=timeout)
+    log = Path(case) / "log.pimpleFoam"
+    return r.returncode, (log.read_text() if log.exists() else ""), time.perf_counter() - t0
+
+
+def flowRate(case):
+    """(t, Q): the outlet flow rate of every step (postProcessing/flowRate)."""
+    d = np.loadtxt(Path(case) / "postProcessing" / "flowRate" / "0" / "surfaceFieldValue.dat", comments="#")
+    return d[:, 0], d[:, 1]
+
+
+def settled(t, q, window):
+    """Mean, half the peak-to-peak range and the drift (last half against first half
+    of the window, relative) of q over the last `window` of time."""
+    sel = t >= t[-1] - window
+    w, half = q[sel], np.count_nonzero(sel) // 2
+    return float(w.mean()), 0.5 * float(w.max() - w.min()), float((w[half:].mean() - w[:half].mean()) / w.mean())
+
+
+def observedOrder(q, r):
+    """Order and Richardson value from three values on meshes refined by r each."""
+    d1, d2 = q[0] - q[1], q[1] - q[2]
+    if d1 * d2 <= 0 or abs(d2) >= abs(d1):
+        return math.nan, math.nan   # not in the asymptotic range
+    p = math.log(d1 / d2) / math.log(r)
+    return p, q[2] - d2 / (r ** p - 1)

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Mesh convergence of the planar contraction (cases/contraction).
+
+    contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200]
+
+For each model (newtonian: nu 500, about the suspension's apparent viscosity;
+regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
+(n cells across, 9 n^2 cells, refined by 1.5) a copy of the tutorial runs to
+t = end at the fixed pressure drop; the outlet flow rate Q of every step is
+kept.  Over the last 50 time units: the mean, half the peak-to-peak range
+(fluctuation amplitude) and the drift; over the meshes, the observed order of
+the mean and its Richardson value.  Writes output/spatial/contraction/
+study.csv, series.csv, flowrate.png and prints the README's table.
+"""
+import argparse
+import csv
+
+import numpy as np
+
+from shearthickening.contraction import contractionCase, runContraction, flowRate, settled, observedOrder
+from shearthickening.foamcase import ROOT
+
+OUT = ROOT / "output" / "spatial" / "contraction"
+NU_NEWTONIAN = 500.0
+WINDOW = 50.0
+
+
+def illPosedCount(log):
+    """(cells ill-posed at the last check, first time the diagnostic fired)."""
+    counts = [l for l in log.splitlines() if l.startswith("shearThickening: ill-posed in")]
+    first = [l for l in log.splitlines() if "Ill-posed: the frozen-state" in l]
+    n = counts[-1].split()[3] + "/" + counts[-1].split()[5] if counts else "0"
+    t = first[0].split("at time")[1].split(":")[0].strip() if first else "-"
+    return n, t
+
+
+def runOne(model, n, dt, end):
+    case = contractionCase(OUT / f"{model}_n{n}_dt{dt:g}", n=n, model=model, deltaT=dt, endTime=end,
+                           nu=NU_NEWTONIAN if model == "newtonian" else None)
+    rc, log, sec = runContraction(case)
+    row = dict(model=model, n=n, cells=9 * n * n, dt=dt, rc=rc, seconds=round(sec, 1))
+    if rc != 0:
+        row["failure"] = next((l.strip() for l in log.splitlines() if "FATAL" in l or "jammed" in l.lower()
+                               or "diverging" in l.lower()), "exit %d" % rc)
+    t, q = flowRate(case)
+    row["tEnd"] = float(t[-1])
+    if rc == 0:
+        row["mean"], row["amplitude"], row["drift"] = settled(t, q, WINDOW)
+    row["illPosed"], row["illPosedFrom"] = illPosedCount(log)
+    print(row, flush=True)
+    return row, t, q
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("models", nargs="*", default=["newtonian", "regularised", "published"])
+    ap.add_argument("--meshes", nargs="+", type=int, default=[8, 12, 18])
+    ap.add_argument("--dt", type=float, default=0.05)
+    ap.add_argument("--end", type=float, default=200.0)
+    a = ap.parse_args()
+    OUT.mkdir(parents=True, exist_ok=True)
+    rows, series = [], {}
+    for model in a.models:
+        for n in a.meshes:
+            row, t, q = runOne(model, n, a.dt, a.end)
+            rows.append(row)
+            series[f"{model}_n{n}"] = (t, q)
+    keys = sorted({k for r in rows for k in r})
+    with open(OUT / f"study_dt{a.dt:g}.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, keys)
+        w.writeheader()
+        w.writerows(rows)
+    with open(OUT / f"series_dt{a.dt:g}.csv", "w") as f:
+        f.write("case,t,Q\n")
+        for k, (t, q) in series.items():
+            f.writelines(f"{k},{ti!r},{qi!r}\n" for ti, qi in zip(t, q))
+    r = a.meshes[1] / a.meshes[0]
+    print(f"\n| model | n = {' | '.join(map(str, a.meshes))} (cells {' / '.join(str(9 * m * m) for m in a.meshes)}) "
+          "| observed order | Richardson | amplitude (finest) | ill-posed cells (finest) |")
+    for model in a.models:
+        rs = [x for x in rows if x["model"] == model]
+        qs = [x.get("mean", np.nan) for x in rs]
+        p, rich = observedOrder(qs[-3:], r) if len(qs) >= 3 and not np.isnan(qs).any() else (np.nan, np.nan)
+        cells = " | ".join(f"{q:.6e}" if not np.isnan(q) else f"failed at t = {x['tEnd']:g}" for q, x in zip(qs, rs))
+        print(f"| {model} | {cells} | {p:.2f} | {rich:.6e} | {rs[-1].get('amplitude', np.nan):.1e} "
+              f"| {rs[-1]['illPosed']} |")
+    plot(series, a.dt)
+
+
+def plot(series, dt):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    models = sorted({k.split("_")[0] for k in series})
+    fig, axs = plt.subplots(1, len(models), figsize=(5 * len(models), 3.6), squeeze=False)
+    for ax, m in zip(axs[0], models):
+        for k, (t, q) in series.items():
+            if k.startswith(m + "_"):
+                ax.plot(t, q, lw=0.8, label=k.split("_")[1])
+        ax.set_title(m)
+        ax.set_xlabel("t")
+        ax.set_ylabel("outlet flow rate Q")
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(OUT / f"flowrate_dt{dt:g}.png", dpi=120)
+
+
+if __name__ == "__main__":
+    main()
