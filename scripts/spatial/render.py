@@ -2,11 +2,7 @@
 (ellipsoid glyphs of the tensor, coloured by nn_xy), particle stress Sigma_xy
 and velocity (arrows, coloured by |U|), side by side in one PNG.
 
-    .venv/bin/python scripts/spatial/render.py <case> <png> [title] [field]
-
-field: a scalar cell field of the case (e.g. f, xi) shown in the middle panel
-instead of Sigma_xy.  Cases much longer than wide (the contraction) get the
-three panels stacked.
+    .venv/bin/python scripts/spatial/render.py <case> <png> [title]
 
 Reads foamToVTK's internal.vtu of the latest time (export.foamToVTK runs it
 once).  The plane cases are one cell wide and periodic in x, so the strip is
@@ -70,12 +66,10 @@ def clim(a, rel=1e-3):
     return [lo, hi]
 
 
-def render(case, png, title="", tiles=None, window=None, field=None):
+def render(case, png, title="", tiles=None, window=(1500, 640)):
     t, g = loadLatest(case)
     b = g.bounds
     plane = (b[1] - b[0]) < 0.2 * (b[3] - b[2])
-    stacked = (b[1] - b[0]) > 2.5 * (b[3] - b[2])
-    window = window or ((1300, 1000) if stacked else (1500, 640))
     maxEig = float(np.max(np.linalg.eigvalsh(g.cell_data["nn"].reshape(-1, 3, 3))))
     if plane:
         w = b[1] - b[0]
@@ -95,15 +89,11 @@ def render(case, png, title="", tiles=None, window=None, field=None):
         d, k = cKDTree(c[:, :2]).query(np.c_[X.ravel(), Y.ravel()])
         onGrid = np.unique(k[d < 0.5 * sp])
         glyphs = tensorGlyphs(g.extract_cells(onGrid), 0.45 * sp / np.sqrt(maxEig))
-    if field is not None:
-        if field not in g.cell_data:
-            raise SystemExit(f"{case}: no cell field '{field}' at t = {t:g} (writeFields in the case's coefficients)")
-        g.cell_data["Sigma_xy"], sname = g.cell_data[field], field
-    elif plane:
-        g.cell_data["Sigma_xy"] = g.cell_data["Sigma"].reshape(-1, 3, 3)[:, 0, 1]
+    S = g.cell_data["Sigma"].reshape(-1, 3, 3)
+    if plane:
+        g.cell_data["Sigma_xy"] = S[:, 0, 1]
         sname = "Sigma_xy (particle, kinematic)"
     else:   # polar shear component Sigma_r-theta, ~ 1/r^2 in the steady annulus
-        S = g.cell_data["Sigma"].reshape(-1, 3, 3)
         c = g.cell_centers().points
         th = np.arctan2(c[:, 1], c[:, 0])
         er = np.c_[np.cos(th), np.sin(th), 0 * th]
@@ -113,21 +103,20 @@ def render(case, png, title="", tiles=None, window=None, field=None):
     g.cell_data["nn_xy"] = g.cell_data["nn"][:, 1]
     g.cell_data["|U|"] = np.linalg.norm(g.cell_data["U"], axis=1)
     L = max(g.bounds[1] - g.bounds[0], g.bounds[3] - g.bounds[2])
-    p = pv.Plotter(shape=(3, 1) if stacked else (1, 3), off_screen=True, window_size=window)
-    at = (lambda k: (k, 0)) if stacked else (lambda k: (0, k))
+    p = pv.Plotter(shape=(1, 3), off_screen=True, window_size=window)
     sb = dict(vertical=False, position_x=0.15, position_y=0.02, width=0.7, title_font_size=14,
               label_font_size=12, fmt="%.3g")
     # 1: microstructure
-    p.subplot(*at(0))
+    p.subplot(0, 0)
     p.add_mesh(g.outline(), color="black")
     p.add_mesh(glyphs, scalars="nn_xy", cmap="coolwarm", clim=clim(g.cell_data["nn_xy"]),
                scalar_bar_args=dict(title="nn_xy (ellipsoids: <nn>)", **sb))
-    # 2: particle shear stress (or the field asked for)
-    p.subplot(*at(1))
+    # 2: particle shear stress
+    p.subplot(0, 1)
     p.add_mesh(g, scalars="Sigma_xy", cmap="viridis", clim=clim(g.cell_data["Sigma_xy"]),
                scalar_bar_args=dict(title=sname, **sb))
     # 3: velocity
-    p.subplot(*at(2))
+    p.subplot(0, 2)
     p.add_mesh(g, scalars="|U|", cmap="plasma", opacity=0.6, scalar_bar_args=dict(title="|U|", **sb))
     c = g.cell_centers()
     c["U"] = g.cell_data["U"]
@@ -135,13 +124,13 @@ def render(case, png, title="", tiles=None, window=None, field=None):
     pick = c.extract_points(np.arange(0, c.n_points, max(1, c.n_points // 250)) if plane else onGrid)
     p.add_mesh(pick.glyph(orient="U", scale="U", factor=0.08 * L / umax), color="black")
     for k in range(3):
-        p.subplot(*at(k))
+        p.subplot(0, k)
         p.view_xy()
         p.reset_camera()
-        p.camera.zoom(2.0 if stacked else 1.0)
-        p.add_text(["nn (microstructure)", field or "particle shear stress", "velocity"][k], font_size=9,
+        p.camera.zoom(1.0)
+        p.add_text(["nn (microstructure)", "particle shear stress", "velocity"][k], font_size=9,
                    position="upper_right")
-    p.subplot(*at(0))
+    p.subplot(0, 0)
     p.add_text(f"{title}, t = {t:.4g}", font_size=9, position="upper_left")
     Path(png).parent.mkdir(parents=True, exist_ok=True)
     p.screenshot(str(png))
@@ -152,5 +141,4 @@ def render(case, png, title="", tiles=None, window=None, field=None):
 if __name__ == "__main__":
     if len(sys.argv) < 3:
         raise SystemExit(__doc__)
-    print(render(sys.argv[1], sys.argv[2], sys.argv[3] if len(sys.argv) > 3 else "",
-                 field=sys.argv[4] if len(sys.argv) > 4 else None))
+    print(render(sys.argv[1], sys.argv[2], sys.argv[3] if len(sys.argv) > 3 else ""))
