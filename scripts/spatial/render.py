@@ -3,6 +3,11 @@
 and velocity (arrows, coloured by |U|), side by side in one PNG.
 
     .venv/bin/python scripts/spatial/render.py <case> <png> [title]
+    .venv/bin/python scripts/spatial/render.py --planar <case> <png> [title] [time]
+
+--planar: a 2D case with cells in both in-plane directions (cavity,
+contraction, cylinder): nn as ellipses, f and the velocity with streamlines
+(shearthickening.render.renderPlanar; f must be in writeFields).
 
 Reads foamToVTK's internal.vtu of the latest time (export.foamToVTK runs it
 once).  The plane cases are one cell wide and periodic in x, so the strip is
@@ -139,6 +144,11 @@ def render(case, png, title="", tiles=None, window=(1500, 640)):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) > 3 and sys.argv[1] == "--planar":
+        from shearthickening.render import renderPlanar
+        a = sys.argv[2:]
+        print(renderPlanar(a[0], a[1], float(a[3]) if len(a) > 3 else None, a[2] if len(a) > 2 else ""))
+        raise SystemExit(0)
     if len(sys.argv) < 3:
         raise SystemExit(__doc__)
     print(render(sys.argv[1], sys.argv[2], sys.argv[3] if len(sys.argv) > 3 else ""))
