@@ -20,7 +20,8 @@ NN = ["nn_xx", "nn_xy", "nn_xz", "nn_yy", "nn_yz", "nn_zz"]
 def compare(foam, segs, dt, A0, p=P):
     ref = protocols.history(p, segs, A0, [int(round(d / dt)) for d, _ in segs])
     assert np.allclose(foam["time"], ref["time"], rtol=1e-12, atol=1e-12)
-    e_eta = np.max(np.abs(foam["eta_r"] - ref["eta_r"]) / np.maximum(np.abs(ref["eta_r"]), 1e-9))
+    # relative where eta_r >= 1, absolute below: an empty structure has eta_r = 0 up to round-off
+    e_eta = np.max(np.abs(foam["eta_r"] - ref["eta_r"]) / np.maximum(np.abs(ref["eta_r"]), 1.0))
     e_xi = np.max(np.abs(foam["xi"] - ref["xi"]))
     e_nn = max(np.max(np.abs(foam[c] - ref[c])) for c in NN)
     return e_eta, e_xi, e_nn

@@ -49,8 +49,8 @@ def test_exact_update_against_an_integrator():
                     t_eval=g, rtol=1e-12, atol=1e-14, jac=lambda t, x: M)
     assert np.max(np.abs(sol.y[:6].T - vec(A))) < 1e-8
     assert np.max(np.abs(sol.y[6] - xi)) < 1e-8
-    # xi_inst jumps at the reversal, the state does not
-    assert xi[0] == xi0 and xi[1] < xi0
+    # xi_inst jumps at the reversal, the state does not (xi[0] through exp(0 M): a few ulp)
+    assert xi[0] == pytest.approx(xi0, rel=1e-15) and xi[1] < xi0
 
 
 def test_two_exact_paths_agree():
