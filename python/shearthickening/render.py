@@ -84,8 +84,11 @@ def gridCells(g, n):
     return np.unique(k[d < 0.5 * sp]), sp
 
 
-def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), logU=False):
-    """Three panels (nn ellipses, f, velocity with streamlines) in one PNG; returns png."""
+def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), logU=False, seeds=None):
+    """Three panels (nn ellipses, f, velocity with streamlines) in one PNG; returns png.
+
+    seeds: points (x, y) to start streamlines from (e.g. across an inlet); by
+    default evenly spaced streamlines from the middle (closed ones too)."""
     pv = _pv()
     t, g = readPlanar(case, time)
     for k in ("nn", "U", "f"):
@@ -114,12 +117,18 @@ def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), 
     try:
         b = g.bounds
         mid = g.slice(normal="z", origin=(0, 0, 0.5 * (b[4] + b[5]))).cell_data_to_point_data()
-        # seeded at a cell centre: VTK crashes (SIGSEGV) on a seed that lies on a
-        # cell face, e.g. the middle of the contraction on 12 cells across
-        seed = tuple(mid.cell_centers().points[mid.find_closest_cell(mid.center)])
-        lines = mid.streamlines_evenly_spaced_2D(vectors="U", start_position=seed,
-                                                 separating_distance=1.5, separating_distance_ratio=0.5,
-                                                 step_length=0.3, compute_vorticity=False)
+        if seeds is not None:
+            z = np.full(len(seeds), mid.center[2])
+            src = pv.PolyData(np.c_[np.asarray(seeds, float)[:, :2], z])
+            lines = mid.streamlines_from_source(src, vectors="U", integration_direction="both")
+        else:
+            # seeded at a cell centre: VTK crashes (SIGSEGV) on a seed on a cell face
+            # (the middle of the contraction on 12 cells across; other seeds there too:
+            # the contraction passes seeds)
+            seed = tuple(mid.cell_centers().points[mid.find_closest_cell(mid.center)])
+            lines = mid.streamlines_evenly_spaced_2D(vectors="U", start_position=seed,
+                                                     separating_distance=1.5, separating_distance_ratio=0.5,
+                                                     step_length=0.3, compute_vorticity=False)
         if lines.n_points:   # drawn just in front of the cells' front face
             lines.points[:, 2] = b[5] + 1e-3 * (b[5] - b[4])
             p.add_mesh(lines, color="white", line_width=1.5)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Mesh convergence of the planar contraction (cases/contraction).
 
-    contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200]
+    contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200] [--reuse]
 
 For each model (newtonian: nu 500, about the suspension's apparent viscosity;
 regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
@@ -10,7 +10,8 @@ t = end at the fixed pressure drop; the outlet flow rate Q of every step is
 kept.  Over the last 50 time units: the mean, half the peak-to-peak range
 (fluctuation amplitude) and the drift; over the meshes, the observed order of
 the mean and its Richardson value.  Writes output/spatial/contraction/
-study.csv, series.csv, flowrate.png and prints the README's table.
+study_<models>_n<meshes>_dt<dt>.csv, series_....csv, flowrate_....png and prints
+the README's table.
 """
 import argparse
 import csv
@@ -34,10 +35,14 @@ def illPosedCount(log):
     return n, t
 
 
-def runOne(model, n, dt, end):
-    case = contractionCase(OUT / f"{model}_n{n}_dt{dt:g}", n=n, model=model, deltaT=dt, endTime=end,
-                           nu=NU_NEWTONIAN if model == "newtonian" else None)
-    rc, log, sec = runContraction(case)
+def runOne(model, n, dt, end, reuse=False):
+    case = OUT / f"{model}_n{n}_dt{dt:g}"
+    if reuse and (case / "log.pimpleFoam").exists() and flowRate(case)[0][-1] > end - 0.5 * dt:
+        rc, log, sec = 0, (case / "log.pimpleFoam").read_text(), float("nan")   # finished earlier
+    else:
+        case = contractionCase(case, n=n, model=model, deltaT=dt, endTime=end,
+                               nu=NU_NEWTONIAN if model == "newtonian" else None)
+        rc, log, sec = runContraction(case)
     row = dict(model=model, n=n, cells=9 * n * n, dt=dt, rc=rc, seconds=round(sec, 1))
     if rc != 0:
         row["failure"] = next((l.strip() for l in log.splitlines() if "FATAL" in l or "jammed" in l.lower()
@@ -57,24 +62,26 @@ def main():
     ap.add_argument("--meshes", nargs="+", type=int, default=[8, 12, 18])
     ap.add_argument("--dt", type=float, default=0.05)
     ap.add_argument("--end", type=float, default=200.0)
+    ap.add_argument("--reuse", action="store_true", help="read runs already finished to this end time or later")
     a = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     rows, series = [], {}
     for model in a.models:
         for n in a.meshes:
-            row, t, q = runOne(model, n, a.dt, a.end)
+            row, t, q = runOne(model, n, a.dt, a.end, a.reuse)
             rows.append(row)
             series[f"{model}_n{n}"] = (t, q)
     keys = sorted({k for r in rows for k in r})
-    with open(OUT / f"study_dt{a.dt:g}.csv", "w", newline="") as f:
+    tag = f"{'_'.join(a.models)}_n{'_'.join(map(str, a.meshes))}_dt{a.dt:g}"
+    with open(OUT / f"study_{tag}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, keys)
         w.writeheader()
         w.writerows(rows)
-    with open(OUT / f"series_dt{a.dt:g}.csv", "w") as f:
+    with open(OUT / f"series_{tag}.csv", "w") as f:
         f.write("case,t,Q\n")
         for k, (t, q) in series.items():
             f.writelines(f"{k},{ti!r},{qi!r}\n" for ti, qi in zip(t, q))
-    r = a.meshes[1] / a.meshes[0]
+    r = a.meshes[1] / a.meshes[0] if len(a.meshes) > 1 else float("nan")
     print(f"\n| model | n = {' | '.join(map(str, a.meshes))} (cells {' / '.join(str(9 * m * m) for m in a.meshes)}) "
           "| observed order | Richardson | amplitude (finest) | ill-posed cells (finest) |")
     for model in a.models:
@@ -84,10 +91,10 @@ def main():
         cells = " | ".join(f"{q:.6e}" if not np.isnan(q) else f"failed at t = {x['tEnd']:g}" for q, x in zip(qs, rs))
         print(f"| {model} | {cells} | {p:.2f} | {rich:.6e} | {rs[-1].get('amplitude', np.nan):.1e} "
               f"| {rs[-1]['illPosed']} |")
-    plot(series, a.dt)
+    plot(series, tag)
 
 
-def plot(series, dt):
+def plot(series, tag):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -102,7 +109,7 @@ def plot(series, dt):
         ax.set_ylabel("outlet flow rate Q")
         ax.legend()
     fig.tight_layout()
-    fig.savefig(OUT / f"flowrate_dt{dt:g}.png", dpi=120)
+    fig.savefig(OUT / f"flowrate_{tag}.png", dpi=120)
 
 
 if __name__ == "__main__":
