@@ -16,22 +16,29 @@ import pytest
 from shearthickening.contraction import contractionCase, runContraction, flowRate, settled, observedOrder
 
 
-def test_contraction_regularised_settles_and_two_ranks_equal_serial(tmp_path):
-    runs = {}
+def test_contraction_regularised_settles(tmp_path):
+    case = contractionCase(tmp_path / "c", n=4, endTime=100)
+    rc, log, _ = runContraction(case)
+    assert rc == 0, log[-3000:]
+    assert "Ill-posed" not in log and "ill-posed in" not in log   # the regularised model is well-posed
+    mean, amplitude, drift = settled(*flowRate(case), 30.0)
+    # steady: the start-up oscillation has decayed below 5e-4 of Q by t = 70
+    # on this mesh (and on 12 to 27 cells across by t = 150); a growing or
+    # sustained mode (8 cells across: 7.9e-3) fails
+    assert amplitude / mean < 1e-3 and abs(drift) < 1e-4, (amplitude / mean, drift)
+
+
+def test_contraction_two_ranks_equal_serial(tmp_path):
+    q = []
     for np_ in (1, 2):
-        case = contractionCase(tmp_path / f"np{np_}", n=4, endTime=150, np_=np_)
+        case = contractionCase(tmp_path / f"np{np_}", n=4, endTime=5, np_=np_)
         rc, log, _ = runContraction(case, np_=np_)
         assert rc == 0, log[-3000:]
-        assert "Ill-posed" not in log and "ill-posed in" not in log   # the regularised model is well-posed
-        runs[np_] = flowRate(case)
-    t, q = runs[1]
-    mean, amplitude, drift = settled(t, q, 50.0)
-    # steady: on the study's meshes the decaying oscillation is below 1e-4 of
-    # Q after t = 100; a growing mode (or none settling) would fail
-    assert amplitude / mean < 1e-3 and abs(drift) < 1e-4, (amplitude / mean, drift)
-    # the decomposition changes only the linear solvers' preconditioning
-    # (tolerances 1e-10 and 1e-12), far below the mesh error
-    assert abs(runs[2][1][-1] - q[-1]) / q[-1] < 1e-8
+        q.append(flowRate(case)[1])
+    # split along the flow (plain processor faces); the decomposition changes
+    # only the linear solvers' preconditioning (tolerances 1e-10 and 1e-12)
+    assert len(q[0]) == len(q[1]) == 100
+    assert max(abs(q[1] - q[0]) / abs(q[0])) < 1e-8
 
 
 def test_contraction_published_model_is_flagged(tmp_path):
@@ -46,13 +53,14 @@ def test_contraction_published_model_is_flagged(tmp_path):
 
 def test_contraction_newtonian_second_order(tmp_path):
     # Stokes flow of nu = 500 (the suspension's apparent viscosity); the
-    # pseudo-transient SIMPLEC iteration has converged to 1e-9 by t = 60
+    # pseudo-transient SIMPLEC iteration has converged to 1e-9 by t = 100 on
+    # these meshes (it slows on finer ones: 18 cells across need t = 150)
     q = []
-    for n in (4, 8, 16):
-        case = contractionCase(tmp_path / f"n{n}", n=n, model="newtonian", nu=500.0, endTime=60)
+    for n in (4, 6, 9):
+        case = contractionCase(tmp_path / f"n{n}", n=n, model="newtonian", nu=500.0, endTime=100)
         rc, log, _ = runContraction(case)
         assert rc == 0, log[-3000:]
         q.append(flowRate(case)[1][-1])
-    p, rich = observedOrder(q, 2.0)
+    p, rich = observedOrder(q, 1.5)
     assert 1.8 < p < 2.3, (q, p)
     assert math.isfinite(rich)

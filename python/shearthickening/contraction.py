@@ -31,7 +31,8 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
     dest = copyCase(CASES / "contraction", dest)
     n = int(n)
     setEntries(dest / "system" / "blockMeshDict", {"n": n, "nUp": 3 * n, "nCon": 2 * n, "nDown": 4 * n})
-    control = {"deltaT": deltaT, "endTime": endTime}
+    # four written times (reconstructPar needs one)
+    control = {"deltaT": deltaT, "endTime": endTime, "writeInterval": None if endTime is None else endTime / 4}
     setEntries(dest / "system" / "controlDict", {k: float(v) for k, v in control.items() if v is not None})
     props = dest / "constant" / "turbulenceProperties"
     sub = "laminar/shearThickeningCoeffs/"
