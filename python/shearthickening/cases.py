@@ -23,7 +23,8 @@ from .foamcase import (CASES, copyCase, setEntries, coeffsEntries, symmStr, run,
                        writeInternalField, cellCentres, latestTime)
 
 COMMON = dict(phi=0.56, jamming="stop", chiMax=1e4, integration="exact", advection="on",
-              stabilisation=1, gradient="fluxConsistent", stencil="wide", model="shearThickening", nu=1.0,
+              stabilisation=1, gradient="fluxConsistent", stencil="wide", wallGradient="linear",
+              model="shearThickening", nu=1.0,
               nn0="steady", writes=1, ddt="Euler", np=1, nOuter=1, outerTol=1e-9)
 
 DEFAULTS = {
@@ -81,7 +82,9 @@ def commonEntries(s, endTime, deltaT, start=0.0):
     """{file: {entry: value}} that every spatial tutorial shares."""
     coeffs = dict(phi=s["phi"], jamming=s["jamming"], integration=s["integration"], advection=s["advection"],
                   stabilisation=float(s["stabilisation"]), velocityGradient=s["gradient"],
-                  stabilisationStencil=s["stencil"])
+                  stabilisationStencil=s["stencil"],
+                  # absent from the tutorials: linear is the library's default
+                  wallGradient=None if s["wallGradient"] == "linear" else s["wallGradient"])
     coeffs["chiMax"] = float(s["chiMax"]) if s["jamming"] == "limit" else None
     # runTime writeControl counts from the start time of the run (stage 2 of a flip)
     return {"system/controlDict": {"endTime": float(endTime), "deltaT": float(deltaT),

@@ -1,13 +1,18 @@
 #!/usr/bin/env python3
 """Pipe flow (cases/pipe) against the inversion of the flow curve.
 
-    pipe_check.py [study]      G = 5..30 on 10..80 radial cells, flow-rate
-                               error and its order, |U_r|, xi on the axis
+    pipe_check.py [study] [quadratic|linear]
+                               G = 5..30 on 10..80 radial cells, flow-rate
+                               error and its order, |U_r|, xi on the axis;
+                               the wall gradient of the tutorial (quadratic)
+                               or OpenFOAM's one-sided one (linear)
     pipe_check.py transient    start-up and reversal: library and the 1D
                                reference (shearthickening.radial) on 3 meshes
     pipe_check.py grading      10 cells graded towards the wall (expansion
                                ratio 1 to 0.05): flow-rate error for G = 5..30,
-                               and 10..80 cells at the ratio 0.25
+                               and 10..80 cells at the ratio 0.25, with the
+                               one-sided wall gradient (what grading was
+                               tried against before wallGradient quadratic)
 
 A copy of the tutorial gets its radial cell count, body force G, time step
 and end time set in its dictionaries (shearthickening.cases.pipeCase), runs, and is compared with
@@ -25,12 +30,14 @@ from shearthickening.foamcase import ROOT, readSeries
 from shearthickening.radial import pipeTransient
 
 
-def study(out=ROOT / "output" / "spatial" / "pipe", grading=1.0):
+def study(out=ROOT / "output" / "spatial" / "pipe", grading=1.0, wallGradient="quadratic"):
+    out = Path(out) / wallGradient
     out.mkdir(parents=True, exist_ok=True)
+    print(f"wallGradient {wallGradient}, grading {grading:g}")
     rows = []
     for G in (5.0, 10.0, 15.0, 20.0, 25.0, 30.0):
         for n in (10, 20, 40, 80):
-            case = pipeCase(out / f"G{G:g}_n{n}", G=G, n=n, grading=grading)
+            case = pipeCase(out / f"G{G:g}_n{n}", G=G, n=n, grading=grading, wallGradient=wallGradient)
             rc, log, sec = runPipe(case, check=False)
             if rc != 0:
                 msg = [l for l in log.splitlines() if "jammed" in l or "FATAL" in l]
@@ -44,7 +51,8 @@ def study(out=ROOT / "output" / "spatial" / "pipe", grading=1.0):
     rows = np.array(rows)
     for G in np.unique(rows[:, 0]):
         e = rows[rows[:, 0] == G, 2]
-        print(f"G {G:g}: observed orders " + " ".join(f"{np.log2(a / b):.2f}" for a, b in zip(e[:-1], e[1:])))
+        print(f"G {G:g}: errQ " + " ".join(f"{a:.2e}" for a in e) + (" (all within 1e-3)" if np.all(e < 1e-3) else "")
+              + ", observed orders " + " ".join(f"{np.log2(a / b):.2f}" for a, b in zip(e[:-1], e[1:])))
     np.savetxt(out / "pipe_study.csv", rows, delimiter=",", header="G,n,errQ,errU,Ur_over_Ubar,xiAxis",
                comments="")
 
@@ -58,12 +66,12 @@ def gradingStudy(out=ROOT / "output" / "spatial" / "pipeGrading"):
     for g in (1.0, 0.5, 0.25, 0.15, 0.1, 0.05):
         errs = []
         for G in Gs:
-            case = pipeCase(Path(out) / f"g{g:g}_G{G:g}", G=G, n=10, grading=g)
+            case = pipeCase(Path(out) / f"g{g:g}_G{G:g}", G=G, n=10, grading=g, wallGradient="linear")
             runPipe(case)
             c = compare(case, G)
             errs.append(c["Ubar"] / c["UbarRef"] - 1)
         print(f"{g:<7g} " + " ".join(f"{e:+.2e} " for e in errs), flush=True)
-    study(Path(out) / "g0.25", grading=0.25)
+    study(Path(out) / "g0.25", grading=0.25, wallGradient="linear")
 
 
 def transientStudy(out=ROOT / "output" / "spatial" / "pipeTransient", G=10.0):
@@ -86,4 +94,8 @@ def transientStudy(out=ROOT / "output" / "spatial" / "pipeTransient", G=10.0):
 
 
 if __name__ == "__main__":
-    {"study": study, "transient": transientStudy, "grading": gradingStudy}[sys.argv[1] if len(sys.argv) > 1 else "study"]()
+    mode, args = (sys.argv[1] if len(sys.argv) > 1 else "study"), sys.argv[2:]
+    if mode == "study":
+        study(wallGradient=args[0] if args else "quadratic")
+    else:
+        {"transient": transientStudy, "grading": gradingStudy}[mode]()

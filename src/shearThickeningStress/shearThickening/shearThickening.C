@@ -23,6 +23,7 @@
 #include "shearThickeningInitial.C"
 #include "shearThickeningChecks.C"
 #include "shearThickeningVelocityGradient.C"
+#include "shearThickeningWallGradient.C"
 #include "shearThickeningUpdate.C"
 #include "shearThickeningCoupling.C"
 #include "shearThickeningWellPosedness.C"
@@ -61,6 +62,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     tangent_(tangentType::consistent),
     gradient_(velocityGradientType::fluxConsistent),
     stencil_(stabilisationStencil::wide),
+    wallGradient_(wallGradientType::linear),
     implicitMaxStrainStep_(0.02),
     planar_(planarMode::automatic),
     friction_(frictionModel::pressure),
@@ -195,6 +197,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " tangent " << tangentTypeNames[tangent_]
             << " velocityGradient " << velocityGradientTypeNames[gradient_]
             << " stabilisationStencil " << stabilisationStencilNames[stencil_]
+            << " wallGradient " << wallGradientTypeNames[wallGradient_]
             << " planar " << planarModeNames[planar_]
             << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
             << " friction " << frictionModelNames[friction_]
@@ -205,6 +208,18 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " illPosed " << illPosedPolicyNames[illPosed_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
+        if (wallGradient_ == wallGradientType::quadratic)
+        {
+            const wordList walls(quadraticWallPatches());
+            if (walls.empty())
+            {
+                WarningInFunction
+                    << "wallGradient quadratic: no wall patch fixes U,"
+                    << " so it applies nowhere" << endl;
+            }
+            Info<< "    shearThickening: wallGradient quadratic on "
+                << walls << endl;
+        }
     }
 }
 

@@ -30,6 +30,7 @@ Description
       shearThickeningInitial.C           initialNN, checks of the start state
       shearThickeningChecks.C            checks of deltaT, nu and L per step
       shearThickeningVelocityGradient.C  velocityGradient()
+      shearThickeningWallGradient.C      wallGradient quadratic
       shearThickeningUpdate.C            steps 1 and 3 of correct()
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
 
@@ -100,6 +101,9 @@ Usage (constant/turbulenceProperties)
             tangent     consistent;  // consistent | frozen (optional)
             velocityGradient fluxConsistent; // | cellCentred (optional)
             stabilisationStencil wide;       // | compact (optional)
+            wallGradient linear; // | quadratic: dU/dn on walls fixing U,
+                                 // one-sided (first order at the face) or
+                                 // through two cells (second order)
             steadyState auto;    // auto | yes | no: steady path, nn at
                                  // its local steady state each iteration
                                  // (auto: when ddt(U) is steadyState)
@@ -165,6 +169,7 @@ public:
     enum class tangentType { frozen, consistent };
     enum class velocityGradientType { fluxConsistent, cellCentred };
     enum class stabilisationStencil { wide, compact };
+    enum class wallGradientType { linear, quadratic };
     enum class planarMode { automatic, yes, no };
     enum class frictionModel { pressure, fixed };
     enum class steadyMode { automatic, yes, no };
@@ -177,6 +182,7 @@ public:
     static const Enum<tangentType> tangentTypeNames;
     static const Enum<velocityGradientType> velocityGradientTypeNames;
     static const Enum<stabilisationStencil> stabilisationStencilNames;
+    static const Enum<wallGradientType> wallGradientTypeNames;
     static const Enum<planarMode> planarModeNames;
     static const Enum<frictionModel> frictionModelNames;
     static const Enum<steadyMode> steadyModeNames;
@@ -196,6 +202,7 @@ protected:
     tangentType tangent_;   // nn frozen in nu_d, or its response over dt
     velocityGradientType gradient_;  // L seen by the model
     stabilisationStencil stencil_;   // explicit side of the nuStab pair
+    wallGradientType wallGradient_;  // dU/dn on walls: one-sided or quadratic
     scalar implicitMaxStrainStep_;   // bound on beta*gammaDot*dt (implicit)
     planarMode planar_;              // 2x2 split of E on 2D meshes
     frictionModel friction_;         // self-consistent or fixed f
@@ -300,6 +307,39 @@ protected:
 
     // grad U for the model (transpose of L): fluxConsistent or cellCentred
     tmp<volTensorField> velocityGradient() const;
+
+    // wallGradient quadratic applies on this patch (a wall fixing U)
+    bool quadraticWall(const label patchi) const;
+
+    // Quadratic minus linear snGrad(U) on patch patchi (zero where
+    // quadraticWall is false); extraCoeff: the quadratic's coefficient of
+    // -u_P minus the linear one's, per face
+    tmp<vectorField> wallSnGradCorrection
+    (
+        const label patchi,
+        scalarField* extraCoeff = nullptr
+    ) const;
+
+    // Add n (quadratic - linear) to the wall values of a gradient whose
+    // wall-normal part is the linear snGrad (tangentialOnly: that part of it)
+    void correctWallGradient
+    (
+        volTensorField& gradU,
+        const bool tangentialOnly
+    ) const;
+
+    // Minus the (quadratic - linear) wall flux of laplacian(gamma +
+    // gammaStab, U), surface-integrated: its u_P part implicit and lagged,
+    // so it is the quadratic flux's at convergence
+    tmp<fvVectorMatrix> wallGradientCorrection
+    (
+        const volScalarField& gamma,
+        const surfaceScalarField& gammaStab,
+        const volVectorField& U
+    ) const;
+
+    // Names of the patches quadraticWall applies on
+    wordList quadraticWallPatches() const;
 
     // Explicit side of the stabilisation pair, div(nuPf grad U)
     tmp<volVectorField> stabilisationExplicit

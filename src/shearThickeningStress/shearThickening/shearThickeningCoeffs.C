@@ -54,6 +54,14 @@ shearThickening<BasicTurbulenceModel>::stabilisationStencilNames
 });
 
 template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::wallGradientType>
+shearThickening<BasicTurbulenceModel>::wallGradientTypeNames
+({
+    { wallGradientType::linear, "linear" },
+    { wallGradientType::quadratic, "quadratic" },
+});
+
+template<class BasicTurbulenceModel>
 const Enum<typename shearThickening<BasicTurbulenceModel>::planarMode>
 shearThickening<BasicTurbulenceModel>::planarModeNames
 ({
@@ -313,6 +321,10 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     (
         "stabilisationStencil", stabilisationStencilNames,
         stabilisationStencil::wide
+    );
+    wallGradient_ = d.choice
+    (
+        "wallGradient", wallGradientTypeNames, wallGradientType::linear
     );
     implicitMaxStrainStep_ = d.get
     (

@@ -2,7 +2,9 @@
     shearThickening: momentum coupling.  R() and devRhoReff() (OpenFOAM's
     sign: minus the physical stress), and divDevRhoReff(): the particle
     stress explicit plus the stabilisation pair, nuStab implicit on one side
-    and explicit on the other (updateStabFlux, stabilisationExplicit)
+    and explicit on the other (updateStabFlux, stabilisationExplicit);
+    with wallGradient quadratic the wall faces of all of them take the
+    quadratic gradient (shearThickeningWallGradient.C)
     Included by shearThickening.C (template class).
 \*---------------------------------------------------------------------------*/
 
@@ -34,6 +36,12 @@ template<class BasicTurbulenceModel>
 tmp<volSymmTensorField>
 shearThickening<BasicTurbulenceModel>::devRhoReff() const
 {
+    // the solvent's wall stress with the wall gradient of the momentum flux
+    tmp<volTensorField> tgradU(fvc::grad(this->U_));
+    if (wallGradient_ == wallGradientType::quadratic)
+    {
+        correctWallGradient(tgradU.ref(), false);
+    }
     return tmp<volSymmTensorField>
     (
         new volSymmTensorField
@@ -47,7 +55,7 @@ shearThickening<BasicTurbulenceModel>::devRhoReff() const
             this->alpha_*this->rho_
            *(
               - dev(Sigma_)
-              - this->nu()*dev(twoSymm(fvc::grad(this->U_)))
+              - this->nu()*dev(twoSymm(tgradU))
             )
         )
     );
@@ -65,6 +73,16 @@ void shearThickening<BasicTurbulenceModel>::updateStabFlux
     if (stencil_ == stabilisationStencil::compact)
     {
         stabFlux_ = mesh.magSf()*fvc::snGrad(U);
+        surfaceVectorField::Boundary& bf = stabFlux_.boundaryFieldRef();
+        forAll(bf, patchi)
+        {
+            if (quadraticWall(patchi))
+            {
+                bf[patchi] +=
+                    mesh.magSf().boundaryField()[patchi]
+                   *wallSnGradCorrection(patchi);
+            }
+        }
     }
     else
     {
@@ -81,6 +99,12 @@ void shearThickening<BasicTurbulenceModel>::updateStabFlux
             if (!Up.coupled() && !Up.empty())
             {
                 bf[patchi] = mesh.magSf().boundaryField()[patchi]*Up.snGrad();
+                if (quadraticWall(patchi))
+                {
+                    bf[patchi] +=
+                        mesh.magSf().boundaryField()[patchi]
+                       *wallSnGradCorrection(patchi);
+                }
             }
         }
     }
@@ -120,7 +144,7 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
     (
         stabilisation_*fvc::interpolate(this->alpha_*this->rho_*nuStab_)
     );
-    return
+    tmp<fvVectorMatrix> tEqn
     (
       - fvc::div(this->alpha_*this->rho_*dev(Sigma_), "div(Sigma)")
       - fvc::div((this->alpha_*this->rho_*this->nuEff())*dev2(T(fvc::grad(U))))
@@ -128,6 +152,13 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
       - fvm::laplacian(nuPf, U)
       + stabilisationExplicit(nuPf, U)
     );
+    if (wallGradient_ == wallGradientType::quadratic)
+    {
+        // both laplacians' wall flux the quadratic one at convergence
+        tEqn.ref() +=
+            wallGradientCorrection(this->alpha_*this->rho_*this->nuEff(), nuPf, U);
+    }
+    return tEqn;
 }
 
 
@@ -143,7 +174,7 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff
     (
         stabilisation_*fvc::interpolate(this->alpha_*rho*nuStab_)
     );
-    return
+    tmp<fvVectorMatrix> tEqn
     (
       - fvc::div(this->alpha_*rho*dev(Sigma_), "div(Sigma)")
       - fvc::div((this->alpha_*rho*this->nuEff())*dev2(T(fvc::grad(U))))
@@ -151,6 +182,13 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff
       - fvm::laplacian(nuPf, U)
       + stabilisationExplicit(nuPf, U)
     );
+    if (wallGradient_ == wallGradientType::quadratic)
+    {
+        // both laplacians' wall flux the quadratic one at convergence
+        tEqn.ref() +=
+            wallGradientCorrection(this->alpha_*rho*this->nuEff(), nuPf, U);
+    }
+    return tEqn;
 }
 
 } // End namespace laminarModels

@@ -18,7 +18,12 @@ shearThickening<BasicTurbulenceModel>::velocityGradient() const
     const volVectorField& U = this->U_;
     if (gradient_ == velocityGradientType::cellCentred)
     {
-        return fvc::grad(U);
+        tmp<volTensorField> tgrad(fvc::grad(U));
+        if (wallGradient_ == wallGradientType::quadratic)
+        {
+            correctWallGradient(tgrad.ref(), false);
+        }
+        return tgrad;
     }
 
     // Face velocity: tangential part interpolated, normal part from phi
@@ -73,6 +78,10 @@ shearThickening<BasicTurbulenceModel>::velocityGradient() const
         vectorField corr(Up.snGrad() - (n & gbf[patchi]));
         corr -= n*(n & corr);
         gbf[patchi] += n*corr;
+    }
+    if (wallGradient_ == wallGradientType::quadratic)
+    {
+        correctWallGradient(grad, true);
     }
     return tgrad;
 }
