@@ -6,22 +6,24 @@ Before the flux-consistent wedge-face velocity (wedgeFluxVelocity.H) the
 spurious cell-centred U_r became a hoop strain in the prism cells on the
 axis and the run shear-jammed there for G >= 5 within a few steps.  Measured
 since (scripts/spatial/pipe_check.py study): every G = 5..30 on 10..80 cells
-runs, the axis cell keeps the steady xi = 0.7621 of simple shear, and the
-flow-rate error is the mesh's, second order (G = 30: 2.45e-3, 6.1e-4,
-1.5e-4, 3.8e-5 at 10, 20, 40, 80 cells; G = 10: 4.5e-4, 1.2e-4, 3.1e-5,
-7.7e-6).  Tolerances: 1.5 times those at the mesh of the test.
+runs and the axis cell keeps the steady xi = 0.7621 of simple shear.  With
+OpenFOAM's one-sided wall gradient (wallGradient linear) the flow-rate error
+is second order but 2.45e-3, 6.1e-4, 1.5e-4, 3.8e-5 at G = 30 on 10, 20, 40,
+80 cells: the wall cell's velocity is off by u'' d^2/8.  The tutorial uses
+wallGradient quadratic: G = 30 7.5e-5, 1.1e-5, 1.8e-6, ... ; G = 10 4.2e-4,
+1.0e-4, 2.5e-5, 6.3e-6.  Tolerances: 1.5 times those at the mesh of the test.
 """
 import numpy as np
 import pytest
 
 from shearthickening import casecheck
 from shearthickening.cases import pipeCase, runPipe
-from shearthickening.foamcase import latestTime, readField
+from shearthickening.foamcase import latestTime, readField, run, setEntries
 
 XI_STEADY = 0.7621  # steady simple shear at phi 0.56, beta 50 (rate independent)
 
 
-@pytest.mark.parametrize("G, n, tolQ", [(10.0, 10, 7e-4), (30.0, 20, 9e-4)])
+@pytest.mark.parametrize("G, n, tolQ", [(10.0, 10, 6.3e-4), (30.0, 20, 1.6e-5)])
 def test_pipe_steady_flow_rate_and_axis(tmp_path, G, n, tolQ):
     case = pipeCase(tmp_path / "c", G=G, n=n)
     runPipe(case)
@@ -32,6 +34,58 @@ def test_pipe_steady_flow_rate_and_axis(tmp_path, G, n, tolQ):
     # every cell, the axis one included, at the steady fabric of simple shear
     # (rate independent): no hoop strain anywhere
     assert np.max(np.abs(xi - XI_STEADY)) < 5e-4, xi
+
+
+def test_pipe_wall_gradient_on_ten_cells(tmp_path):
+    # G = 30 on 10 cells: the one-sided wall gradient misses 1e-3 (2.45e-3
+    # measured), the quadratic one of the tutorial meets it (7.5e-5)
+    errs = {}
+    for wg in ("linear", "quadratic"):
+        case = pipeCase(tmp_path / wg, G=30.0, n=10, wallGradient=wg)
+        runPipe(case)
+        c = casecheck.pipe(case, 30.0)
+        assert c["drift"] < 1e-9
+        errs[wg] = c["errQ"]
+    assert errs["quadratic"] < 1.2e-4, errs
+    assert errs["linear"] > 2e-3, errs
+
+
+def test_pipe_wall_gradient_across_processors(tmp_path):
+    # the wall cell alone on rank 1, so the quadratic wall gradient takes its
+    # second cell from the processor patch: equal to serial, as in the test below
+    s = pipeCase(tmp_path / "s", G=30.0, n=10)
+    p = pipeCase(tmp_path / "p", G=30.0, n=10, np_=2)
+    setEntries(p / "system" / "decomposeParDict", {"method": "manual", "coeffs/dataFile": "cellDecomposition"})
+    (p / "constant" / "cellDecomposition").write_text(
+        "FoamFile { version 2.0; format ascii; class labelList; object cellDecomposition; }\n"
+        "10 (0 0 0 0 0 0 0 0 0 1)\n")
+    runPipe(s)
+    runPipe(p, np_=2)
+    assert "wallGradient quadratic" in (p / "log.pimpleFoam").read_text()
+    us = readField(s / latestTime(s) / "U")[:, 2]
+    up = readField(p / latestTime(p) / "U")[:, 2]
+    assert np.max(np.abs(us - up)) / us.max() < 1e-8
+
+
+def test_pipe_wall_gradient_restart_is_exact(tmp_path):
+    # mid start-up (G = 30, 10 cells): 20 steps, or 10 then a restart for 10
+    a = pipeCase(tmp_path / "a", G=30.0, n=10, t1=0.0032)
+    runPipe(a)
+    b = pipeCase(tmp_path / "b", G=30.0, n=10, t1=0.0032)
+    setEntries(b / "system" / "controlDict", {"endTime": 0.0016, "writeInterval": 0.0016})
+    runPipe(b)
+    setEntries(b / "system" / "controlDict", {"endTime": 0.0032})
+    run("pimpleFoam > log.pimpleFoam.2 2>&1", b)
+    for f in ("U", "nn", "Pi"):
+        assert (a / "0.0032" / f).read_text() == (b / "0.0032" / f).read_text(), f
+
+
+def test_pipe_wall_gradient_needs_a_second_cell(tmp_path):
+    # one radial cell: the wall cell is the prism on the axis, no face opposite the wall
+    case = pipeCase(tmp_path / "c", G=10.0, n=1, t1=1.6e-4)
+    rc, log, _ = runPipe(case, check=False)
+    assert rc != 0
+    assert "wallGradient quadratic: cell 0" in log and "no face opposite the wall face" in log, log[-2000:]
 
 
 def test_pipe_parallel_matches_serial(tmp_path):

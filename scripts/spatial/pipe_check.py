@@ -47,13 +47,16 @@ def study(out=ROOT / "output" / "spatial" / "pipe", grading=1.0, wallGradient="q
             c = compare(case, G)
             print(f"G {G:4g} n {n:3d}: errQ {c['errQ']:.2e}  profile {c['errU']:.2e}  |U_r|/Ubar {c['Ur']:.1e}"
                   f"  xi(axis) {c['xiAxis']:.4f}  drift {c['drift']:.1e}  {sec:.1f} s", flush=True)
-            rows.append((G, n, c["errQ"], c["errU"], c["Ur"], c["xiAxis"]))
+            rows.append((G, n, c["Ubar"] / c["UbarRef"] - 1, c["errU"], c["Ur"], c["xiAxis"]))
     rows = np.array(rows)
     for G in np.unique(rows[:, 0]):
         e = rows[rows[:, 0] == G, 2]
-        print(f"G {G:g}: errQ " + " ".join(f"{a:.2e}" for a in e) + (" (all within 1e-3)" if np.all(e < 1e-3) else "")
-              + ", observed orders " + " ".join(f"{np.log2(a / b):.2f}" for a, b in zip(e[:-1], e[1:])))
-    np.savetxt(out / "pipe_study.csv", rows, delimiter=",", header="G,n,errQ,errU,Ur_over_Ubar,xiAxis",
+        # orders where the signed error keeps its sign (where it changes, the
+        # leading term's coefficient is near zero and the order says nothing)
+        print(f"G {G:g}: signed errQ " + " ".join(f"{a:+.2e}" for a in e)
+              + (" (all within 1e-3)" if np.all(np.abs(e) < 1e-3) else "") + ", observed orders "
+              + " ".join(f"{np.log2(a / b):.2f}" if a * b > 0 else "(sign change)" for a, b in zip(e[:-1], e[1:])))
+    np.savetxt(out / "pipe_study.csv", rows, delimiter=",", header="G,n,errQ_signed,errU,Ur_over_Ubar,xiAxis",
                comments="")
 
 

@@ -157,6 +157,24 @@ class coeffReader;
 namespace laminarModels
 {
 
+// One wall face's second point for wallGradient quadratic: across the
+// internal face `face` (patch -1), or face patchFace of patch `patch`
+// (coupled: the neighbour cell; else that face); u2 its velocity
+struct wallGradientStencil
+{
+    label face;
+    label patch;
+    label patchFace;
+    vector u2;
+    scalar cw, cP, c2;
+};
+
+} // End namespace laminarModels
+
+
+namespace laminarModels
+{
+
 template<class BasicTurbulenceModel>
 class shearThickening
 :
@@ -311,14 +329,13 @@ protected:
     // wallGradient quadratic applies on this patch (a wall fixing U)
     bool quadraticWall(const label patchi) const;
 
+    // Per wall face of patchi: the second point and the weights of the
+    // parabola's outward gradient, cw u_w - cP u_P + c2 u_2
+    List<wallGradientStencil> wallStencils(const label patchi) const;
+
     // Quadratic minus linear snGrad(U) on patch patchi (zero where
-    // quadraticWall is false); extraCoeff: the quadratic's coefficient of
-    // -u_P minus the linear one's, per face
-    tmp<vectorField> wallSnGradCorrection
-    (
-        const label patchi,
-        scalarField* extraCoeff = nullptr
-    ) const;
+    // quadraticWall is false)
+    tmp<vectorField> wallSnGradCorrection(const label patchi) const;
 
     // Add n (quadratic - linear) to the wall values of a gradient whose
     // wall-normal part is the linear snGrad (tangentialOnly: that part of it)
@@ -329,8 +346,7 @@ protected:
     ) const;
 
     // Minus the (quadratic - linear) wall flux of laplacian(gamma +
-    // gammaStab, U), surface-integrated: its u_P part implicit and lagged,
-    // so it is the quadratic flux's at convergence
+    // gammaStab, U), implicit
     tmp<fvVectorMatrix> wallGradientCorrection
     (
         const volScalarField& gamma,

@@ -51,30 +51,14 @@ bool shearThickening<BasicTurbulenceModel>::quadraticWall
 
 
 template<class BasicTurbulenceModel>
-tmp<vectorField>
-shearThickening<BasicTurbulenceModel>::wallSnGradCorrection
-(
-    const label patchi,
-    scalarField* extraCoeff
-) const
+List<wallGradientStencil>
+shearThickening<BasicTurbulenceModel>::wallStencils(const label patchi) const
 {
     const fvMesh& mesh = this->mesh_;
     const volVectorField& U = this->U_;
     const fvPatch& pp = mesh.boundary()[patchi];
-    const fvPatchVectorField& Up = U.boundaryField()[patchi];
 
-    tmp<vectorField> tdq(new vectorField(pp.size(), Zero));
-    if (!quadraticWall(patchi))
-    {
-        return tdq;
-    }
-    vectorField& dq = tdq.ref();
-    if (extraCoeff)
-    {
-        extraCoeff->setSize(pp.size());
-    }
-
-    const vectorField snGradLinear(Up.snGrad());
+    List<wallGradientStencil> st(pp.size());
     const vectorField nf(pp.nf());
     const vectorField& Cf = pp.Cf();
     const vectorField& C = mesh.C().primitiveField();
@@ -91,11 +75,14 @@ shearThickening<BasicTurbulenceModel>::wallSnGradCorrection
 
     forAll(pp, i)
     {
+        wallGradientStencil& w = st[i];
         const label celli = fc[i];
         const label facei = pp.start() + i;
         const label oppi = cells[celli].opposingFaceLabel(facei, faces);
+        w.face = oppi;
+        w.patch = -1;
 
-        vector u2(Zero), x2(Zero);
+        vector x2(Zero);
         if (oppi < 0)
         {
             FatalErrorInFunction
@@ -109,7 +96,7 @@ shearThickening<BasicTurbulenceModel>::wallSnGradCorrection
         if (mesh.isInternalFace(oppi))
         {
             const label other = own[oppi] == celli ? nei[oppi] : own[oppi];
-            u2 = U[other];
+            w.u2 = U[other];
             x2 = C[other];
         }
         else
@@ -117,6 +104,8 @@ shearThickening<BasicTurbulenceModel>::wallSnGradCorrection
             const label patchj = pbm.whichPatch(oppi);
             const label j = oppi - pbm[patchj].start();
             const fvPatchVectorField& Uj = U.boundaryField()[patchj];
+            w.patch = patchj;
+            w.patchFace = j;
             if (Uj.coupled())
             {
                 if (!nbrU.set(patchj))
@@ -124,7 +113,7 @@ shearThickening<BasicTurbulenceModel>::wallSnGradCorrection
                     nbrU.set(patchj, Uj.patchNeighbourField().ptr());
                     nbrDelta.set(patchj, mesh.boundary()[patchj].delta().ptr());
                 }
-                u2 = nbrU[patchj][j];
+                w.u2 = nbrU[patchj][j];
                 x2 = C[celli] + nbrDelta[patchj][j];
             }
             else if (Uj.empty())
@@ -137,7 +126,7 @@ shearThickening<BasicTurbulenceModel>::wallSnGradCorrection
             }
             else
             {
-                u2 = Uj[j];
+                w.u2 = Uj[j];
                 x2 = mesh.Cf().boundaryField()[patchj][j];
             }
         }
@@ -153,19 +142,40 @@ shearThickening<BasicTurbulenceModel>::wallSnGradCorrection
                 << " the wall normal (distances " << d1 << ", " << d2
                 << "); use 'wallGradient linear;'" << exit(FatalError);
         }
-
         // outward normal gradient = -du/ds at s = 0
-        const vector snGradQuadratic
-        (
-            Up[i]*(1/d1 + 1/d2)
-          - U[celli]*d2/(d1*(d2 - d1))
-          + u2*d1/(d2*(d2 - d1))
-        );
-        dq[i] = snGradQuadratic - snGradLinear[i];
-        if (extraCoeff)
-        {
-            (*extraCoeff)[i] = d2/(d1*(d2 - d1)) - 1/d1;
-        }
+        w.cw = 1/d1 + 1/d2;
+        w.cP = d2/(d1*(d2 - d1));
+        w.c2 = d1/(d2*(d2 - d1));
+    }
+    return st;
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<vectorField>
+shearThickening<BasicTurbulenceModel>::wallSnGradCorrection
+(
+    const label patchi
+) const
+{
+    const volVectorField& U = this->U_;
+    const fvPatch& pp = this->mesh_.boundary()[patchi];
+    const fvPatchVectorField& Up = U.boundaryField()[patchi];
+
+    tmp<vectorField> tdq(new vectorField(pp.size(), Zero));
+    if (!quadraticWall(patchi))
+    {
+        return tdq;
+    }
+    vectorField& dq = tdq.ref();
+    const List<wallGradientStencil> st(wallStencils(patchi));
+    const vectorField snGradLinear(Up.snGrad());
+    const labelUList& fc = pp.faceCells();
+    forAll(st, i)
+    {
+        dq[i] =
+            st[i].cw*Up[i] - st[i].cP*U[fc[i]] + st[i].c2*st[i].u2
+          - snGradLinear[i];
     }
     return tdq;
 }
@@ -207,69 +217,65 @@ shearThickening<BasicTurbulenceModel>::wallGradientCorrection
 ) const
 {
     // Minus the wall-face flux of laplacian(gamma + gammaStab, U), quadratic
-    // minus linear.  Its u_P part, (c - 1/d1) u_P with c the u_P coefficient
-    // of the parabola, is implicit (Sp) and lagged (its explicit twin with
-    // the current U), the rest explicit: then the lagged remainder is only
-    // u_2's small share (1/9 of the diagonal on uniform cells).  All of it
-    // explicit puts a lagged -(1/h) u_P against the implicit 2/h, and where
-    // the model's tangent viscosity exceeds nuStab the iteration (pair and
-    // wall stress together) went into a period-2 oscillation (pipe, G 30,
-    // 20 cells).
+    // minus linear, implicit: the wall cell's coefficient raised to the
+    // parabola's, the second cell's coupling added to the wall cell's row
+    // (an internal face, or the coupled patch's boundaryCoeffs), the wall
+    // value in the source.  Still an M-matrix (the added coupling has the
+    // sign of the laplacian's), no longer symmetric, so both halves are
+    // allocated everywhere (the same solver on every rank).  Lagging the
+    // second cell instead kept steady states but, with the model's stiff
+    // wall stress, put 5 times the stress into the first step after a
+    // wall-speed jump in Couette.
     const fvMesh& mesh = this->mesh_;
-    surfaceVectorField flux
+    tmp<fvVectorMatrix> tcorr
     (
-        IOobject
-        (
-            "wallGradientFlux",
-            this->runTime_.timeName(),
-            mesh,
-            IOobject::NO_READ,
-            IOobject::NO_WRITE,
-            false
-        ),
-        mesh,
-        dimensioned<vector>
-        (
-            gamma.dimensions()*dimArea*U.dimensions()/dimLength, Zero
-        )
+        new fvVectorMatrix(U, gamma.dimensions()*dimLength*U.dimensions())
     );
-    volScalarField::Internal sp
-    (
-        IOobject
-        (
-            "wallGradientSp",
-            this->runTime_.timeName(),
-            mesh,
-            IOobject::NO_READ,
-            IOobject::NO_WRITE,
-            false
-        ),
-        mesh,
-        dimensioned<scalar>(gamma.dimensions()/dimArea, Zero)
-    );
-    surfaceVectorField::Boundary& fb = flux.boundaryFieldRef();
-    forAll(fb, patchi)
+    fvVectorMatrix& m = tcorr.ref();
+    scalarField& diag = m.diag();
+    scalarField& upper = m.upper();
+    scalarField& lower = m.lower();
+    vectorField& source = m.source();
+    const labelUList& own = mesh.owner();
+
+    forAll(mesh.boundary(), patchi)
     {
-        if (quadraticWall(patchi))
+        if (!quadraticWall(patchi))
         {
-            scalarField extra;
-            const vectorField dq(wallSnGradCorrection(patchi, &extra));
-            const scalarField gMagSf
-            (
-                (gamma.boundaryField()[patchi] + gammaStab.boundaryField()[patchi])
-               *mesh.magSf().boundaryField()[patchi]
-            );
-            fb[patchi] = gMagSf*dq;
-            const labelUList& fc = mesh.boundary()[patchi].faceCells();
-            forAll(fc, i)
+            continue;
+        }
+        const fvPatch& pp = mesh.boundary()[patchi];
+        const fvPatchVectorField& Up = U.boundaryField()[patchi];
+        const List<wallGradientStencil> st(wallStencils(patchi));
+        const scalarField& dc = pp.deltaCoeffs();
+        const labelUList& fc = pp.faceCells();
+        const scalarField gMagSf
+        (
+            (gamma.boundaryField()[patchi] + gammaStab.boundaryField()[patchi])
+           *pp.magSf()
+        );
+        forAll(st, i)
+        {
+            const wallGradientStencil& w = st[i];
+            const label celli = fc[i];
+            diag[celli] += gMagSf[i]*(w.cP - dc[i]);
+            source[celli] += gMagSf[i]*(w.cw - dc[i])*Up[i];
+            const scalar a2 = gMagSf[i]*w.c2;
+            if (w.patch < 0)
             {
-                sp[fc[i]] += gMagSf[i]*extra[i]/mesh.V()[fc[i]];
+                (own[w.face] == celli ? upper : lower)[w.face] -= a2;
+            }
+            else if (U.boundaryField()[w.patch].coupled())
+            {
+                m.boundaryCoeffs()[w.patch][w.patchFace] +=
+                    a2*pTraits<vector>::one;
+            }
+            else
+            {
+                source[celli] += a2*w.u2;
             }
         }
     }
-    tmp<fvVectorMatrix> tcorr(fvm::Sp(sp, U));
-    tcorr.ref() -= sp*U.internalField();
-    tcorr.ref() -= fvc::surfaceIntegrate(flux)().internalField();
     return tcorr;
 }
 
