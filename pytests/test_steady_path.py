@@ -43,15 +43,18 @@ def test_steady_state_choice_is_checked(tmp_path):
 
 
 def test_steady_pipe_tutorial_matches_marching(tmp_path):
-    # cases/pipeSteady (simpleFoam, G = 10, 20 cells) against the inversion
-    # (mesh error 1.2e-4, as the marching's) and against pimpleFoam marched
-    # to t = 0.04 on the same mesh: measured 1.2e-7 apart
+    # cases/pipeSteady (simpleFoam, G = 10, 20 cells, wallGradient quadratic
+    # as cases/pipe) against the inversion (mesh error 1.0e-4, as the
+    # marching's) and against pimpleFoam marched to t = 0.04 on the same
+    # mesh: measured 1.1e-7 apart (1.2e-7 with wallGradient linear)
     import shutil
     s = tmp_path / "s"
     shutil.copytree(ROOT / "cases" / "pipeSteady", s)
     run("./Allrun", s)
     m = readSeries(s, "meanU", "volFieldValue.dat")
-    assert abs(m[-1, 3] / m[-2, 3] - 1) < 1e-12
+    # converged: the change per iteration is at the linear solvers' floor
+    # (measured 1e-13 to 2e-11 from iteration 100 on, with either wall gradient)
+    assert abs(m[-1, 3] / m[-2, 3] - 1) < 1e-10
     Us = ref.pipeSteady(ref.params(), 10.0)["Ubar"]
     assert abs(m[-1, 3] / Us - 1) < 2e-4
     xi = readField(s / latestTime(s) / "xi")
@@ -88,10 +91,10 @@ def test_steady_wedge_torque_curve(tmp_path, Om, tol):
 
 def test_steady_pipe_richardson_reaches_the_inversion(tmp_path):
     # the steady path converges to the inversion itself, not to an offset:
-    # G = 10 on 20/40/80 cells (errors 1.18e-4, 3.07e-5, 7.8e-6), observed
-    # order ~2, and the Richardson value within 1e-6 (measured on 80/160/320
-    # by scripts/spatial/steady_richardson.py: order 1.99, 2.9e-9; here
-    # measured 1.94, -3.2e-7)
+    # G = 10 on 20/40/80 cells (cases/pipe, wallGradient quadratic: errors
+    # -1.02e-4, -2.49e-5, -6.19e-6; with linear 1.18e-4, 3.07e-5, 7.8e-6),
+    # observed order ~2, and the Richardson value within 1e-6 (here measured
+    # 2.04, -1.6e-7; linear 1.94, -3.2e-7)
     import steady_richardson
     q = []
     for n in (20, 40, 80):

@@ -225,7 +225,7 @@ shearThickening<BasicTurbulenceModel>::wallGradientCorrection
     // allocated everywhere (the same solver on every rank).  Lagging the
     // second cell instead kept steady states but, with the model's stiff
     // wall stress, put 5 times the stress into the first step after a
-    // wall-speed jump in Couette.
+    // wall-speed jump in Couette.  (The steady path lags it: below.)
     const fvMesh& mesh = this->mesh_;
     tmp<fvVectorMatrix> tcorr
     (
@@ -261,7 +261,16 @@ shearThickening<BasicTurbulenceModel>::wallGradientCorrection
             diag[celli] += gMagSf[i]*(w.cP - dc[i]);
             source[celli] += gMagSf[i]*(w.cw - dc[i])*Up[i];
             const scalar a2 = gMagSf[i]*w.c2;
-            if (w.patch < 0)
+            if (steady_)
+            {
+                // steady path: the second cell from the previous iterate.
+                // SIMPLEC's 1/rAU - H1 takes H1 from the transposed
+                // coefficients, and with the coupling implicit the second
+                // cell's row lost its margin (relaxation 0.999): the pipe
+                // stalled at 1e-8 per iteration.  The fixed point is the same
+                source[celli] += a2*w.u2;
+            }
+            else if (w.patch < 0)
             {
                 (own[w.face] == celli ? upper : lower)[w.face] -= a2;
             }
