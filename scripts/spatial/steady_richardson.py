@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The steady path (simpleFoam) against the inversion of the flow curve, by mesh refinement.
 
-    .venv/bin/python scripts/spatial/steady_richardson.py [cells ...]   (default 40 80 160)
+    .venv/bin/python scripts/spatial/steady_richardson.py [cells ...] [channel|pipe|wedge ...]
+                                        (default 40 80 160, all three)
 
 On 20 cells the steady channel, pipe and wedge answers sit at the mesh's
 error of the inversion (7e-4, 1.2e-4, 1.4e-3).  These flows are 1D, so the
@@ -54,13 +55,14 @@ def steady(kind, dest, n, wedge=2.0):
     return r["tau1"], r["tau1Ref"], abs(M[-1, 3] / M[-2, 3] - 1)
 
 
-def main(cells):
+def main(cells, kinds=("channel", "pipe", "wedge")):
     print("| case | cells | error of the steady path | drift per iteration |")
     print("|---|---|---|---|")
     summary = []
     with tempfile.TemporaryDirectory() as tmp:
         exts = {}
-        for kind, wedge in (("channel", 2), ("pipe", 2), ("wedge", 2), ("wedge", 1)):
+        for kind, wedge in [(k, w) for k, w in (("channel", 2), ("pipe", 2), ("wedge", 2), ("wedge", 1))
+                            if k in kinds]:
             name = f"{kind} {wedge:g} deg" if kind == "wedge" else kind
             q = []
             for n in cells:
@@ -71,11 +73,13 @@ def main(cells):
             p = np.log2((q1 - q2) / (q2 - q3))
             exts[wedge] = ext = q3 + (q3 - q2) / (2 ** p - 1)
             summary.append(f"| {name} | {p:.2f} | {q3 / ref - 1:+.2e} | {ext / ref - 1:+.2e} |")
-        summary.append(f"| wedge, angle -> 0 | 2 (assumed) | | {(4 * exts[1] - exts[2]) / 3 / ref - 1:+.2e} |")
+        if "wedge" in kinds:
+            summary.append(f"| wedge, angle -> 0 | 2 (assumed) | | {(4 * exts[1] - exts[2]) / 3 / ref - 1:+.2e} |")
     print(f"\n| case | observed order ({cells[-3]}/{cells[-2]}/{cells[-1]}) | finest mesh | Richardson |")
     print("|---|---|---|---|")
     print("\n".join(summary))
 
 
 if __name__ == "__main__":
-    main([int(a) for a in sys.argv[1:]] or [40, 80, 160])
+    kinds = [a for a in sys.argv[1:] if not a.isdigit()]
+    main([int(a) for a in sys.argv[1:] if a.isdigit()] or [40, 80, 160], kinds or ("channel", "pipe", "wedge"))
