@@ -51,3 +51,11 @@ def test_channel_thickening_range(tmp_path):
     assert c["errQ"] < 8e-3, c["errQ"]
     assert c["errU"] < 1e-2, c["errU"]
     assert np.abs(U[:, 1]).max() < 1e-3 * np.abs(U[:, 0]).max()
+
+
+def test_channel_quadratic_wall_gradient(tmp_path):
+    # G = 1 on 20 cells: flow-rate error -2.37e-4 with wallGradient quadratic,
+    # +1.05e-3 with the one-sided default (scripts/spatial/wallgradient_check.py)
+    case, _, _ = runCase("channel", tmp_path / "c", "G=1", "n=20", "wallGradient=quadratic")
+    c = casecheck.channel(case, 1.0)
+    assert abs(c["Q"] / c["Qref"] - 1) < 3.6e-4, c["Q"] / c["Qref"] - 1

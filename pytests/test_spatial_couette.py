@@ -60,3 +60,16 @@ def test_couette_inertia_gap_not_homogeneous(tmp_path):
     steady = 1 + ref.flowCurve(ref.params(), [1.0])[0]
     assert abs(top[-1, 1] / steady - 1) < 2e-3
     assert abs(-bot[-1, 1] / steady - 1) < 2e-3
+
+
+def test_couette_reversal_quadratic_wall_gradient(tmp_path):
+    # a linear profile: the quadratic wall gradient changes nothing at steady
+    # state, and implicit it follows the wall-speed jump as the one-sided one
+    # does (measured 5.9e-6 / 4.3e-4 / 1.4e-6; the second cell lagged gave
+    # 4.4 on the first step after the reversal and 0.39 on the next)
+    case, _, _ = runCase("couetteTransient", tmp_path / "c", "gr=0.1", "strain1=1", "strain2=1", "n=10",
+                         "wallGradient=quadratic")
+    c = casecheck.couette(case, 0.1, 1, 1)
+    assert c["errStart"] < 5e-4, c["errStart"]
+    assert c["errRevFirst"] < 1e-2, c["errRevFirst"]
+    assert c["errRevLate"] < 5e-4, c["errRevLate"]
