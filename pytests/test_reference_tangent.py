@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 import shearthickening as st
 from shearthickening import protocols
-from shearthickening.tangent import (modeStiffness, minModeStiffness, minMode2D, minMode3D,
+from shearthickening.tangent import (modeStiffness, minModeStiffness, minMode2D, minMode3D, growthRates3D,
                                     growthRates, maxGrowth2D)
 
 P = st.Parameters()
@@ -99,3 +99,24 @@ def test_growth_rates():
     assert sd[0] > 100 and sd[1] < 0 and sd[2] < 0
     sp, _ = maxGrowth2D(A, L, P, [5.0, 10.0], reEll=1e-3, nTheta=36)
     assert sp[0] > 1e5 and sp[1] / sp[0] == pytest.approx(4.0, rel=1e-2)
+
+
+def test_3d_growth_rates():
+    """3D modes of regularised thickened shear (gammaXi 0.005, gammaDot_r 1, Stokes flow):
+    - k in the shear plane reduces to the 2D analysis (the stretching branch: the vorticity
+      axis is untouched), the same rate as growthRates to 1e-6;
+    - the branch compressing the vorticity axis grows about 30 times faster (32/gammaXi:
+      its mode stiffness is only +5.7) and is cut off only near k ell = 5.7, not 1.35;
+    - a mode that does not strain the vorticity axis (k along z, u in the shear plane) decays
+      at the nn relaxation rate on both branches."""
+    pr = P.with_(gammaXi=0.005)
+    th = np.radians(120.0)
+    k2 = np.array([np.cos(th), np.sin(th), 0.0])
+    s2 = growthRates(A, SH, pr, th, [0.0, 1.0])[:, 0].real
+    s3 = growthRates3D(A, SH, pr, k2, [0.0, 1.0], branch=+1)
+    assert s3 == pytest.approx(s2, rel=1e-6)
+    kw = np.array([-0.5, 0.5, np.sqrt(0.5)])
+    sc = growthRates3D(A, SH, pr, kw, [0.0, 5.0, 6.0, 10.0], branch=-1)
+    assert sc[0] > 25 / 0.005 and sc[1] > 0 and sc[2] < 0 and sc[3] < 0
+    for b in (-1, 1):
+        assert growthRates3D(A, SH, pr, [0, 0, 1.0], [0.0], branch=b)[0] < 0

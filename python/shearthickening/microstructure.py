@@ -25,11 +25,13 @@ _BASIS = mat(np.eye(6))
 _W6 = np.array([1.0, 2.0, 2.0, 1.0, 2.0, 1.0])  # vec(A) . (_W6 vec(B)) = A:B
 
 
-def operator(L, phi, beta):
-    """(M, s) of da/dt = M a + s for the velocity gradient L (L_ij = dv_i/dx_j)."""
+def operator(L, phi, beta, split=splitE):
+    """(M, s) of da/dt = M a + s for the velocity gradient L (L_ij = dv_i/dx_j).
+
+    split: E -> (Ec, Ee); another one-sided split for the branches of the kink (tangent)."""
     L = np.asarray(L, dtype=float)
     E = 0.5 * (L + L.T)
-    Ec, Ee = splitE(E)
+    Ec, Ee = split(E)
     B = 2.0 * E + beta * Ee
     lin = L @ _BASIS + _BASIS @ L.T - closureContract(B, _BASIS)
     M = vec(lin).T

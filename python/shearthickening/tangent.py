@@ -195,17 +195,19 @@ def minModeStiffness(A, E, p, dim=2, n=72):
 
 # ---------------------------------------------------------------- linear stability
 
-def _jacobians(A, E, L, p, regularised, rel=1e-6):
+def _jacobians(A, E, L, p, regularised, rel=1e-6, branch=0):
     """Central-difference Jacobians at the base state (smooth in 2D): stress with respect to
     E, A and xi; the microstructure rate F = M(L) a + s(L) with respect to L; xi_inst with
-    respect to E."""
+    respect to E. branch -1/+1: the smooth extension of one side of the 3D kink (module doc),
+    0: splitE (valid where the split is smooth)."""
+    split = lambda Ex: _splitBranch(Ex, branch)  # noqa: E731
     xi0 = float(jammingCoordinate(A, splitE(E)[0])) if regularised else None
-    _, Pi0 = stress(A, E, p, xi=xi0)
+    _, Pi0 = stress(A, E, p, xi=xi0, branch=branch)
     g = np.sqrt(np.sum(E * E))
     hE = rel * g
 
     def sig(Ax, Ex, xix):
-        return vec(stress(Ax, Ex, p, Pi0, xix)[0])
+        return vec(stress(Ax, Ex, p, Pi0, xix, branch)[0])
 
     CA = np.empty((6, 6))
     for j in range(6):
@@ -215,10 +217,10 @@ def _jacobians(A, E, L, p, regularised, rel=1e-6):
     if regularised:
         h = rel * xi0
         Cxi = (sig(A, E, xi0 + h) - sig(A, E, xi0 - h)) / (2 * h)
-    CE = tangentMatrix(A, E, p, xi0)
+    CE = tangentMatrix(A, E, p, xi0, branch)
 
     def F(Lx):
-        M, s = operator(Lx, p.phi, p.beta)
+        M, s = operator(Lx, p.phi, p.beta, split)
         return M @ vec(A) + s
 
     FL = np.empty((6, 3, 3))
@@ -229,8 +231,8 @@ def _jacobians(A, E, L, p, regularised, rel=1e-6):
     XE = np.empty(6)  # d xi_inst / d vec(E) (off-diagonal entries: the tensor component)
     for j in range(6):
         d = mat(np.eye(6)[j]) * hE
-        XE[j] = (jammingCoordinate(A, splitE(E + d)[0]) - jammingCoordinate(A, splitE(E - d)[0])) / (2 * hE)
-    return dict(CA=CA, Cxi=Cxi, CE=CE, FL=FL, XE=XE, M=operator(L, p.phi, p.beta)[0], xi0=xi0)
+        XE[j] = (jammingCoordinate(A, split(E + d)[0]) - jammingCoordinate(A, split(E - d)[0])) / (2 * hE)
+    return dict(CA=CA, Cxi=Cxi, CE=CE, FL=FL, XE=XE, M=operator(L, p.phi, p.beta, split)[0], xi0=xi0)
 
 
 def growthRates(A, L, p, theta, kEll, reEll=None, frozenA=False, J=None):
@@ -300,3 +302,59 @@ def maxGrowth2D(A, L, p, kEll, reEll=None, frozenA=False, nTheta=90):
         better = s > best
         best[better], angle[better] = s[better], th
     return best, angle
+
+
+def growthRates3D(A, L, p, k, kEll, branch=-1):
+    """Growth rates s/gammaDot of a 3D mode exp(i k.x + s t) (unit k, any direction) in Stokes
+    flow, with both velocity polarisations perpendicular to k, the nn and xi dynamics and
+    frozen coefficients, on one branch of the 3D kink (the smooth extension of one side:
+    -1 counts the vorticity axis as compressed, +1 as stretched; see the module doc).
+    Returns the largest Re(s)/gammaDot per k ell in kEll."""
+    E = 0.5 * (L + L.T)
+    gd = np.sqrt(2 * ddot(E, E))
+    reg = p.regularised
+    J = _jacobians(A, E, L, p, reg, branch=branch)
+    k = np.asarray(k, float) / np.linalg.norm(k)
+    a = np.cross(k, [1.0, 0, 0] if abs(k[0]) < 0.9 else [0, 1.0, 0])
+    a /= np.linalg.norm(a)
+    ns = (a, np.cross(k, a))
+    dEs = [vec(_modeTensor(n, k)) for n in ns]
+    N = 2 + 6 + (1 if reg else 0)
+    Jm = np.zeros((N, N))
+    B = np.eye(N)
+    B[0, 0] = B[1, 1] = 0.0  # Stokes: the two momentum rows are quasi-static
+    for i in range(2):
+        for j in range(2):
+            Jm[i, j] = -(_W * dEs[i]) @ (J["CE"] @ dEs[j])
+        Jm[i, 2:8] = -(_W * dEs[i]) @ J["CA"]
+        Jm[2:8, i] = np.einsum("aij,i,j->a", J["FL"], ns[i], k)
+    Jm[2:8, 2:8] = J["M"]
+    out = []
+    for ke in np.atleast_1d(kEll):
+        if reg:
+            r = gd / p.gammaXi
+            Ec = _splitBranch(E, branch)[0]
+            for i in range(2):
+                Jm[i, 8] = -(_W * dEs[i]) @ J["Cxi"]
+                Jm[8, i] = r * (J["XE"] * _W) @ dEs[i]
+            Jm[8, 2:8] = r * (-_W * vec(Ec) / np.sqrt(ddot(Ec, Ec)))
+            Jm[8, 8] = -r * (1 + ke ** 2)
+        lam = scipy.linalg.eig(Jm, B, right=False)
+        lam = lam[np.isfinite(lam)] / gd
+        out.append(lam.real.max() if len(lam) else -np.inf)
+    return np.array(out)
+
+
+def maxGrowth3D(A, L, p, kEll, branch=-1, nGrid=12):
+    """Largest growth3D rate over wavevector directions (a grid over the hemisphere), per k ell;
+    and the worst direction (at the first kEll)."""
+    best, kBest = None, None
+    for t in np.linspace(0, np.pi / 2, nGrid // 2 + 1):
+        for ph in np.linspace(0, np.pi, nGrid, endpoint=False):
+            k = np.array([np.sin(t) * np.cos(ph), np.sin(t) * np.sin(ph), np.cos(t)])
+            s = growthRates3D(A, L, p, k, kEll, branch)
+            if best is None or s[0] > best[0]:
+                best, kBest = s, k
+            else:
+                best = np.maximum(best, s)
+    return best, kBest
