@@ -22,6 +22,7 @@ own initial field) differ:
   ST regularised     regularisation xiRelaxation, gammaXi 0.005, ell 0
                      (the 8x8 exact update and xi's advection)
   ST regularised ell ... with ell 0.05 (xi's implicit gradient term too)
+  ST regularised box3d  ... with ell 1, the setting of cases/box3d
 
 Each variant is run REPEAT times, interleaved, and the median is reported.
 Nothing is subtracted: the solver time is pimpleFoam's final ExecutionTime
@@ -93,6 +94,10 @@ VARIANTS = [
      "shearThickeningCoeffs {" + COEFFS_ST.format(
          integ="exact", adv="on", fields="")
      + " regularisation xiRelaxation; gammaXi 0.005; ell 0.05; }"),
+    ("ST regularised box3d", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on", fields="")
+     + " regularisation xiRelaxation; gammaXi 0.005; ell 1; }"),
 ]
 
 
@@ -112,7 +117,7 @@ def write(path, text):
     path.write_text(text)
 
 
-def make_case(case, model, coeffs, n, steps, dt, rate, write_end):
+def make_case(case, model, coeffs, n, steps, dt, rate, write_end, correctors=2):
     nx, ny, nz = n
     if case.exists():
         shutil.rmtree(case)
@@ -158,7 +163,7 @@ solvers
     "(U|nn|sigma|xi)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-10; relTol 0; }
     "(U|nn|sigma|xi)Final" { $U; }
 }
-PIMPLE { nOuterCorrectors 1; nCorrectors 2; nNonOrthogonalCorrectors 0;
+PIMPLE { nOuterCorrectors 1; nCorrectors """ + str(correctors) + """; nNonOrthogonalCorrectors 0;
          pRefCell 0; pRefValue 0; }
 """)
     write(cons / "transportProperties",
@@ -267,6 +272,8 @@ def main():
                     help="strain per time step")
     ap.add_argument("--variants", nargs="+", default=None,
                     help="run only these variants (names as in the table; Maxwell and Newtonian always)")
+    ap.add_argument("--correctors", type=int, default=2,
+                    help="PISO pressure correctors (cases/box3d needs 4 at gammaDot_r 1)")
     ap.add_argument("-o", "--output", default=str(ROOT / "output" / "bench_cost.csv"))
     ap.add_argument("--callgrind", type=int, metavar="STEPS",
                     help="instruction count of ST exact over STEPS steps")
@@ -284,7 +291,7 @@ def main():
         case = work / name.replace(" ", "_")
         make_case(case, model, coeffs, args.cells, args.steps,
                   args.strain_step/args.rate, args.rate,
-                  write_end="writeFields all" in name)
+                  write_end="writeFields all" in name, correctors=args.correctors)
         cases[name] = case
 
     if args.callgrind:
@@ -323,7 +330,7 @@ def main():
 
     print(f"pimpleFoam, {args.cells[0]}x{args.cells[1]}x{args.cells[2]} = "
           f"{ncell} cells, {rows[0]['steps']} steps, gammaDot_r {args.rate}, "
-          f"strain/step {args.strain_step}, "
+          f"strain/step {args.strain_step}, nCorrectors {args.correctors}, "
           f"median of {args.repeat}")
     print(f"{'variant':20s} {'solver CPU s':>12s} {'wall s':>8s} "
           f"{'us/cell/step':>13s} {'/Maxwell':>9s} {'/Newtonian':>10s}")
@@ -340,7 +347,7 @@ def main():
         per10 = 1 + (every - off)/10/off
         print(f"ill-posedness diagnostic: every step {every/off:.3f}x, so every 10 steps {per10:.3f}x "
               f"the model without it (goal <= 1.05x: {'met' if per10 <= 1.05 else 'NOT met'})")
-    for name in ("ST regularised", "ST regularised ell"):
+    for name in ("ST regularised", "ST regularised ell", "ST regularised box3d"):
         if name in ref and "ST exact" in ref:
             r = ref[name]["solver_cpu_s"]/ref["ST exact"]["solver_cpu_s"]
             print(f"{name}: {r:.3f}x the published model per step, both with the default diagnostic "
