@@ -1,7 +1,7 @@
 """The 3D plane-Couette box (cases/box3d, shearthickening.box) on a coarse 6^3 mesh, gammaDot_r 1.
 
 Regularised (the tutorial's gammaXi 0.005, ell 1): from the steady 1D state with random noise in
-U and nn in every cell, the noise decays and the wall shear stress equals the plane Couette value
+nn in every cell, the noise decays and the wall shear stress equals the plane Couette value
 of the flow curve. Why that close: at the steady state the profile is linear and nn uniform,
 which the scheme represents exactly (linear interpolation, the one-sided wall gradient and the
 exact microstructure update are all exact there), so what is left is the decayed noise and the
@@ -15,7 +15,7 @@ import pytest
 
 from shearthickening import box
 
-RUN = dict(n=6, endTime=4.0, deltaT=0.01)
+RUN = dict(n=6, endTime=3.0, deltaT=0.01)
 
 
 @pytest.fixture(scope="module")
@@ -37,17 +37,18 @@ def test_regularised_box_is_stable_and_gives_the_1d_wall_stress(serial):
 
 
 def test_two_ranks_equal_serial(serial, tmp_path):
-    """2 ranks (simple 2 1 1): the same run to the solver tolerances; the decomposed
-    preconditioners (DIC, DILU per rank) take other iterates, so results differ by about
-    the tolerance times the condition of the step, 1e-9 relative at most."""
+    """2 ranks, split along the vorticity axis z (the tutorial's decomposeParDict, simple 1 1 2):
+    the same run to the solver tolerances. The decomposed preconditioners (DIC, DILU per rank)
+    take other iterates, so the velocity differs by about the pressure tolerance (1e-10 of the
+    wall speed; measured at most 2.5e-12) and the wall stress by 1e-9 relative at most."""
     rc, log = box.runBox(tmp_path / "parallel", np_=2, **RUN)
     assert rc == 0 and "\nEnd" in log, log[-3000:]
     p = box.results(tmp_path / "parallel")
     tau = box.wallStress1D(1.0)
     assert abs(p["tauTop"] - serial["tauTop"]) < 1e-9 * tau
     assert abs(p["tauBottom"] - serial["tauBottom"]) < 1e-9 * tau
-    for c in ("Uy", "Uz"):  # the perturbation's history (wall speed 1)
-        assert np.max(np.abs(p[c] - serial[c])) < 1e-9
+    for c in ("Uy", "Uz"):  # the noise's history, wall speed 1
+        assert np.max(np.abs(p[c] - serial[c])) < 1e-10
 
 
 def test_published_box_stops_with_the_jamming_message(tmp_path):

@@ -4,9 +4,9 @@ Walls at y = 0 and y = h (the top one moving at U = gammaDot_r h along x), cycli
 x and z. The steady state of any model that keeps 1D shear steady is the linear
 profile with the steady homogeneous microstructure in every cell, and its wall shear
 stress is the plane Couette value nu gammaDot (1 + eta_r(gammaDot_r)) of the flow curve.
-The tutorial starts from that state plus a seeded random perturbation of U and nn in
-every cell, so that every mode the mesh carries is excited and the run shows whether
-the 1D state is stable in 3D.  Reduced units: nu = PiStar = 1.
+The tutorial starts from that state plus a seeded random perturbation of nn in every
+cell, so that every mode the mesh carries is excited and the run shows whether the 1D
+state is stable in 3D.  Reduced units: nu = PiStar = 1.
 """
 import re
 from pathlib import Path
@@ -24,18 +24,22 @@ def wallStress1D(gammaDot_r, phi=0.56, nu=1.0):
     return nu * gammaDot_r * (1.0 + float(spatial.flowCurve(p, np.array([gammaDot_r]))[0]))
 
 
-def writePerturbedShear(case, gammaDot_r=1.0, h=1.0, ampU=1e-3, ampNN=1e-3, seed=1, phi=0.56):
-    """Write 0/U and 0/nn of case: linear shear plus uniform random noise of relative size ampU
-    (of the wall speed, every component) and ampNN (of the steady nn, every component).
-    The noise in U need not be divergence-free: the first pressure solve projects it."""
+def writePerturbedShear(case, gammaDot_r=1.0, ampNN=1e-3, seed=1, phi=0.56):
+    """Write 0/U and 0/nn of case: the linear shear profile and the steady nn plus uniform random
+    noise of size ampNN times its largest component in every component of every cell.
+
+    The noise is in nn only: in Stokes flow the velocity is slaved to the state (nn, xi), so
+    this excites every mode the mesh carries, and the initial face fluxes are those of the
+    linear profile on any decomposition (noise in U would make a processor face's first flux
+    differ from a cyclic one's and a parallel run differ from the serial one)."""
     C = cellCentres(case)
     rng = np.random.default_rng(seed)
     n = len(C)
     U = np.zeros((n, 3))
     U[:, 0] = gammaDot_r * C[:, 1]
-    U += ampU * gammaDot_r * h * rng.uniform(-1, 1, (n, 3))
     A = spatial.steadyNN(spatial.params(phi), gammaDot_r * shear().Lhat)
-    nn = A[None] * (1.0 + ampNN * rng.uniform(-1, 1, (n, 1, 1)))  # scaled: stays positive definite
+    R = rng.uniform(-1, 1, (n, 3, 3))
+    nn = A[None] + ampNN * np.abs(A).max() * 0.5 * (R + R.transpose(0, 2, 1))  # stays positive definite
     writeInternalField(f"{case}/0/U", U, "vector")
     writeInternalField(f"{case}/0/nn", nn, "symmTensor")
 
