@@ -15,7 +15,7 @@ import pytest
 
 from shearthickening import box
 
-RUN = dict(n=6, endTime=3.0, deltaT=0.01)
+RUN = dict(n=6, endTime=4.0, deltaT=0.02)
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +54,8 @@ def test_two_ranks_equal_serial(serial, tmp_path):
 def test_published_box_stops_with_the_jamming_message(tmp_path):
     rc, log = box.runBox(tmp_path / "published", gammaXi=None, **dict(RUN, endTime=0.5))
     assert rc != 0
-    assert "Ill-posed: the frozen-state mode stiffness is negative in 216 cells at time 0.01" in log
+    first = f"{RUN['deltaT']:g}"   # the diagnostic's first check: every cell, at the first step
+    assert f"Ill-posed: the frozen-state mode stiffness is negative in 216 cells at time {first}" in log
     assert "Shear jammed at cell" in log
     t = float(log.split("Shear jammed at cell")[1].split("at time ")[1].split()[0])
     assert t < 0.2
