@@ -15,7 +15,7 @@ Cases (20 cells each, the same initial state for both paths):
 The quantity is the wall stress (Couette), the mean velocity (pipe), the
 inner torque (wedge).  Its reference: the flow curve for Couette (exact on
 any mesh); for pipe and wedge the discrete steady answer of the mesh (the
-steady path's last iterate; the mesh error against the inversion, 1.2e-4
+steady path's last iterate; the mesh error against the inversion, 1.0e-4
 and 1.4e-3, is printed too).  Time to a tolerance: the solver's
 ExecutionTime at the first step after which the relative error stays below
 it.  Median of the repeats, interleaved (a shared machine).
