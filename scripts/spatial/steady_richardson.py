@@ -5,7 +5,7 @@
                                         (default 40 80 160, all three)
 
 On 20 cells the steady channel, pipe and wedge answers sit at the mesh's
-error of the inversion (7e-4, 1.2e-4, 1.4e-3).  These flows are 1D, so the
+error of the inversion (7e-4, 1.0e-4, 1.4e-3).  These flows are 1D, so the
 steady path runs on a few refined meshes; from the three finest the observed
 order p = log2((q1 - q2)/(q2 - q3)) and the Richardson value q3 + (q3 - q2)/(2^p - 1)
 follow, and both the finest answer and the extrapolated one are compared with the inversion:
