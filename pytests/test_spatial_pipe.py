@@ -116,7 +116,11 @@ def test_pipe_startup_and_reversal_against_1d_reference(tmp_path):
     # extrapolated to dt -> 0 and the reference on 80 cells agree to 5e-4
     # of the steady mean velocity at the end); here they differ by their
     # mesh errors (about 1.5e-3 at steady state) and the library's first-order
-    # time error (1.0e-2 per 3e-5 of dt after the reversal).
+    # time error (1.0e-2 per 3e-5 of dt after the reversal).  Measured with
+    # the tutorial's wallGradient quadratic 2.9e-3 and 1.43e-2 (linear 2.7e-3,
+    # 5.0e-3; against the 1D solver on 80 cells 2.1e-3 and 5.2e-3 quadratic,
+    # 1.8e-3 and 4.1e-3 linear: the 20-cell reference's wall error is like
+    # the one-sided gradient's)
     r = casecheck.pipeStartupReversal(tmp_path / "t", G=10.0, n=20, deltaT=2e-5, t1=0.01, t2=0.014, nRef=20)
     assert r["errStartup"] < 4e-3, r["errStartup"]
     assert r["errReversal"] < 1.5e-2, r["errReversal"]
