@@ -160,6 +160,12 @@ shearThickening<BasicTurbulenceModel>::shearThickening
 
     readCoeffs();
     initialiseNN(nnFound);
+    // Boundary values from the cells, whatever was read: decomposePar gives
+    // a processor face that was on a cyclic the owner cell's value instead
+    // of the neighbour's, so an unevaluated nn differs from the serial one
+    // there (2e-5 after one step in a box split across its periodic flow
+    // direction).  Idempotent on a restart: written values are evaluated.
+    nn_.correctBoundaryConditions();
     checkStartState();
 
     // Keep old-time copies: each correct() restarts from the old state, so
@@ -180,6 +186,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         if (xiRead_)
         {
             xi_ == volScalarField(xiIO, this->mesh_);
+            xi_.correctBoundaryConditions();    // as nn above
         }
         xi_.oldTime();
     }

@@ -110,7 +110,6 @@ void shearThickening<BasicTurbulenceModel>::initialiseNN(const bool nnFound)
     {
         nnI = (initialNN_ == initialNNType::isotropic) ? iso : symmTensor::zero;
     }
-    nn_.correctBoundaryConditions();
     Info<< "    shearThickening: nn initialised (initialNN "
         << initialNNNames[initialNN_] << ") at time " << runTime.timeName()
         << endl;
