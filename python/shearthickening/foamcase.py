@@ -160,6 +160,8 @@ def writeInternalField(path, A, kind):
     text = Path(path).read_text()
     if kind == "symmTensor":
         rows = [symmStr(a) for a in A]
+    elif kind == "scalar":
+        rows = [repr(float(a)) for a in A]
     else:
         rows = ["(" + " ".join(repr(float(x)) for x in np.atleast_1d(a)) + ")" for a in A]
     new = f"internalField   nonuniform List<{kind}>\n{len(rows)}\n(\n" + "\n".join(rows) + "\n)\n;"
