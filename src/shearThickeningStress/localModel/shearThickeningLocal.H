@@ -215,7 +215,9 @@ scalar tangentViscosity
 //  (the gradient term r ell^2 lap(xi) is the transport step's).  For a
 //  frozen L, xi_inst is linear in A, so [a, xi] is a linear system: the
 //  exact update over dt is the exponential of the augmented 8x8 matrix
-//  [[M, 0, s], [r c, -r, 0], [0, 0, 0]].  At E = 0, r = 0 and xi stays.
+//  [[M, 0, s + sourceA], [r c, -r, sourceXi], [0, 0, 0]], with constant
+//  sources (the balanced split's old transport; zero: the local model
+//  alone, bit for bit).  At E = 0, r = 0 and xi moves by sourceXi dt only.
 //  Returns A (as advanceExact, with dAds likewise) and sets xi.
 symmTensor advanceExactXi
 (
@@ -225,7 +227,9 @@ symmTensor advanceExactXi
     const scalar dt,
     const parameters& p,
     scalar& xi,
-    symmTensor* dAds = nullptr
+    symmTensor* dAds = nullptr,
+    const symmTensor& sourceA = symmTensor::zero,
+    const scalar sourceXi = 0
 );
 
 //- The relaxation rate r = gammaDot/gammaXi for the strain rate E

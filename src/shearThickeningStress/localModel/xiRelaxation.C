@@ -27,7 +27,9 @@ symmTensor advanceExactXi
     const scalar dt,
     const parameters& p,
     scalar& xi,
-    symmTensor* dAds
+    symmTensor* dAds,
+    const symmTensor& sourceA,
+    const scalar sourceXi
 )
 {
     Mat6 M;
@@ -40,8 +42,9 @@ symmTensor advanceExactXi
     const scalar magEc = Foam::sqrt(Ec && Ec);
     const scalar r = xiRelaxationRate(E, p);
 
-    // G = [[M, 0, s], [r c, -r, 0], [0, 0, 0]] dt on [a, xi, 1], with
-    // c.a = -A:Ec/|Ec| (off-diagonal components count twice; 0 for Ec = 0).
+    // G = [[M, 0, s + sA], [r c, -r, sXi], [0, 0, 0]] dt on [a, xi, 1], with
+    // c.a = -A:Ec/|Ec| (off-diagonal components count twice; 0 for Ec = 0)
+    // and the constant sources sA, sXi (zero sources change no bit).
     // Its exponential has the same block form [[E, 0, e], [z, q, y], [0, 0, 1]]
     // (xi does not act on A): the algorithm of expm() (norm, degree,
     // Horner, squaring) on the blocks, so the xi row costs a 6-vector per
@@ -56,6 +59,7 @@ symmTensor advanceExactXi
         }
     }
     const scalar rho = -r*dt;
+    const scalar sx = sourceXi*dt;
 
     constexpr label n = 6;
     scalar nrm = mag(rho);
@@ -66,8 +70,8 @@ symmTensor advanceExactXi
         nrm = max(nrm, c);
     }
     {
-        scalar c = 0;
-        for (label i = 0; i < n; ++i) c += mag(s[i]*dt);
+        scalar c = mag(sx);
+        for (label i = 0; i < n; ++i) c += mag((s[i] + sourceA.component(i))*dt);
         nrm = max(nrm, c);
     }
     label sq, degree;
@@ -76,10 +80,11 @@ symmTensor advanceExactXi
 
     scalar Y[n][n], y[n], yw[n];
     const scalar yq = rho*scale;
+    const scalar ys = sx*scale;
     for (label i = 0; i < n; ++i)
     {
         for (label j = 0; j < n; ++j) Y[i][j] = M[i][j]*dt*scale;
-        y[i] = s[i]*dt*scale;
+        y[i] = (s[i] + sourceA.component(i))*dt*scale;
         yw[i] = wv[i]*scale;
     }
     // R = [[R11, 0, r1], [r2, r22, r23], [0, 0, 1]], from I
@@ -112,7 +117,7 @@ symmTensor advanceExactXi
             for (label k = 0; k < n; ++k) sum += yw[k]*R11[k][j];
             t2[j] = sum/deg;
         }
-        scalar wr = yq*r23;
+        scalar wr = yq*r23 + ys;
         for (label k = 0; k < n; ++k) wr += yw[k]*r1[k];
         r23 = wr/deg;
         r22 = 1 + yq*r22/deg;

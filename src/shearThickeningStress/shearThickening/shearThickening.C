@@ -277,11 +277,13 @@ void shearThickening<BasicTurbulenceModel>::correct()
     // at a steady state (nn = nn.oldTime()) the transport step is the
     // identity and the local step's fixed point is M nn + s = div(phi nn)
     // - nn div(phi), the discrete steady equation, whatever dt.  Transients
-    // stay first order in dt.  The regularised model's (nn, xi) update has
-    // no source term yet: it keeps the plain split.
+    // stay first order in dt.  The regularised model balances xi likewise,
+    // with its whole transport step T(xi) (advection and the implicit
+    // gradient term, whose plain split would scale ell^2 at a steady state
+    // by r dt/(1 - exp(-r dt)), r = gammaDot/gammaXi).
     const surfaceScalarField& phi = this->phi_;
     const word divScheme("div(" + phi.name() + ',' + nn_.name() + ')');
-    const bool balanced = advection_ && !regularised();
+    const bool balanced = advection_;
     tmp<volSymmTensorField> tadv0;
     if (balanced)
     {
@@ -339,9 +341,21 @@ void shearThickening<BasicTurbulenceModel>::correct()
     {
         tsource = -tadv0();
     }
+    tmp<volScalarField::Internal> txiRate, txiT0, txiSource;
+    if (regularised())
+    {
+        txiRate = xiRate(gradU);
+        if (transportsXi())
+        {
+            txiT0 = xiTransportOld(txiRate());
+            txiSource = -txiT0();
+        }
+    }
     advanceLocal
     (
-        gradU, dt, nnLocal, dAds, xiLocal, balanced ? &tsource() : nullptr
+        gradU, dt, nnLocal, dAds, xiLocal,
+        balanced ? &tsource() : nullptr,
+        txiSource.valid() ? &txiSource() : nullptr
     );
 
     // 2. Advection: (nn - nnLocal)/dt + div(phi nn) - nn div(phi)
@@ -372,7 +386,10 @@ void shearThickening<BasicTurbulenceModel>::correct()
 
     if (regularised())
     {
-        transportXi(gradU, xiLocal);
+        transportXi
+        (
+            txiRate(), xiLocal, txiT0.valid() ? &txiT0() : nullptr
+        );
     }
 
     // 3. Stress in cells and on non-coupled boundary faces

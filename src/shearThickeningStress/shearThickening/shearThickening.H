@@ -277,8 +277,8 @@ protected:
 
     // Step 1 of correct(): nn from the old state over dt with L frozen,
     // and its response dAds to the rate (consistent tangent; else zero)
-    //  source: a constant rate added to dnn/dt in every cell (the
-    //  balancing term of the split with advection; null: none)
+    //  source, sourceXi: constant rates added to dnn/dt and dxi/dt in
+    //  every cell (the balancing terms of the split; null: none)
     void advanceLocal
     (
         const volTensorField& gradU,
@@ -286,15 +286,32 @@ protected:
         DimensionedField<symmTensor, volMesh>& nnLocal,
         DimensionedField<symmTensor, volMesh>& dAds,
         DimensionedField<scalar, volMesh>& xiLocal,
-        const volSymmTensorField* source = nullptr
+        const volSymmTensorField* source = nullptr,
+        const volScalarField::Internal* sourceXi = nullptr
+    ) const;
+
+    // Regularised model: whether xi has a transport step (advection or
+    // the gradient term)
+    bool transportsXi() const;
+
+    // Regularised model: the relaxation rate gammaDot/gammaXi per cell
+    tmp<volScalarField::Internal> xiRate(const volTensorField& gradU) const;
+
+    // Regularised model: the old state's transport of xi, T(xi0) =
+    // div(phi xi0) - xi0 div(phi) - rate ell^2 lap(xi0) (balanced split)
+    tmp<volScalarField::Internal> xiTransportOld
+    (
+        const volScalarField::Internal& rate
     ) const;
 
     // Regularised model: transport and gradient term of xi, implicit
-    // over the step, from the local update xiLocal
+    // over the step, from the local update xiLocal (minus transport0,
+    // the old transport, where the split is balanced)
     void transportXi
     (
-        const volTensorField& gradU,
-        const DimensionedField<scalar, volMesh>& xiLocal
+        const volScalarField::Internal& rate,
+        const DimensionedField<scalar, volMesh>& xiLocal,
+        const volScalarField::Internal* transport0
     );
 
 

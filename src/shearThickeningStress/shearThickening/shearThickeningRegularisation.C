@@ -4,8 +4,9 @@
         Dxi/Dt = (gammaDot/gammaXi) [xi_inst - xi + ell^2 lap(xi)].
     The local relaxation is part of the exact (nn, xi) update
     (advanceLocal); here the start value and the transport step: advection
-    by phi and the gradient term, backward Euler over the step, split after
-    the local update as for nn.
+    by phi and the gradient term, backward Euler over the step after the
+    local update, balanced as for nn (the local step carries the old
+    transport T(xi0) as a source, the transport step T(xi) - T(xi0)).
     Included by shearThickening.C (template class).
 \*---------------------------------------------------------------------------*/
 
@@ -38,22 +39,94 @@ void shearThickening<BasicTurbulenceModel>::initialiseXi(const bool force)
 
 
 template<class BasicTurbulenceModel>
+bool shearThickening<BasicTurbulenceModel>::transportsXi() const
+{
+    return regularised() && (advection_ || params_.ell > 0);
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<volScalarField::Internal>
+shearThickening<BasicTurbulenceModel>::xiRate
+(
+    const volTensorField& gradU
+) const
+{
+    tmp<volScalarField::Internal> trate
+    (
+        new volScalarField::Internal
+        (
+            IOobject("xiRate", this->runTime_.timeName(), this->mesh_),
+            this->mesh_,
+            dimensionedScalar(inv(dimTime), Zero)
+        )
+    );
+    volScalarField::Internal& rate = trate.ref();
+    forAll(rate, celli)
+    {
+        rate[celli] =
+            shearThickeningLocal::xiRelaxationRate(symm(gradU[celli]), params_);
+    }
+    return trate;
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<volScalarField::Internal>
+shearThickening<BasicTurbulenceModel>::xiTransportOld
+(
+    const volScalarField::Internal& rate
+) const
+{
+    // T(xi0) with the schemes (and names) of the implicit terms of
+    // transportXi, so that it cancels them exactly at a steady state
+    const volScalarField& xi0 = xi_.oldTime();
+    tmp<volScalarField::Internal> tT
+    (
+        new volScalarField::Internal
+        (
+            IOobject("xiTransport0", this->runTime_.timeName(), this->mesh_),
+            this->mesh_,
+            dimensionedScalar(inv(dimTime), Zero)
+        )
+    );
+    volScalarField::Internal& T = tT.ref();
+    if (advection_)
+    {
+        const surfaceScalarField& phi = this->phi_;
+        const word scheme("div(" + phi.name() + ',' + xi_.name() + ')');
+        T += fvc::div(phi, xi0, scheme)() - fvc::div(phi)()*xi0();
+    }
+    if (params_.ell > 0)
+    {
+        const dimensionedScalar ell2("ell2", dimArea, sqr(params_.ell));
+        const word scheme("laplacian(ell2," + xi_.name() + ')');
+        T -= rate*fvc::laplacian(ell2, xi0, scheme)();
+    }
+    return tT;
+}
+
+
+template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::transportXi
 (
-    const volTensorField& gradU,
-    const DimensionedField<scalar, volMesh>& xiLocal
+    const volScalarField::Internal& rate,
+    const DimensionedField<scalar, volMesh>& xiLocal,
+    const volScalarField::Internal* transport0
 )
 {
-    const fvMesh& mesh = this->mesh_;
-    const scalar dt = this->runTime_.deltaTValue();
-    const bool diffuse = params_.ell > 0;
-    if (!advection_ && !diffuse)
+    if (!transportsXi())
     {
         xi_.primitiveFieldRef() = xiLocal;
         xi_.correctBoundaryConditions();
         return;
     }
 
+    // (xi - xiLocal)/dt + T(xi) = T(xi0), T(xi) = div(phi xi) - xi div(phi)
+    // - r ell^2 lap(xi), backward Euler; T(xi0) (balanced split) moves the
+    // old transport into the local step, so that a steady state is the
+    // fixed point of the full equations whatever dt
+    const scalar dt = this->runTime_.deltaTValue();
     const dimensionedScalar rDt("rDt", inv(dimTime), 1.0/dt);
     fvScalarMatrix xiEqn(fvm::Sp(rDt, xi_) - rDt*xiLocal);
     if (advection_)
@@ -61,25 +134,18 @@ void shearThickening<BasicTurbulenceModel>::transportXi
         const surfaceScalarField& phi = this->phi_;
         xiEqn += fvm::div(phi, xi_) - fvm::Sp(fvc::div(phi), xi_);
     }
-    if (diffuse)
+    if (params_.ell > 0)
     {
         // (gammaDot/gammaXi) ell^2 lap(xi): the rate in front, as for the
         // relaxation, so that nothing evolves where the suspension is at
         // rest (and the steady state is the filter (1 - ell^2 lap) xi =
         // xi_inst whatever the rate)
-        volScalarField::Internal rate
-        (
-            IOobject("xiRate", this->runTime_.timeName(), mesh),
-            mesh,
-            dimensionedScalar(inv(dimTime), Zero)
-        );
-        forAll(rate, celli)
-        {
-            rate[celli] =
-                shearThickeningLocal::xiRelaxationRate(symm(gradU[celli]), params_);
-        }
         const dimensionedScalar ell2("ell2", dimArea, sqr(params_.ell));
         xiEqn -= rate*fvm::laplacian(ell2, xi_);
+    }
+    if (transport0)
+    {
+        xiEqn -= *transport0;   // onto the right-hand side
     }
     xiEqn.solve();
 }

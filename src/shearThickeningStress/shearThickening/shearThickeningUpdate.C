@@ -66,7 +66,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     DimensionedField<symmTensor, volMesh>& nnLocal,
     DimensionedField<symmTensor, volMesh>& dAds,
     DimensionedField<scalar, volMesh>& xiLocal,
-    const volSymmTensorField* source
+    const volSymmTensorField* source,
+    const volScalarField::Internal* sourceXi
 ) const
 {
     using namespace shearThickeningLocal;
@@ -80,8 +81,7 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     }
     if (regularised())
     {
-        // (A, xi) together: the 8x8 exact update (exact integration only;
-        // no balancing source: correct() splits plainly here)
+        // (A, xi) together: the 8x8 exact update (exact integration only)
         const volScalarField& xi0 = xi_.oldTime();
         forAll(nnLocal, celli)
         {
@@ -89,7 +89,9 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
             symmTensor* d = consistent ? &dAds[celli] : nullptr;
             nnLocal[celli] = advanceExactXi
             (
-                nn0[celli], xi0[celli], L, dt, params_, xiLocal[celli], d
+                nn0[celli], xi0[celli], L, dt, params_, xiLocal[celli], d,
+                source ? (*source)[celli] : symmTensor::zero,
+                sourceXi ? (*sourceXi)[celli] : 0
             );
         }
         return;
