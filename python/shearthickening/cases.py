@@ -24,7 +24,8 @@ from .foamcase import (CASES, copyCase, setEntries, coeffsEntries, symmStr, run,
 
 COMMON = dict(phi=0.56, jamming="stop", chiMax=1e4, integration="exact", advection="on",
               stabilisation=1, gradient="fluxConsistent", stencil="wide", model="shearThickening", nu=1.0,
-              nn0="steady", writes=1, ddt="Euler", np=1, nOuter=1, outerTol=1e-9)
+              nn0="steady", writes=1, ddt="Euler", np=1, nOuter=1, outerTol=1e-9,
+              regularisation="none", gammaXi=0.005, ell=0.0)
 
 DEFAULTS = {
     # gap h, wall speed gr*h; start-up for strain1, then (strain2 > 0) reversal
@@ -83,6 +84,9 @@ def commonEntries(s, endTime, deltaT, start=0.0):
                   stabilisation=float(s["stabilisation"]), velocityGradient=s["gradient"],
                   stabilisationStencil=s["stencil"])
     coeffs["chiMax"] = float(s["chiMax"]) if s["jamming"] == "limit" else None
+    reg = s["regularisation"] != "none"  # the regularised model (xi a state)
+    coeffs.update(regularisation=s["regularisation"] if reg else None, gammaXi=float(s["gammaXi"]) if reg else None,
+                  ell=float(s["ell"]) if reg else None)
     # runTime writeControl counts from the start time of the run (stage 2 of a flip)
     return {"system/controlDict": {"endTime": float(endTime), "deltaT": float(deltaT),
                                    "writeInterval": (endTime - start) / s["writes"]},

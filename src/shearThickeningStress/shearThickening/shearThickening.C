@@ -56,6 +56,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     jamming_(jammingPolicy::stop),
     integration_(integrationMethod::exact),
     advection_(true),
+    split_(splitType::balanced),
     stabilisation_(1),
     maxTangentGain_(100),
     tangent_(tangentType::consistent),
@@ -192,6 +193,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " jamming " << jammingPolicyNames[jamming_]
             << " integration " << integrationMethodNames[integration_]
             << " advection " << advection_
+            << " split " << splitTypeNames[split_]
             << " tangent " << tangentTypeNames[tangent_]
             << " velocityGradient " << velocityGradientTypeNames[gradient_]
             << " stabilisationStencil " << stabilisationStencilNames[stencil_]
@@ -280,12 +282,13 @@ void shearThickening<BasicTurbulenceModel>::correct()
     // stay first order in dt.  The regularised model balances xi likewise,
     // with its whole transport step T(xi) (advection and the implicit
     // gradient term, whose plain split would scale ell^2 at a steady state
-    // by r dt/(1 - exp(-r dt)), r = gammaDot/gammaXi).
+    // by r dt/(1 - exp(-r dt)), r = gammaDot/gammaXi).  'split plain'
+    // keeps the Lie split, to measure what the balancing costs and changes.
     const surfaceScalarField& phi = this->phi_;
     const word divScheme("div(" + phi.name() + ',' + nn_.name() + ')');
-    const bool balanced = advection_;
+    const bool balanced = advection_ && split_ == splitType::balanced;
     tmp<volSymmTensorField> tadv0;
-    if (balanced)
+    if (balanced || (steady_ && advection_))
     {
         const volSymmTensorField& nn0 = nn_.oldTime();
         tadv0 = fvc::div(phi, nn0, divScheme) - fvc::div(phi)*nn0;
@@ -320,7 +323,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
         {
             const symmTensor c
             (
-                balanced ? symmTensor(-tadv0()[celli]) : symmTensor::zero
+                advection_ ? symmTensor(-tadv0()[celli]) : symmTensor::zero
             );
             symmTensor A(nn0[celli]);
             shearThickeningLocal::steadyMicrostructure
@@ -347,8 +350,11 @@ void shearThickening<BasicTurbulenceModel>::correct()
         txiRate = xiRate(gradU);
         if (transportsXi())
         {
-            txiT0 = xiTransportOld(txiRate());
-            txiSource = -txiT0();
+            if (split_ == splitType::balanced)
+            {
+                txiT0 = xiTransportOld(txiRate());
+                txiSource = -txiT0();
+            }
         }
     }
     advanceLocal

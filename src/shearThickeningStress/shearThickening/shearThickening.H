@@ -96,6 +96,8 @@ Usage (constant/turbulenceProperties)
             friction    pressure;    // pressure (self-consistent Pi) |
                                  // fixed (then fFixed <0..1>;): no Pi solve
             advection   on;      // transport of nn (off: homogeneous flows)
+            split       balanced;    // | plain: the Lie split, whose
+                                 // steady states depend on deltaT
             stabilisation 1;     // factor on nuStab (both-sides term)
             tangent     consistent;  // consistent | frozen (optional)
             velocityGradient fluxConsistent; // | cellCentred (optional)
@@ -168,6 +170,7 @@ public:
     enum class planarMode { automatic, yes, no };
     enum class frictionModel { pressure, fixed };
     enum class steadyMode { automatic, yes, no };
+    enum class splitType { balanced, plain };
     enum class initialNNType { read, steady, isotropic, zero };
     enum class illPosedPolicy { warn, stop, off };
     enum class regularisationType { none, xiRelaxation };
@@ -180,6 +183,7 @@ public:
     static const Enum<planarMode> planarModeNames;
     static const Enum<frictionModel> frictionModelNames;
     static const Enum<steadyMode> steadyModeNames;
+    static const Enum<splitType> splitTypeNames;
     static const Enum<initialNNType> initialNNNames;
     static const Enum<illPosedPolicy> illPosedPolicyNames;
     static const Enum<regularisationType> regularisationTypeNames;
@@ -191,6 +195,7 @@ protected:
     jammingPolicy jamming_;
     integrationMethod integration_;
     Switch advection_;
+    splitType split_;       // local step / transport: balanced or plain
     scalar stabilisation_;  // factor on nuStab in the both-sides term
     scalar maxTangentGain_; // bound of the pressure gain in nu_d
     tangentType tangent_;   // nn frozen in nu_d, or its response over dt

@@ -107,6 +107,14 @@ shearThickening<BasicTurbulenceModel>::steadyModeNames
     { steadyMode::no, "no" },
 });
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::splitType>
+shearThickening<BasicTurbulenceModel>::splitTypeNames
+({
+    { splitType::balanced, "balanced" },
+    { splitType::plain, "plain" },
+});
+
 
 // * * * * * * * * * * * * * * * Reading helpers * * * * * * * * * * * * * //
 
@@ -282,6 +290,7 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         }
     }
     advection_ = d.getSwitch("advection", true);
+    split_ = d.choice("split", splitTypeNames, splitType::balanced);
 
     // Steady path: automatic with a steady-state ddt for U (simpleFoam)
     {
