@@ -202,10 +202,14 @@ symmTensor advanceExact
     }
     if (dAds)
     {
-        // d/ds exp(s X) = X exp(s X): dt (M A + s) at the new state
+        // d/ds exp(s X) = X exp(s X): dt (M A + s) at the new state, plus
+        // the source: the local step's own rate, which vanishes at a
+        // steady state with advection as in a homogeneous one (so nuStab,
+        // and the steady state, do not depend on dt; see
+        // shearThickeningLocal.H)
         for (direction i = 0; i < 6; ++i)
         {
-            scalar sum = s[i];
+            scalar sum = s[i] + source.component(i);
             for (direction j = 0; j < 6; ++j) sum += M[i][j]*A.component(j);
             dAds->component(i) = dt*sum;
         }
@@ -244,11 +248,12 @@ symmTensor advanceImplicit
     for (direction i = 0; i < 6; ++i) A.component(i) = x[i];
     if (dAds)
     {
-        // (I - dt M) dA/ds = dt (M A + s), same matrix as the update
+        // (I - dt M) dA/ds = dt (M A + s + source), same matrix as the
+        // update (source: as in advanceExact)
         scalar r[6], y[6];
         for (label i = 0; i < 6; ++i)
         {
-            scalar sum = s[i];
+            scalar sum = s[i] + source.component(i);
             for (label j = 0; j < 6; ++j) sum += M[i][j]*x[j];
             r[i] = dt*sum;
         }

@@ -317,9 +317,15 @@ symmTensor advanceExact
 );
 
 //- Backward-Euler update: (I - dt M) A = A0 + dt s
-//  Both updates optionally return dAds = dA/ds of the update under L -> sL
-//  at s = 1 (M and s are linear in L): exact: dt (M A + s);
-//  backward Euler: (I - dt M)^-1 dt (M A + s).
+//  Both updates optionally return dAds, the response of the update to
+//  L -> sL at s = 1 (M and s are linear in L): exact: dt (M A + s);
+//  backward Euler: (I - dt M)^-1 dt (M A + s); with a source, the local
+//  step's rate M A + s + source in place of M A + s.  That drops the
+//  source's own response (about -dt source): at a steady state with
+//  advection dAds is then zero, as in a homogeneous one, so nuStab does not
+//  depend on dt there; with it, the stabilisation pair (which does not
+//  cancel exactly with the wide stencil) left an O(dt) steady error
+//  (wedge torque: 6.6e-5 between 50 and 200 steps per 1/Omega).
 symmTensor advanceImplicit
 (
     const symmTensor& A0,

@@ -173,10 +173,10 @@ symmTensor advanceExactXi
 
     if (dAds)
     {
-        // A does not depend on xi: as advanceExact, dt (M A + s)
+        // A does not depend on xi: as advanceExact, dt (M A + s + sA)
         for (direction i = 0; i < 6; ++i)
         {
-            scalar sum = s[i];
+            scalar sum = s[i] + sourceA.component(i);
             for (direction j = 0; j < 6; ++j) sum += M[i][j]*A.component(j);
             dAds->component(i) = dt*sum;
         }
