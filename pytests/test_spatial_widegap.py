@@ -20,7 +20,7 @@ import math
 import numpy as np
 import pytest
 
-from shearthickening.foamcase import latestTime, readField, readSeries
+from shearthickening.foamcase import addCoeff, latestTime, readField, readSeries
 from shearthickening.cases import runCase
 from shearthickening import casecheck
 from shearthickening import spatial as ref
@@ -73,11 +73,13 @@ def test_widegap_wedge_newtonian_torque(tmp_path):
 def test_widegap_wedge_thickened_steady_independent_of_dt(tmp_path):
     # Omega = 0.1: wall rates 0.25 (inner) to 0.077 (outer), thickened across
     # the gap, nn advected through the wedge faces.  With the balanced split
-    # (shearThickening.C, correct()) the steady state is the discrete steady
-    # equation whatever dt; measured (n = 20, t1 = 1): torque error -1.48e-3
-    # at 50 steps per 1/Omega and -1.42e-3 at 200 (ratio - 1 = -6.6e-5; the
-    # plain split gave -10.2 % and -2.8 %), the mesh error of the Newtonian
-    # twin being 1.4e-3; u_theta 2.2e-3.
+    # (shearThickening.C, correct()) and the tangent's dAds zero at a steady
+    # state (shearThickeningLocal.H) the steady state is the discrete steady
+    # equation whatever dt; measured (n = 20, t1 = 1): torque error -1.392e-3
+    # at 50 and 200 steps per 1/Omega (ratio - 1 = 3.9e-11, -6.6e-5 before
+    # dAds; the plain split gave -10.2 % and -2.8 %), the mesh error of the
+    # Newtonian twin being 1.4e-3.  1e-8: the converged states, still moving
+    # by about 1e-10 at Omega t = 1.
     tau = {}
     c = None
     for sp in (50, 200):
@@ -86,10 +88,37 @@ def test_widegap_wedge_thickened_steady_independent_of_dt(tmp_path):
         c = casecheck.wideGap(case)
         assert c["finite"]
         tau[sp] = c["tau1"]
-    assert abs(tau[50] / tau[200] - 1) < 1e-4, tau
+    assert abs(tau[50] / tau[200] - 1) < 1e-8, tau
     assert abs(tau[200] / c["tau1Ref"] - 1) < 2e-3, tau[200] / c["tau1Ref"] - 1
     assert c["errU"] < 3e-3, c["errU"]
     assert c["torqueBalance"] < 2e-4 and c["urMax"] < 2e-3
+
+
+@pytest.mark.parametrize("mesh", ["wedge", "annulus"])
+def test_widegap_regularised_steady_independent_of_dt(tmp_path, mesh):
+    # The regularised model (gammaXi 0.005, ell 0.1, two cells): the (nn, xi)
+    # update carries the old transport of both (nn's advection; xi's
+    # advection and gradient term r ell^2 lap(xi), r = gammaDot/gammaXi) as
+    # sources.  Wedge at Omega = 0.1 (thickened), the annulus at 0.01 (nn
+    # advected in the plane).  Measured torque(50)/torque(200) - 1: wedge
+    # -1.5e-11 (plain split -2.1e-2, which the second assert catches),
+    # annulus +9.4e-9 (plain -5.4e-3; scripts/steady_dt.py).  Against the
+    # published inversion: -1.39e-3, -1.05e-3 (the published mesh errors;
+    # the filter moves xi little)
+    om, base = ("0.1", []) if mesh == "wedge" else ("0.01", ["mesh=annulus"])
+    reg = ["regularisation=xiRelaxation", "ell=0.1", f"Omega={om}", "t1=1", *base]
+    tau, c = {}, None
+    for split, steps in (("balanced", (50, 200)), ("plain", (50,) if mesh == "wedge" else ())):
+        for sp in steps:
+            case, _, _ = runCase("wideGapCouette", tmp_path / f"{split}{sp}", *reg, f"stepsPerUnit={sp}",
+                                 edit=lambda d: addCoeff(d / "constant" / "turbulenceProperties", f"split {split};"))
+            c = casecheck.wideGap(case)
+            assert c["finite"]
+            tau[split, sp] = c["tau1"]
+    assert abs(tau["balanced", 50] / tau["balanced", 200] - 1) < 1e-6, tau
+    if mesh == "wedge":
+        assert tau["plain", 50] / tau["balanced", 200] - 1 < -1e-2, tau
+    assert abs(tau["balanced", 200] / c["tau1Ref"] - 1) < 2e-3, tau["balanced", 200] / c["tau1Ref"] - 1
 
 
 @pytest.mark.parametrize("Om", [0.002, 0.02, 0.4])

@@ -22,6 +22,11 @@ own initial field) differ:
   ST regularised     regularisation xiRelaxation, gammaXi 0.005, ell 0
                      (the 8x8 exact update and xi's advection)
   ST regularised ell ... with ell 0.05 (xi's implicit gradient term too)
+  ST split plain     split plain: the Lie split without the balancing
+                     source (the old advection of nn), so against ST exact
+                     the balanced split's own cost
+  ST regularised ell split plain   the same for the regularised model (the
+                     old transport of nn and xi, advection and gradient term)
 
 Each variant is run REPEAT times, interleaved, and the median is reported.
 Nothing is subtracted: the solver time is pimpleFoam's final ExecutionTime
@@ -93,6 +98,13 @@ VARIANTS = [
      "shearThickeningCoeffs {" + COEFFS_ST.format(
          integ="exact", adv="on", fields="")
      + " regularisation xiRelaxation; gammaXi 0.005; ell 0.05; }"),
+    ("ST split plain", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on", fields="") + " split plain; }"),
+    ("ST regularised ell split plain", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on", fields="")
+     + " regularisation xiRelaxation; gammaXi 0.005; ell 0.05; split plain; }"),
 ]
 
 
