@@ -23,6 +23,7 @@
 #include "shearThickeningInitial.C"
 #include "shearThickeningChecks.C"
 #include "shearThickeningVelocityGradient.C"
+#include "shearThickeningWallGradient.C"
 #include "shearThickeningUpdate.C"
 #include "shearThickeningCoupling.C"
 #include "shearThickeningWellPosedness.C"
@@ -56,11 +57,13 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     jamming_(jammingPolicy::stop),
     integration_(integrationMethod::exact),
     advection_(true),
+    split_(splitType::balanced),
     stabilisation_(1),
     maxTangentGain_(100),
     tangent_(tangentType::consistent),
     gradient_(velocityGradientType::fluxConsistent),
     stencil_(stabilisationStencil::wide),
+    wallGradient_(wallGradientType::linear),
     implicitMaxStrainStep_(0.02),
     planar_(planarMode::automatic),
     friction_(frictionModel::pressure),
@@ -160,6 +163,12 @@ shearThickening<BasicTurbulenceModel>::shearThickening
 
     readCoeffs();
     initialiseNN(nnFound);
+    // Boundary values from the cells, whatever was read: decomposePar gives
+    // a processor face that was on a cyclic the owner cell's value instead
+    // of the neighbour's, so an unevaluated nn differs from the serial one
+    // there (2e-5 after one step in a box split across its periodic flow
+    // direction).  Idempotent on a restart: written values are evaluated.
+    nn_.correctBoundaryConditions();
     checkStartState();
 
     // Keep old-time copies: each correct() restarts from the old state, so
@@ -180,6 +189,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         if (xiRead_)
         {
             xi_ == volScalarField(xiIO, this->mesh_);
+            xi_.correctBoundaryConditions();    // as nn above
         }
         xi_.oldTime();
     }
@@ -192,9 +202,11 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " jamming " << jammingPolicyNames[jamming_]
             << " integration " << integrationMethodNames[integration_]
             << " advection " << advection_
+            << " split " << splitTypeNames[split_]
             << " tangent " << tangentTypeNames[tangent_]
             << " velocityGradient " << velocityGradientTypeNames[gradient_]
             << " stabilisationStencil " << stabilisationStencilNames[stencil_]
+            << " wallGradient " << wallGradientTypeNames[wallGradient_]
             << " planar " << planarModeNames[planar_]
             << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
             << " friction " << frictionModelNames[friction_]
@@ -205,6 +217,18 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " illPosed " << illPosedPolicyNames[illPosed_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
+        if (wallGradient_ == wallGradientType::quadratic)
+        {
+            const wordList walls(quadraticWallPatches());
+            if (walls.empty())
+            {
+                WarningInFunction
+                    << "wallGradient quadratic: no wall patch fixes U,"
+                    << " so it applies nowhere" << endl;
+            }
+            Info<< "    shearThickening: wallGradient quadratic on "
+                << walls << endl;
+        }
     }
 }
 
@@ -277,13 +301,16 @@ void shearThickening<BasicTurbulenceModel>::correct()
     // at a steady state (nn = nn.oldTime()) the transport step is the
     // identity and the local step's fixed point is M nn + s = div(phi nn)
     // - nn div(phi), the discrete steady equation, whatever dt.  Transients
-    // stay first order in dt.  The regularised model's (nn, xi) update has
-    // no source term yet: it keeps the plain split.
+    // stay first order in dt.  The regularised model balances xi likewise,
+    // with its whole transport step T(xi) (advection and the implicit
+    // gradient term, whose plain split would scale ell^2 at a steady state
+    // by r dt/(1 - exp(-r dt)), r = gammaDot/gammaXi).  'split plain'
+    // keeps the Lie split, to measure what the balancing costs and changes.
     const surfaceScalarField& phi = this->phi_;
     const word divScheme("div(" + phi.name() + ',' + nn_.name() + ')');
-    const bool balanced = advection_ && !regularised();
+    const bool balanced = advection_ && split_ == splitType::balanced;
     tmp<volSymmTensorField> tadv0;
-    if (balanced)
+    if (balanced || (steady_ && advection_))
     {
         const volSymmTensorField& nn0 = nn_.oldTime();
         tadv0 = fvc::div(phi, nn0, divScheme) - fvc::div(phi)*nn0;
@@ -318,7 +345,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
         {
             const symmTensor c
             (
-                balanced ? symmTensor(-tadv0()[celli]) : symmTensor::zero
+                advection_ ? symmTensor(-tadv0()[celli]) : symmTensor::zero
             );
             symmTensor A(nn0[celli]);
             shearThickeningLocal::steadyMicrostructure
@@ -339,9 +366,24 @@ void shearThickening<BasicTurbulenceModel>::correct()
     {
         tsource = -tadv0();
     }
+    tmp<volScalarField::Internal> txiRate, txiT0, txiSource;
+    if (regularised())
+    {
+        txiRate = xiRate(gradU);
+        if (transportsXi())
+        {
+            if (split_ == splitType::balanced)
+            {
+                txiT0 = xiTransportOld(txiRate());
+                txiSource = -txiT0();
+            }
+        }
+    }
     advanceLocal
     (
-        gradU, dt, nnLocal, dAds, xiLocal, balanced ? &tsource() : nullptr
+        gradU, dt, nnLocal, dAds, xiLocal,
+        balanced ? &tsource() : nullptr,
+        txiSource.valid() ? &txiSource() : nullptr
     );
 
     // 2. Advection: (nn - nnLocal)/dt + div(phi nn) - nn div(phi)
@@ -372,7 +414,10 @@ void shearThickening<BasicTurbulenceModel>::correct()
 
     if (regularised())
     {
-        transportXi(gradU, xiLocal);
+        transportXi
+        (
+            txiRate(), xiLocal, txiT0.valid() ? &txiT0() : nullptr
+        );
     }
 
     // 3. Stress in cells and on non-coupled boundary faces

@@ -30,6 +30,7 @@ Description
       shearThickeningInitial.C           initialNN, checks of the start state
       shearThickeningChecks.C            checks of deltaT, nu and L per step
       shearThickeningVelocityGradient.C  velocityGradient()
+      shearThickeningWallGradient.C      wallGradient quadratic
       shearThickeningUpdate.C            steps 1 and 3 of correct()
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
 
@@ -96,10 +97,15 @@ Usage (constant/turbulenceProperties)
             friction    pressure;    // pressure (self-consistent Pi) |
                                  // fixed (then fFixed <0..1>;): no Pi solve
             advection   on;      // transport of nn (off: homogeneous flows)
+            split       balanced;    // | plain: the Lie split, whose
+                                 // steady states depend on deltaT
             stabilisation 1;     // factor on nuStab (both-sides term)
             tangent     consistent;  // consistent | frozen (optional)
             velocityGradient fluxConsistent; // | cellCentred (optional)
             stabilisationStencil wide;       // | compact (optional)
+            wallGradient linear; // | quadratic: dU/dn on walls fixing U,
+                                 // one-sided (first order at the face) or
+                                 // through two cells (second order)
             steadyState auto;    // auto | yes | no: steady path, nn at
                                  // its local steady state each iteration
                                  // (auto: when ddt(U) is steadyState)
@@ -153,6 +159,24 @@ class coeffReader;
 namespace laminarModels
 {
 
+// One wall face's second point for wallGradient quadratic: across the
+// internal face `face` (patch -1), or face patchFace of patch `patch`
+// (coupled: the neighbour cell; else that face); u2 its velocity
+struct wallGradientStencil
+{
+    label face;
+    label patch;
+    label patchFace;
+    vector u2;
+    scalar cw, cP, c2;
+};
+
+} // End namespace laminarModels
+
+
+namespace laminarModels
+{
+
 template<class BasicTurbulenceModel>
 class shearThickening
 :
@@ -165,9 +189,11 @@ public:
     enum class tangentType { frozen, consistent };
     enum class velocityGradientType { fluxConsistent, cellCentred };
     enum class stabilisationStencil { wide, compact };
+    enum class wallGradientType { linear, quadratic };
     enum class planarMode { automatic, yes, no };
     enum class frictionModel { pressure, fixed };
     enum class steadyMode { automatic, yes, no };
+    enum class splitType { balanced, plain };
     enum class initialNNType { read, steady, isotropic, zero };
     enum class illPosedPolicy { warn, stop, off };
     enum class regularisationType { none, xiRelaxation };
@@ -177,9 +203,11 @@ public:
     static const Enum<tangentType> tangentTypeNames;
     static const Enum<velocityGradientType> velocityGradientTypeNames;
     static const Enum<stabilisationStencil> stabilisationStencilNames;
+    static const Enum<wallGradientType> wallGradientTypeNames;
     static const Enum<planarMode> planarModeNames;
     static const Enum<frictionModel> frictionModelNames;
     static const Enum<steadyMode> steadyModeNames;
+    static const Enum<splitType> splitTypeNames;
     static const Enum<initialNNType> initialNNNames;
     static const Enum<illPosedPolicy> illPosedPolicyNames;
     static const Enum<regularisationType> regularisationTypeNames;
@@ -191,11 +219,13 @@ protected:
     jammingPolicy jamming_;
     integrationMethod integration_;
     Switch advection_;
+    splitType split_;       // local step / transport: balanced or plain
     scalar stabilisation_;  // factor on nuStab in the both-sides term
     scalar maxTangentGain_; // bound of the pressure gain in nu_d
     tangentType tangent_;   // nn frozen in nu_d, or its response over dt
     velocityGradientType gradient_;  // L seen by the model
     stabilisationStencil stencil_;   // explicit side of the nuStab pair
+    wallGradientType wallGradient_;  // dU/dn on walls: one-sided or quadratic
     scalar implicitMaxStrainStep_;   // bound on beta*gammaDot*dt (implicit)
     planarMode planar_;              // 2x2 split of E on 2D meshes
     frictionModel friction_;         // self-consistent or fixed f
@@ -277,8 +307,8 @@ protected:
 
     // Step 1 of correct(): nn from the old state over dt with L frozen,
     // and its response dAds to the rate (consistent tangent; else zero)
-    //  source: a constant rate added to dnn/dt in every cell (the
-    //  balancing term of the split with advection; null: none)
+    //  source, sourceXi: constant rates added to dnn/dt and dxi/dt in
+    //  every cell (the balancing terms of the split; null: none)
     void advanceLocal
     (
         const volTensorField& gradU,
@@ -286,20 +316,68 @@ protected:
         DimensionedField<symmTensor, volMesh>& nnLocal,
         DimensionedField<symmTensor, volMesh>& dAds,
         DimensionedField<scalar, volMesh>& xiLocal,
-        const volSymmTensorField* source = nullptr
+        const volSymmTensorField* source = nullptr,
+        const volScalarField::Internal* sourceXi = nullptr
+    ) const;
+
+    // Regularised model: whether xi has a transport step (advection or
+    // the gradient term)
+    bool transportsXi() const;
+
+    // Regularised model: the relaxation rate gammaDot/gammaXi per cell
+    tmp<volScalarField::Internal> xiRate(const volTensorField& gradU) const;
+
+    // Regularised model: the old state's transport of xi, T(xi0) =
+    // div(phi xi0) - xi0 div(phi) - rate ell^2 lap(xi0) (balanced split)
+    tmp<volScalarField::Internal> xiTransportOld
+    (
+        const volScalarField::Internal& rate
     ) const;
 
     // Regularised model: transport and gradient term of xi, implicit
-    // over the step, from the local update xiLocal
+    // over the step, from the local update xiLocal (minus transport0,
+    // the old transport, where the split is balanced)
     void transportXi
     (
-        const volTensorField& gradU,
-        const DimensionedField<scalar, volMesh>& xiLocal
+        const volScalarField::Internal& rate,
+        const DimensionedField<scalar, volMesh>& xiLocal,
+        const volScalarField::Internal* transport0
     );
 
 
     // grad U for the model (transpose of L): fluxConsistent or cellCentred
     tmp<volTensorField> velocityGradient() const;
+
+    // wallGradient quadratic applies on this patch (a wall fixing U)
+    bool quadraticWall(const label patchi) const;
+
+    // Per wall face of patchi: the second point and the weights of the
+    // parabola's outward gradient, cw u_w - cP u_P + c2 u_2
+    List<wallGradientStencil> wallStencils(const label patchi) const;
+
+    // Quadratic minus linear snGrad(U) on patch patchi (zero where
+    // quadraticWall is false)
+    tmp<vectorField> wallSnGradCorrection(const label patchi) const;
+
+    // Add n (quadratic - linear) to the wall values of a gradient whose
+    // wall-normal part is the linear snGrad (tangentialOnly: that part of it)
+    void correctWallGradient
+    (
+        volTensorField& gradU,
+        const bool tangentialOnly
+    ) const;
+
+    // Minus the (quadratic - linear) wall flux of laplacian(gamma +
+    // gammaStab, U), implicit
+    tmp<fvVectorMatrix> wallGradientCorrection
+    (
+        const volScalarField& gamma,
+        const surfaceScalarField& gammaStab,
+        const volVectorField& U
+    ) const;
+
+    // Names of the patches quadraticWall applies on
+    wordList quadraticWallPatches() const;
 
     // Explicit side of the stabilisation pair, div(nuPf grad U)
     tmp<volVectorField> stabilisationExplicit

@@ -54,6 +54,14 @@ shearThickening<BasicTurbulenceModel>::stabilisationStencilNames
 });
 
 template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::wallGradientType>
+shearThickening<BasicTurbulenceModel>::wallGradientTypeNames
+({
+    { wallGradientType::linear, "linear" },
+    { wallGradientType::quadratic, "quadratic" },
+});
+
+template<class BasicTurbulenceModel>
 const Enum<typename shearThickening<BasicTurbulenceModel>::planarMode>
 shearThickening<BasicTurbulenceModel>::planarModeNames
 ({
@@ -105,6 +113,14 @@ shearThickening<BasicTurbulenceModel>::steadyModeNames
     { steadyMode::automatic, "auto" },
     { steadyMode::yes, "yes" },
     { steadyMode::no, "no" },
+});
+
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::splitType>
+shearThickening<BasicTurbulenceModel>::splitTypeNames
+({
+    { splitType::balanced, "balanced" },
+    { splitType::plain, "plain" },
 });
 
 
@@ -282,6 +298,7 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         }
     }
     advection_ = d.getSwitch("advection", true);
+    split_ = d.choice("split", splitTypeNames, splitType::balanced);
 
     // Steady path: automatic with a steady-state ddt for U (simpleFoam)
     {
@@ -313,6 +330,10 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     (
         "stabilisationStencil", stabilisationStencilNames,
         stabilisationStencil::wide
+    );
+    wallGradient_ = d.choice
+    (
+        "wallGradient", wallGradientTypeNames, wallGradientType::linear
     );
     implicitMaxStrainStep_ = d.get
     (
