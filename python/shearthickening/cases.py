@@ -19,7 +19,7 @@ import numpy as np
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from . import spatial
-from .foamcase import (CASES, copyCase, setEntries, coeffsEntries, symmStr, run, readField,
+from .foamcase import (CASES, copyCase, setEntries, coeffsEntries, symmStr, run, runAllrun, readField,
                        writeInternalField, cellCentres, latestTime)
 
 COMMON = dict(phi=0.56, jamming="stop", chiMax=1e4, integration="exact", advection="on",
@@ -355,16 +355,7 @@ def pipeCase(dest, G=10.0, n=20, deltaT=1.6e-4, t1=0.04, t2=None, np_=1, grading
 
 def runPipe(case, np_=1, check=True):
     """Allrun (serial) or the same steps on np_ ranks; returns (returncode, log text, seconds)."""
-    t0 = time.perf_counter()
-    if np_ > 1:
-        cmd = ("./Allclean && cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1 && "
-               "decomposePar > log.decomposePar 2>&1 && "
-               f"mpirun --allow-run-as-root --oversubscribe -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1 && "
-               "reconstructPar > log.reconstructPar 2>&1")
-    else:
-        cmd = "./Allrun"
-    r = run(cmd, case, check=False)
-    log = (Path(case) / "log.pimpleFoam").read_text() if (Path(case) / "log.pimpleFoam").exists() else ""
-    if check and r.returncode != 0:
-        raise RuntimeError(f"pipe run failed in {case}:\n{r.stdout[-2000:]}{log[-2000:]}")
-    return r.returncode, log, time.perf_counter() - t0
+    rc, log, sec = runAllrun(case, np_)
+    if check and rc != 0:
+        raise RuntimeError(f"pipe run failed in {case}:\n{log[-4000:]}")
+    return rc, log, sec

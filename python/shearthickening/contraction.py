@@ -12,12 +12,11 @@ global quantity is the flow rate through the outlet (half channel, depth
 0.1) at the fixed pressure drop of the tutorial.
 """
 import math
-import time
 from pathlib import Path
 
 import numpy as np
 
-from .foamcase import CASES, copyCase, setEntries, run
+from .foamcase import CASES, copyCase, setEntries, runAllrun
 
 MODELS = ("regularised", "published", "newtonian")
 
@@ -50,17 +49,7 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
 
 def runContraction(case, np_=1, timeout=1800):
     """Allrun (serial) or the same steps on np_ ranks; returns (returncode, log text, seconds)."""
-    t0 = time.perf_counter()
-    if np_ > 1:
-        cmd = ("./Allclean && cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1 && "
-               "decomposePar > log.decomposePar 2>&1 && "
-               f"mpirun --allow-run-as-root --oversubscribe -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1 && "
-               "reconstructPar > log.reconstructPar 2>&1")
-    else:
-        cmd = "./Allrun"
-    r = run(cmd, case, check=False, timeout=timeout)
-    log = Path(case) / "log.pimpleFoam"
-    return r.returncode, (log.read_text() if log.exists() else ""), time.perf_counter() - t0
+    return runAllrun(case, np_, timeout)
 
 
 def flowRate(case):

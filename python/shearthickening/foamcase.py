@@ -8,6 +8,7 @@ built here too, since the library tests use them.
 import re
 import shutil
 import subprocess
+import time
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +35,22 @@ def run(cmd, cwd, check=True, timeout=900):
     if check and r.returncode != 0:
         raise RuntimeError(f"'{cmd}' failed in {cwd} (exit {r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}")
     return r
+
+
+def runAllrun(case, np_=1, timeout=1800):
+    """A tutorial's Allrun (serial), or its steps on np_ ranks (decomposed, then
+    reconstructed); returns (returncode, text of log.pimpleFoam, seconds)."""
+    t0 = time.perf_counter()
+    if np_ > 1:
+        cmd = ("./Allclean && cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1 && "
+               "decomposePar > log.decomposePar 2>&1 && "
+               f"mpirun --allow-run-as-root --oversubscribe -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1 && "
+               "reconstructPar > log.reconstructPar 2>&1")
+    else:
+        cmd = "./Allrun"
+    r = run(cmd, case, check=False, timeout=timeout)
+    log = Path(case) / "log.pimpleFoam"
+    return r.returncode, (log.read_text() if log.exists() else ""), time.perf_counter() - t0
 
 
 def copyCase(src, dest):
