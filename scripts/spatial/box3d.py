@@ -52,8 +52,8 @@ def theory():
 
 def summary(case, rc, log, n):
     if rc != 0:
-        m = re.search(r"FATAL ERROR.*?\n(.*?)\n", log, re.S)
-        return f"stopped: {m.group(1)[:110] if m else log[-200:]}"
+        m = re.search(r"FATAL ERROR.*?\n(.*?) at time (\S+)", log, re.S)
+        return f"stopped at t = {m.group(2)}: {m.group(1)[:60]}" if m else f"stopped: {log[-300:]}"
     r = box.results(case)
     half = r["t"] >= r["t"][-1] / 2
     rate = np.polyfit(r["t"][half], np.log(np.maximum(r["Uy"][half], 1e-300)), 1)[0]
