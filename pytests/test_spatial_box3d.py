@@ -37,7 +37,9 @@ def test_regularised_box_is_stable_and_gives_the_1d_wall_stress(serial):
 
 
 def test_two_ranks_equal_serial(serial, tmp_path):
-    """2 ranks, split along the vorticity axis z (the tutorial's decomposeParDict, simple 1 1 2):
+    """2 ranks, split across the flow (the tutorial's decomposeParDict, simple 2 1 1, so the
+    cyclic in x becomes a processorCyclic boundary with flow through it; before nn's coupled
+    patch values were corrected on reading, nn differed there by 2e-5 after one step):
     the same run to the solver tolerances. The decomposed preconditioners (DIC, DILU per rank)
     take other iterates, so the velocity differs by about the pressure tolerance (1e-10 of the
     wall speed; measured at most 2.5e-12) and the wall stress by 1e-9 relative at most."""
