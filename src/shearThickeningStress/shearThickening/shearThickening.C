@@ -23,6 +23,7 @@
 #include "shearThickeningInitial.C"
 #include "shearThickeningChecks.C"
 #include "shearThickeningVelocityGradient.C"
+#include "shearThickeningWallGradient.C"
 #include "shearThickeningUpdate.C"
 #include "shearThickeningCoupling.C"
 #include "shearThickeningWellPosedness.C"
@@ -61,6 +62,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     tangent_(tangentType::consistent),
     gradient_(velocityGradientType::fluxConsistent),
     stencil_(stabilisationStencil::wide),
+    wallGradient_(wallGradientType::linear),
     implicitMaxStrainStep_(0.02),
     planar_(planarMode::automatic),
     friction_(frictionModel::pressure),
@@ -160,6 +162,12 @@ shearThickening<BasicTurbulenceModel>::shearThickening
 
     readCoeffs();
     initialiseNN(nnFound);
+    // Boundary values from the cells, whatever was read: decomposePar gives
+    // a processor face that was on a cyclic the owner cell's value instead
+    // of the neighbour's, so an unevaluated nn differs from the serial one
+    // there (2e-5 after one step in a box split across its periodic flow
+    // direction).  Idempotent on a restart: written values are evaluated.
+    nn_.correctBoundaryConditions();
     checkStartState();
 
     // Keep old-time copies: each correct() restarts from the old state, so
@@ -180,6 +188,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         if (xiRead_)
         {
             xi_ == volScalarField(xiIO, this->mesh_);
+            xi_.correctBoundaryConditions();    // as nn above
         }
         xi_.oldTime();
     }
@@ -195,6 +204,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " tangent " << tangentTypeNames[tangent_]
             << " velocityGradient " << velocityGradientTypeNames[gradient_]
             << " stabilisationStencil " << stabilisationStencilNames[stencil_]
+            << " wallGradient " << wallGradientTypeNames[wallGradient_]
             << " planar " << planarModeNames[planar_]
             << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
             << " friction " << frictionModelNames[friction_]
@@ -205,6 +215,18 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " illPosed " << illPosedPolicyNames[illPosed_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
+        if (wallGradient_ == wallGradientType::quadratic)
+        {
+            const wordList walls(quadraticWallPatches());
+            if (walls.empty())
+            {
+                WarningInFunction
+                    << "wallGradient quadratic: no wall patch fixes U,"
+                    << " so it applies nowhere" << endl;
+            }
+            Info<< "    shearThickening: wallGradient quadratic on "
+                << walls << endl;
+        }
     }
 }
 
