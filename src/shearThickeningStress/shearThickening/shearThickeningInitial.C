@@ -76,13 +76,6 @@ void shearThickening<BasicTurbulenceModel>::initialiseNN(const bool nnFound)
                 << " isotropic or zero in shearThickeningCoeffs"
                 << exit(FatalError);
         }
-        // Coupled patch values as the run keeps them: a processor patch
-        // holds the neighbour's cell values and the first transport solve
-        // takes them as such, but decomposePar writes a processorCyclic
-        // patch's own cell values (a 2-rank run split across a cyclic with
-        // flow through it then differed from serial by the noise times
-        // the Courant number in the first step)
-        nn_.correctBoundaryConditions();
         return;
     }
 
