@@ -57,6 +57,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     jamming_(jammingPolicy::stop),
     integration_(integrationMethod::exact),
     advection_(true),
+    split_(splitType::balanced),
     stabilisation_(1),
     maxTangentGain_(100),
     tangent_(tangentType::consistent),
@@ -201,6 +202,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " jamming " << jammingPolicyNames[jamming_]
             << " integration " << integrationMethodNames[integration_]
             << " advection " << advection_
+            << " split " << splitTypeNames[split_]
             << " tangent " << tangentTypeNames[tangent_]
             << " velocityGradient " << velocityGradientTypeNames[gradient_]
             << " stabilisationStencil " << stabilisationStencilNames[stencil_]
@@ -299,13 +301,16 @@ void shearThickening<BasicTurbulenceModel>::correct()
     // at a steady state (nn = nn.oldTime()) the transport step is the
     // identity and the local step's fixed point is M nn + s = div(phi nn)
     // - nn div(phi), the discrete steady equation, whatever dt.  Transients
-    // stay first order in dt.  The regularised model's (nn, xi) update has
-    // no source term yet: it keeps the plain split.
+    // stay first order in dt.  The regularised model balances xi likewise,
+    // with its whole transport step T(xi) (advection and the implicit
+    // gradient term, whose plain split would scale ell^2 at a steady state
+    // by r dt/(1 - exp(-r dt)), r = gammaDot/gammaXi).  'split plain'
+    // keeps the Lie split, to measure what the balancing costs and changes.
     const surfaceScalarField& phi = this->phi_;
     const word divScheme("div(" + phi.name() + ',' + nn_.name() + ')');
-    const bool balanced = advection_ && !regularised();
+    const bool balanced = advection_ && split_ == splitType::balanced;
     tmp<volSymmTensorField> tadv0;
-    if (balanced)
+    if (balanced || (steady_ && advection_))
     {
         const volSymmTensorField& nn0 = nn_.oldTime();
         tadv0 = fvc::div(phi, nn0, divScheme) - fvc::div(phi)*nn0;
@@ -340,7 +345,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
         {
             const symmTensor c
             (
-                balanced ? symmTensor(-tadv0()[celli]) : symmTensor::zero
+                advection_ ? symmTensor(-tadv0()[celli]) : symmTensor::zero
             );
             symmTensor A(nn0[celli]);
             shearThickeningLocal::steadyMicrostructure
@@ -361,9 +366,24 @@ void shearThickening<BasicTurbulenceModel>::correct()
     {
         tsource = -tadv0();
     }
+    tmp<volScalarField::Internal> txiRate, txiT0, txiSource;
+    if (regularised())
+    {
+        txiRate = xiRate(gradU);
+        if (transportsXi())
+        {
+            if (split_ == splitType::balanced)
+            {
+                txiT0 = xiTransportOld(txiRate());
+                txiSource = -txiT0();
+            }
+        }
+    }
     advanceLocal
     (
-        gradU, dt, nnLocal, dAds, xiLocal, balanced ? &tsource() : nullptr
+        gradU, dt, nnLocal, dAds, xiLocal,
+        balanced ? &tsource() : nullptr,
+        txiSource.valid() ? &txiSource() : nullptr
     );
 
     // 2. Advection: (nn - nnLocal)/dt + div(phi nn) - nn div(phi)
@@ -394,7 +414,10 @@ void shearThickening<BasicTurbulenceModel>::correct()
 
     if (regularised())
     {
-        transportXi(gradU, xiLocal);
+        transportXi
+        (
+            txiRate(), xiLocal, txiT0.valid() ? &txiT0() : nullptr
+        );
     }
 
     // 3. Stress in cells and on non-coupled boundary faces

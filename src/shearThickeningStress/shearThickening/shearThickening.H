@@ -97,6 +97,8 @@ Usage (constant/turbulenceProperties)
             friction    pressure;    // pressure (self-consistent Pi) |
                                  // fixed (then fFixed <0..1>;): no Pi solve
             advection   on;      // transport of nn (off: homogeneous flows)
+            split       balanced;    // | plain: the Lie split, whose
+                                 // steady states depend on deltaT
             stabilisation 1;     // factor on nuStab (both-sides term)
             tangent     consistent;  // consistent | frozen (optional)
             velocityGradient fluxConsistent; // | cellCentred (optional)
@@ -191,6 +193,7 @@ public:
     enum class planarMode { automatic, yes, no };
     enum class frictionModel { pressure, fixed };
     enum class steadyMode { automatic, yes, no };
+    enum class splitType { balanced, plain };
     enum class initialNNType { read, steady, isotropic, zero };
     enum class illPosedPolicy { warn, stop, off };
     enum class regularisationType { none, xiRelaxation };
@@ -204,6 +207,7 @@ public:
     static const Enum<planarMode> planarModeNames;
     static const Enum<frictionModel> frictionModelNames;
     static const Enum<steadyMode> steadyModeNames;
+    static const Enum<splitType> splitTypeNames;
     static const Enum<initialNNType> initialNNNames;
     static const Enum<illPosedPolicy> illPosedPolicyNames;
     static const Enum<regularisationType> regularisationTypeNames;
@@ -215,6 +219,7 @@ protected:
     jammingPolicy jamming_;
     integrationMethod integration_;
     Switch advection_;
+    splitType split_;       // local step / transport: balanced or plain
     scalar stabilisation_;  // factor on nuStab in the both-sides term
     scalar maxTangentGain_; // bound of the pressure gain in nu_d
     tangentType tangent_;   // nn frozen in nu_d, or its response over dt
@@ -302,8 +307,8 @@ protected:
 
     // Step 1 of correct(): nn from the old state over dt with L frozen,
     // and its response dAds to the rate (consistent tangent; else zero)
-    //  source: a constant rate added to dnn/dt in every cell (the
-    //  balancing term of the split with advection; null: none)
+    //  source, sourceXi: constant rates added to dnn/dt and dxi/dt in
+    //  every cell (the balancing terms of the split; null: none)
     void advanceLocal
     (
         const volTensorField& gradU,
@@ -311,15 +316,32 @@ protected:
         DimensionedField<symmTensor, volMesh>& nnLocal,
         DimensionedField<symmTensor, volMesh>& dAds,
         DimensionedField<scalar, volMesh>& xiLocal,
-        const volSymmTensorField* source = nullptr
+        const volSymmTensorField* source = nullptr,
+        const volScalarField::Internal* sourceXi = nullptr
+    ) const;
+
+    // Regularised model: whether xi has a transport step (advection or
+    // the gradient term)
+    bool transportsXi() const;
+
+    // Regularised model: the relaxation rate gammaDot/gammaXi per cell
+    tmp<volScalarField::Internal> xiRate(const volTensorField& gradU) const;
+
+    // Regularised model: the old state's transport of xi, T(xi0) =
+    // div(phi xi0) - xi0 div(phi) - rate ell^2 lap(xi0) (balanced split)
+    tmp<volScalarField::Internal> xiTransportOld
+    (
+        const volScalarField::Internal& rate
     ) const;
 
     // Regularised model: transport and gradient term of xi, implicit
-    // over the step, from the local update xiLocal
+    // over the step, from the local update xiLocal (minus transport0,
+    // the old transport, where the split is balanced)
     void transportXi
     (
-        const volTensorField& gradU,
-        const DimensionedField<scalar, volMesh>& xiLocal
+        const volScalarField::Internal& rate,
+        const DimensionedField<scalar, volMesh>& xiLocal,
+        const volScalarField::Internal* transport0
     );
 
 

@@ -115,6 +115,14 @@ shearThickening<BasicTurbulenceModel>::steadyModeNames
     { steadyMode::no, "no" },
 });
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::splitType>
+shearThickening<BasicTurbulenceModel>::splitTypeNames
+({
+    { splitType::balanced, "balanced" },
+    { splitType::plain, "plain" },
+});
+
 
 // * * * * * * * * * * * * * * * Reading helpers * * * * * * * * * * * * * //
 
@@ -290,6 +298,7 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         }
     }
     advection_ = d.getSwitch("advection", true);
+    split_ = d.choice("split", splitTypeNames, splitType::balanced);
 
     // Steady path: automatic with a steady-state ddt for U (simpleFoam)
     {
