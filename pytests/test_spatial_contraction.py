@@ -18,7 +18,7 @@ from shearthickening.foamcase import setEntries
 
 
 def test_contraction_regularised_settles(tmp_path):
-    case = contractionCase(tmp_path / "c", n=4, endTime=100)
+    case = contractionCase(tmp_path / "c", n=4, deltaT=0.05, endTime=100)
     rc, log, _ = runContraction(case)
     assert rc == 0, log[-3000:]
     assert "Ill-posed" not in log and "ill-posed in" not in log   # the regularised model is well-posed
@@ -54,7 +54,7 @@ def test_contraction_regularised_steady_state_independent_of_time_step(tmp_path)
 def test_contraction_two_ranks_equal_serial(tmp_path):
     q = []
     for np_ in (1, 2):
-        case = contractionCase(tmp_path / f"np{np_}", n=4, endTime=5, np_=np_)
+        case = contractionCase(tmp_path / f"np{np_}", n=4, deltaT=0.05, endTime=5, np_=np_)
         rc, log, _ = runContraction(case, np_=np_)
         assert rc == 0, log[-3000:]
         q.append(flowRate(case)[1])
@@ -65,11 +65,11 @@ def test_contraction_two_ranks_equal_serial(tmp_path):
 
 
 def test_contraction_published_model_is_flagged(tmp_path):
-    case = contractionCase(tmp_path / "pub", n=4, model="published", endTime=0.5)
+    case = contractionCase(tmp_path / "pub", n=4, model="published", deltaT=0.05, endTime=0.5)
     rc, log, _ = runContraction(case)
     assert rc == 0, log[-3000:]
     assert "Ill-posed: the frozen-state mode stiffness is negative" in log
-    case = contractionCase(tmp_path / "stop", n=4, model="published", endTime=0.5, illPosed="stop")
+    case = contractionCase(tmp_path / "stop", n=4, model="published", deltaT=0.05, endTime=0.5, illPosed="stop")
     rc, log, _ = runContraction(case)
     assert rc != 0 and "at cell" in log and "time 0.05" in log, log[-2000:]
 
@@ -80,7 +80,7 @@ def test_contraction_newtonian_second_order(tmp_path):
     # these meshes (it slows on finer ones: 18 cells across need t = 150)
     q = []
     for n in (4, 6, 9):
-        case = contractionCase(tmp_path / f"n{n}", n=n, model="newtonian", nu=500.0, endTime=100)
+        case = contractionCase(tmp_path / f"n{n}", n=n, model="newtonian", nu=500.0, deltaT=0.05, endTime=100)
         rc, log, _ = runContraction(case)
         assert rc == 0, log[-3000:]
         q.append(flowRate(case)[1][-1])
