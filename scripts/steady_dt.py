@@ -3,6 +3,7 @@
 
     .venv/bin/python scripts/steady_dt.py [outdir]             steady torque at two steps
     .venv/bin/python scripts/steady_dt.py outdir transient   order of the reversal transient
+                                                             (published, then regularised)
     .venv/bin/python scripts/steady_dt.py outdir cavity      regularised cavity, lid force
 
 Wide-gap wedge at Omega = 0.1 (thickened across the gap, nn advected
@@ -113,28 +114,34 @@ def cavity(out, dts=(5.0, 1.25), t0=8000.0, t1=10000.0):
     return res
 
 
-def transientOrder(out, steps=(200, 400, 800)):
+def transientOrder(out, steps=(200, 400, 800), extra=(), skips=(0.0, 0.02)):
     """Observed order in dt of the wide-gap wedge's torque after a reversal of the rotation
     (Omega = 0.1, reversed at Omega t = 0.5, to 0.8): max over the common times of the
-    differences between successive step sizes."""
+    differences between successive step sizes, over all times after the reversal and over
+    those beyond Omega t = 0.5 + skip (the first steps after the wall's jump carry the
+    momentum-diffusion modes it excites, which converge more slowly; README)."""
     import numpy as np
     series = {}
     for sp in steps:
         case, _, _ = runCase("wideGapCouette", out / f"rev{sp}", "Omega=0.1", "t1=0.5", "t2=0.3",
-                                    "reversal=table", f"stepsPerUnit={sp}")
+                             "reversal=table", f"stepsPerUnit={sp}", *extra)
         series[sp] = casecheck.torqueSeries(case)
-    t = series[steps[0]][0]
-    t = t[t > 0.5 / 0.1 + 1e-9]  # after the reversal
-    v = [np.interp(t, *series[sp]) for sp in steps]
-    d = [np.max(np.abs(a - b)) for a, b in zip(v[:-1], v[1:])]
-    for k, sp in enumerate(steps[:-1]):
-        print(f"reversal torque: max |tau({sp}) - tau({steps[k + 1]})| = {d[k]:.3e}")
-    print(f"observed order {np.log2(d[0] / d[1]):.2f}")
+    t0 = series[steps[0]][0]
+    for skip in skips:
+        t = t0[t0 > (0.5 + skip) / 0.1 + 1e-9]
+        v = [np.interp(t, *series[sp]) for sp in steps]
+        d = [np.max(np.abs(a - b)) for a, b in zip(v[:-1], v[1:])]
+        for k, sp in enumerate(steps[:-1]):
+            print(f"reversal torque beyond Omega t = 0.5 + {skip}: max |tau({sp}) - tau({steps[k + 1]})| "
+                  f"= {d[k]:.3e}")
+        print(f"observed order {np.log2(d[0] / d[1]):.2f}")
     return d
 
 
 if __name__ == "__main__" and len(sys.argv) > 2 and sys.argv[2] == "transient":
     transientOrder(Path(sys.argv[1]))
+    print("regularised (gammaXi 0.005, ell 0.1):")
+    transientOrder(Path(sys.argv[1]) / "regularised", extra=REGULARISED)
 elif __name__ == "__main__" and len(sys.argv) > 2 and sys.argv[2] == "cavity":
     cavity(Path(sys.argv[1]))
 elif __name__ == "__main__":
