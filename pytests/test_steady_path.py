@@ -105,3 +105,29 @@ def test_steady_pipe_richardson_reaches_the_inversion(tmp_path):
     ext = q[2] + (q[2] - q[1]) / (2 ** p - 1)
     assert 1.8 < p < 2.2, p
     assert abs(ext / Us - 1) < 1e-6, ext / Us - 1
+
+
+def test_steady_wedge_regularised_pseudo_time(tmp_path):
+    # The regularised model (gammaXi 0.005, ell 0.1) under simpleFoam: xi's
+    # steady state is a field equation, so steadyState auto marches (nn, xi)
+    # in simpleFoam's pseudo time (deltaT 1, strain 0.25 per iteration at the
+    # inner wall); with the balanced split the fixed point is the marching's
+    # steady state whatever deltaT.  Measured: torque 2.4e-11 from pimpleFoam
+    # marched at 200 steps per 1/Omega (test_spatial_widegap), -1.392e-3 from
+    # the published inversion (the mesh error).  steadyState yes stops.
+    from shearthickening.cases import runCase
+    reg = ("Omega=0.1", "n=20", "regularisation=xiRelaxation", "ell=0.1")
+    c = steady_check.prepare("wideGapCouette", tmp_path / "c", *reg)
+    steady_check.toSimple(c, 300)
+    steady_check.solve(c)
+    assert "marched in pseudo time" in (c / "log.simpleFoam").read_text()
+    M = readSeries(c, "torque", "moment.dat")
+    assert abs(M[-1, 3] / M[-2, 3] - 1) < 1e-10
+    m, _, _ = runCase("wideGapCouette", tmp_path / "m", *reg, "t1=1", "stepsPerUnit=200")
+    r, rm = casecheck.wideGap(c), casecheck.wideGap(m)
+    assert abs(r["tau1"] / rm["tau1"] - 1) < 1e-8, (r["tau1"], rm["tau1"])
+    assert r["errTau"] < 2e-3, r["errTau"]
+    addCoeff(c / "constant" / "turbulenceProperties", "steadyState yes;")
+    p = run("simpleFoam", c, check=False)
+    assert p.returncode != 0 and "not available with regularisation xiRelaxation" in p.stderr
+    assert "Use steadyState auto (or no)" in p.stderr

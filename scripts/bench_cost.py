@@ -37,8 +37,9 @@ Writes output/bench_cost.csv and prints a table.
     .venv/bin/python scripts/bench_cost.py [--cells 20 20 20] [--steps 40]
                                            [--repeat 3] [--callgrind STEPS]
 
---callgrind STEPS runs only the default variant (ST exact), once, for STEPS
-steps under valgrind's callgrind and prints the instructions it executed:
+--callgrind STEPS runs only the default variant (ST exact; or each of
+--variants), once, for STEPS steps under valgrind's callgrind and prints
+the instructions it executed:
 a figure that, unlike CPU time, does not move with the load of the machine.
 """
 
@@ -251,7 +252,7 @@ def run_case(case):
     return wall, cpu[-1], steps
 
 
-def callgrind(args, case):
+def callgrind(args, case, name="ST exact"):
     """Instructions of one pimpleFoam run of case over args.callgrind steps."""
     dt = args.strain_step/args.rate
     ctrl = case / "system" / "controlDict"
@@ -268,7 +269,7 @@ def callgrind(args, case):
     steps = len(re.findall(r"^Time = ", text, re.M))
     if r.returncode != 0 or not m or steps != args.callgrind:
         sys.exit(f"bench_cost: callgrind run failed in {case}")
-    print(f"ST exact, {steps} steps, {args.cells[0]}x{args.cells[1]}x{args.cells[2]}"
+    print(f"{name}, {steps} steps, {args.cells[0]}x{args.cells[1]}x{args.cells[2]}"
           f" cells: {int(m.group(1))} instructions (callgrind, start-up included)")
 
 
@@ -288,7 +289,7 @@ def main():
                     help="PISO pressure correctors (cases/box3d needs 4 at gammaDot_r 1)")
     ap.add_argument("-o", "--output", default=str(ROOT / "output" / "bench_cost.csv"))
     ap.add_argument("--callgrind", type=int, metavar="STEPS",
-                    help="instruction count of ST exact over STEPS steps")
+                    help="instruction count of ST exact (or each of --variants) over STEPS steps")
     args = ap.parse_args()
 
     lib = ROOT / "platforms" / "lib" / "libshearThickeningStress.so"
@@ -307,7 +308,8 @@ def main():
         cases[name] = case
 
     if args.callgrind:
-        callgrind(args, cases["ST exact"])
+        for name in args.variants or ["ST exact"]:
+            callgrind(args, cases[name], name)
         return
 
     samples = {name: [] for name in cases}

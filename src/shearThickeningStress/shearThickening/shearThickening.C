@@ -324,13 +324,6 @@ void shearThickening<BasicTurbulenceModel>::correct()
         dimensionedScalar(dimless, Zero)
     );
 
-    if (steady_ && regularised())
-    {
-        FatalErrorInFunction
-            << "steadyState yes (or auto with a steadyState ddt) is not"
-            << " available with regularisation xiRelaxation; set steadyState"
-            << " no to march in pseudo time" << exit(FatalError);
-    }
     if (steady_)
     {
         // Steady path (simpleFoam): each iteration puts nn at the steady

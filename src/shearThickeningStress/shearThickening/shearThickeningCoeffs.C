@@ -311,6 +311,39 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
             d.choice("steadyState", steadyModeNames, steadyMode::automatic);
         steady_ =
             sm == steadyMode::yes || (sm == steadyMode::automatic && ddtSteady);
+        if (steady_ && regularised())
+        {
+            // xi's steady state, (1 - ell^2 lap) xi + u.grad(xi)/r = xi_inst,
+            // is a field equation, not a local one: the regularised model
+            // marches (nn, xi) in the pseudo time of simpleFoam instead,
+            // whose fixed point (balanced split) is the steady state
+            // whatever deltaT
+            if (sm == steadyMode::yes)
+            {
+                FatalIOErrorInFunction(d.dict())
+                    << "steadyState yes (nn at its local steady state) is not"
+                    << " available with regularisation xiRelaxation: xi's"
+                    << " steady state is a field equation." << nl
+                    << "    Use steadyState auto (or no): under simpleFoam the"
+                    << " model then marches (nn, xi) in pseudo time with"
+                    << " deltaT, and with 'split balanced' its fixed point is"
+                    << " the steady state whatever deltaT"
+                    << exit(FatalIOError);
+            }
+            steady_ = false;
+            if (ddtSteady && split_ == splitType::plain)
+            {
+                FatalIOErrorInFunction(d.dict())
+                    << "split plain with a steadyState ddt and regularisation"
+                    << " xiRelaxation: the pseudo-time march would converge"
+                    << " to a state that depends on deltaT; use split"
+                    << " balanced" << exit(FatalIOError);
+            }
+            Info<< "    shearThickening: steadyState ddt with regularisation"
+                << " xiRelaxation: (nn, xi) marched in pseudo time (balanced"
+                << " split: the fixed point does not depend on deltaT)"
+                << endl;
+        }
     }
     stabilisation_ = d.get
     (
