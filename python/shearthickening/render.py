@@ -114,7 +114,10 @@ def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), 
     try:
         b = g.bounds
         mid = g.slice(normal="z", origin=(0, 0, 0.5 * (b[4] + b[5]))).cell_data_to_point_data()
-        lines = mid.streamlines_evenly_spaced_2D(vectors="U", start_position=tuple(mid.center),
+        # seeded at a cell centre: VTK crashes (SIGSEGV) on a seed that lies on a
+        # cell face, e.g. the middle of the contraction on 12 cells across
+        seed = tuple(mid.cell_centers().points[mid.find_closest_cell(mid.center)])
+        lines = mid.streamlines_evenly_spaced_2D(vectors="U", start_position=seed,
                                                  separating_distance=1.5, separating_distance_ratio=0.5,
                                                  step_length=0.3, compute_vorticity=False)
         if lines.n_points:   # drawn just in front of the cells' front face
