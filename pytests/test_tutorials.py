@@ -55,7 +55,7 @@ def test_tutorial_holds_the_defaults(tmp_path, kind):
 
 
 @pytest.mark.parametrize("name", ["homogeneous", "couette", "couetteTransient", "channel", "pipe", "pipeSteady",
-                                  "wideGapCouette", "jamming"])
+                                  "wideGapCouette", "jamming", "cavityRegularised"])
 def test_tutorial_runs_as_shipped(tmp_path, name):
     # a copy of cases/ (jamming copies its neighbours), with the project's environment sourced (run)
     shutil.copytree(CASES, tmp_path / "cases", ignore=shutil.ignore_patterns("runs", "postProcessing", "log.*"))

@@ -1,0 +1,49 @@
+"""The regularised lid-driven cavity (cases/cavityRegularised): a thickened 2D
+flow that runs and converges under refinement, and the same case in parallel.
+
+Before (README, Pressure-velocity coupling) the 40 x 40 cavity diverged with
+PISO and 4 correctors, and on 40 x 40 even 30 correctors let a step-to-step
+oscillation grow until the thickened interior collapsed (t = 13 to 25):
+the coupling was left unconverged within the step. The tutorial iterates
+SIMPLEC outer correctors to a residual of 1e-6.
+
+The reference value is the Richardson value of the lid force at t = 10 on
+20, 40 and 80 cells (scripts/spatial/cavity_convergence.py table); the test
+runs the 20 x 20 mesh, whose error against it was measured as ERR20, and
+allows 1.5 times that; it also fails if |U| anywhere exceeds the lid speed.
+"""
+import numpy as np
+import pytest
+
+from shearthickening import planar
+
+FX10 = -9.95234   # Richardson value of Fx at t = 10 (-7.47009, -8.78359, -9.40204 on 20, 40, 80; order 1.09)
+ERR20 = 0.249     # relative error of the 20 x 20 mesh against it (first order: upwind nn and xi transport)
+LID = 0.1
+TOL = 1e-5
+
+
+def test_regularised_cavity_lid_force_within_mesh_error(tmp_path):
+    case = planar.copy("cavityRegularised", tmp_path / "c", endTime=10)
+    rc, _ = planar.run(case)
+    assert rc == 0, (case / "log.pimpleFoam").read_text()[-2000:]
+    t, U = planar.umax(case)
+    assert t[-1] == pytest.approx(10.0) and np.all(U <= LID * (1 + 1e-9))   # no velocity above the lid's
+    t, F = planar.force(case)
+    assert abs(F[-1, 0] - FX10) < 1.5 * ERR20 * abs(FX10), (F[-1, 0], FX10)
+
+
+def test_regularised_cavity_two_ranks_equal_serial(tmp_path):
+    """Both runs end each step's outer loop at initial residuals below 1e-6 and, taking the
+    same number of outer iterations, differ by the linear solvers' 1e-10 only (measured
+    2.7e-9 of the lid force over 50 steps). TOL = 1e-5 allows one outer iteration more or
+    less at the tolerance (a change of about 1e-6 per iteration) and still catches a
+    decomposition error, which would be of the order of the mesh error."""
+    s = planar.copy("cavityRegularised", tmp_path / "s", endTime=2, writeInterval=10)
+    p = planar.copy("cavityRegularised", tmp_path / "p", endTime=2, writeInterval=10, np_=2)
+    assert planar.run(s)[0] == 0 and planar.run(p, np_=2)[0] == 0
+    _, Fs = planar.force(s)
+    _, Fp = planar.force(p)
+    assert Fs.shape == Fp.shape
+    assert np.max(np.abs(Fs[:, 0] - Fp[:, 0])) < TOL * np.max(np.abs(Fs[:, 0]))
+

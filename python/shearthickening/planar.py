@@ -1,0 +1,169 @@
+"""2D (planar) case studies: copy a 2D tutorial with entries changed, run it
+serial or on MPI ranks, and read what a convergence study needs: the force
+on a patch over time, the largest velocity, where the ill-posedness
+diagnostic fired, whether and when the run diverged; then steady values
+and the observed order of a quantity under refinement.
+
+    from shearthickening import planar
+    case = planar.copy("cavityRegularised", "/tmp/c20", n=20, deltaT=0.2, endTime=40)
+    planar.run(case)
+    t, F = planar.force(case, "lidForce")
+
+Used by scripts/spatial/cavity_convergence.py and the cavity tests; any 2D
+tutorial whose blockMeshDict has an entry `n` (cells per unit length or side)
+and forces / fieldMinMax function objects works the same way.
+"""
+import re
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import foamcase
+from .foamcase import CASES, copyCase, setEntries
+
+COEFFS = "constant/turbulenceProperties"
+
+
+def copy(tutorial, dest, n=None, deltaT=None, endTime=None, writeInterval=None, np_=1, coeffs=None,
+         entries=None):
+    """Copy cases/<tutorial> to dest and set n (blockMeshDict), the run's times,
+    shearThickeningCoeffs entries (value None removes one) and any {file: {key: value}}."""
+    case = copyCase(CASES / tutorial, dest)
+    e = dict(entries or {})
+    if n is not None:
+        e.setdefault("system/blockMeshDict", {})["n"] = int(n)
+    cd = {k: float(v) for k, v in (("deltaT", deltaT), ("endTime", endTime), ("writeInterval", writeInterval))
+          if v is not None}
+    if cd:
+        e.setdefault("system/controlDict", {}).update(cd)
+    if coeffs:
+        e.setdefault(COEFFS, {}).update({f"laminar/shearThickeningCoeffs/{k}": v for k, v in coeffs.items()})
+    if np_ > 1:
+        e.setdefault("system/decomposeParDict", {}).update({"numberOfSubdomains": int(np_),
+                                                             "coeffs/n": f"({int(np_)} 1 1)"})
+    for f, entries_ in e.items():
+        setEntries(case / f, entries_)
+    return case
+
+
+def run(case, np_=1, timeout=3600, nice=10):
+    """blockMesh and pimpleFoam (decomposed on np_ ranks, then reconstructed).
+    Returns (returncode of pimpleFoam, its wall seconds); a failed run is not an
+    exception here (a diverging case is a result)."""
+    case = Path(case)
+    foamcase.run("blockMesh > log.blockMesh 2>&1", case, timeout=timeout)
+    solver = "pimpleFoam"
+    if np_ > 1:
+        foamcase.run("decomposePar -force > log.decomposePar 2>&1", case, timeout=timeout)
+        solver = f"mpirun --allow-run-as-root --oversubscribe -np {int(np_)} pimpleFoam -parallel"
+    t0 = time.perf_counter()
+    r = foamcase.run(f"nice -n {int(nice)} {solver} > log.pimpleFoam 2>&1", case, check=False, timeout=timeout)
+    wall = time.perf_counter() - t0
+    if np_ > 1 and r.returncode == 0:
+        foamcase.run("reconstructPar > log.reconstructPar 2>&1", case, timeout=timeout)
+    return r.returncode, wall
+
+
+def resume(case, endTime, timeout=3600, nice=10):
+    """Continue a serial run from its latest time to endTime (log.pimpleFoam.resume)."""
+    setEntries(Path(case) / "system" / "controlDict", {"endTime": float(endTime), "startFrom": "latestTime"})
+    r = foamcase.run(f"nice -n {int(nice)} pimpleFoam > log.pimpleFoam.resume 2>&1", case, check=False,
+                     timeout=timeout)
+    return r.returncode
+
+
+def _rows(path):
+    """Numbers of a function-object .dat file; words (field names) dropped."""
+    out = []
+    for line in Path(path).read_text().splitlines():
+        if line.startswith("#") or not line.strip():
+            continue
+        w = line.replace("(", " ").replace(")", " ").split()
+        out.append([float(x) for x in w if not re.match(r"^[A-Za-z]", x)])
+    n = min(len(r) for r in out)
+    return np.array([r[:n] for r in out])
+
+
+def force(case, fo="lidForce"):
+    """(times, total force vectors) of a forces function object over the run."""
+    d = _series(case, fo, "force.dat")
+    return d[:, 0], d[:, 1:4]
+
+
+def _series(case, fo, file):
+    parts = sorted((Path(case) / "postProcessing" / fo).iterdir(), key=lambda p: float(p.name))
+    d = np.vstack([_rows(p / file) for p in parts])
+    _, idx = np.unique(d[:, 0], return_index=True)
+    return d[idx]
+
+
+def umax(case, fo="Umax"):
+    """(times, largest |U|) of a fieldMinMax function object (mode magnitude)."""
+    d = _series(case, fo, "fieldMinMax.dat")
+    return d[:, 0], d[:, 5]   # time, min, min location (3), max
+
+
+def diagnostic(case, uRef, factor=10.0):
+    """What a run did: the first ill-posedness warning (time, cells, smallest stiffness),
+    the most cells flagged in one check, the time |U| first exceeded factor*uRef, the fatal
+    message (if any) and the last time."""
+    log = (Path(case) / "log.pimpleFoam").read_text()
+    ill = re.search(r"negative in (\d+) cells at time ([0-9.e+-]+)", log)
+    counts = [(int(a), int(b), float(q)) for a, b, q in
+              re.findall(r"ill-posed in (\d+) of (\d+) cells; smallest mode stiffness ([-0-9.e+]+)", log)]
+    fatal = re.search(r"--> FOAM FATAL (?:IO )?ERROR[^\n]*\n\s*(.+)", log)
+    fpe = "sigFpe::sigHandler" in log
+    t, u = umax(case)
+    big = np.flatnonzero(u > factor * uRef)
+    return {"illPosedAt": float(ill.group(2)) if ill else None,
+            "illPosedCells": int(ill.group(1)) if ill else None,
+            "illPosedMost": max(counts) if counts else None,   # (cells, of cells, smallest stiffness)
+            "blowUpAt": float(t[big[0]]) if big.size else None,
+            "fatal": (fatal.group(1).strip() if fatal else ("floating-point exception" if fpe else None)),
+            "lastTime": float(t[-1]), "UmaxEnd": float(u[-1])}
+
+
+def steady(t, q, window):
+    """Last value of q(t) and its relative change over the last `window` of time."""
+    i = np.searchsorted(t, t[-1] - window)
+    return float(q[-1]), float(abs(q[-1] - q[i]) / max(abs(q[-1]), 1e-300))
+
+
+def observedOrder(q, ratio=2.0):
+    """Observed order and Richardson value from a quantity on three meshes (coarse to fine,
+    refined by ratio): p = log((q1 - q2)/(q2 - q3))/log(ratio), q3 + (q3 - q2)/(ratio^p - 1).
+    None where the differences do not shrink monotonically (not asymptotic)."""
+    q1, q2, q3 = (float(x) for x in q[-3:])
+    d1, d2 = q1 - q2, q2 - q3
+    if d1 == 0 or d2 == 0 or d1 * d2 < 0 or abs(d2) >= abs(d1):
+        return None, None
+    p = float(np.log(d1 / d2) / np.log(ratio))
+    return p, q3 - d2 / (ratio ** p - 1)
+
+
+def aitken(t, q, dt):
+    """Steady value of a monotone exponential approach from q at t_end - 2 dt, t_end - dt, t_end
+    (Aitken's delta-squared); the last value where the approach is not monotone."""
+    i = [int(np.argmin(abs(t - (t[-1] - k * dt)))) for k in (2, 1, 0)]
+    a, b, c = (float(q[k]) for k in i)
+    d1, d2 = b - a, c - b
+    if d1 == 0 or d1 * d2 <= 0 or abs(d2) >= abs(d1):
+        return c
+    return c - d2 * d2 / (d2 - d1)
+
+
+def finished(case, end):
+    """Whether a run in case has reached t = end (its lid force file says so)."""
+    try:
+        t, _ = force(case)
+    except (FileNotFoundError, ValueError, StopIteration):
+        return False
+    return bool(t.size) and t[-1] >= end * (1 - 1e-9)
+
+
+def secondsPerStep(case):
+    """pimpleFoam's ExecutionTime (CPU seconds) per time step of a finished run."""
+    log = (Path(case) / "log.pimpleFoam").read_text()
+    ex = re.findall(r"ExecutionTime = ([0-9.e+]+) s", log)
+    return float(ex[-1]) / max(len(ex), 1) if ex else float("nan")
