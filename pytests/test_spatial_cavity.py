@@ -1,7 +1,7 @@
 """The regularised lid-driven cavity (cases/cavityRegularised): a thickened 2D
 flow that runs and converges under refinement, and the same case in parallel.
 
-Before (README, Pressure-velocity coupling) the 40 x 40 cavity diverged with
+Before (README, Lid-driven cavity) the 40 x 40 cavity diverged with
 PISO and 4 correctors, and on 40 x 40 even 30 correctors let a step-to-step
 oscillation grow until the thickened interior collapsed (t = 13 to 25):
 the coupling was left unconverged within the step. The tutorial iterates

@@ -3,7 +3,7 @@ of the regularised model's lid force, its time-step dependence, 2 ranks
 against serial, and the published model on the same meshes.
 
     .venv/bin/python scripts/spatial/cavity_convergence.py [mesh] [table] [dt] [parallel] [published] [render]
-                                                           [--n 20 40 80] [--end 40]
+                                                           [--n 20 40 80] [--end 40] [--reuse]
 
 mesh       the tutorial at fixed ell on n x n cells (default 20, 40, 80) to t = end
            (a finished run is kept, so a mesh can be run to another end on its own)
@@ -13,7 +13,7 @@ pu         pressure-velocity settings on 40 x 40 (PISO with 4 to 80 correctors, 
 table      the lid force Fx at t = 10 and 40 on the meshes that reached them, the
            observed order and Richardson value, the drift over the last 5 time
            units and an Aitken estimate of the steady value; the series as a PNG
-dt         20 x 20 at deltaT 0.2, 0.1, 0.05: the lid force at t = 40
+dt         20 x 20 at deltaT 0.2, 0.1, 0.05: the lid force at t = 40 (--reuse: finished runs kept)
 parallel   20 x 20 on 2 MPI ranks against serial to t = 10 (largest difference in Fx over time)
 published  the published model (cases/cavity with the regularised lid and the
            tutorial's pressure-velocity settings, and as shipped) on the same meshes to t = 10:
@@ -39,8 +39,12 @@ OUT = ROOT / "output" / "spatial" / "cavity"
 LID = 0.1
 
 
-def runReg(name, **kw):
-    case = planar.copy("cavityRegularised", OUT / "runs" / name, **kw)
+def runReg(name, reuse=False, **kw):
+    """The tutorial with entries kw in runs/<name>; reuse: keep a run already there."""
+    case = OUT / "runs" / name
+    if reuse and planar.finished(case, kw.get("endTime", 40.0)):
+        return case, 0, float("nan"), *planar.force(case)[:1], planar.force(case)[1][:, 0]
+    case = planar.copy("cavityRegularised", case, **kw)
     rc, wall = planar.run(case, np_=kw.get("np_", 1))
     t, F = planar.force(case)
     return case, rc, wall, t, F[:, 0]
@@ -101,7 +105,8 @@ def table(ns, times=(10.0, 40.0)):
 def dt():
     rows = []
     for d in (0.2, 0.1, 0.05):
-        case, rc, wall, t, fx = runReg(f"dt{d:g}", n=20, deltaT=d, writeInterval=round(10 / d))
+        case, rc, wall, t, fx = runReg(f"dt{d:g}", reuse="--reuse" in sys.argv, n=20, deltaT=d,
+                                       writeInterval=round(10 / d))
         rows.append((d, fx[-1], planar.steady(t, fx, 5.0)[1], wall))
     lines = ["| deltaT | lid force Fx at t = 40 | drift over t = 35..40 | pimpleFoam [s] |", "|---|---|---|---|"]
     lines += [f"| {d:g} | {q:.6g} | {dr:.1e} | {w:.0f} |" for d, q, dr, w in rows]
@@ -121,7 +126,7 @@ def parallel():
 def published(ns):
     """cases/cavity with the tutorial's lid and p-U settings (so only the model differs), and as shipped."""
     lines = ["| cells | setup | ill-posed warning at t (cells) | most cells flagged (smallest Q) | "
-             "abs(U) > 10 lid at t | end |", "|---|---|---|---|---|---|"]
+             "abs(U) > 10 lid at t | end | Fx at the end |", "|---|---|---|---|---|---|---|"]
     for n in ns:
         for setup in ("regularised lid, PIMPLE", "as shipped (uniform lid, PISO 4)"):
             tag = f"pub{n}" + ("" if setup.startswith("reg") else "shipped")
@@ -129,13 +134,17 @@ def published(ns):
             if setup.startswith("reg"):
                 for src, f in (("0.orig/U", "0/U"), ("system/fvSolution", "system/fvSolution")):
                     shutil.copy(CASES / "cavityRegularised" / src, case / f)
-            planar.run(case)
+            if not planar.finished(case, 1e-9):   # kept from an earlier call
+                planar.run(case)
             d = planar.diagnostic(case, LID)
-            end = d["fatal"] or f"ran to t = {d['lastTime']:g}, max abs(U) {d['UmaxEnd']:.3g}"
+            fatal = d["fatal"] and (d["fatal"].split(":")[0] + ", t = " + d["fatal"].rsplit("at time", 1)[-1].strip()
+                                    if "at time" in d["fatal"] else d["fatal"])
+            end = fatal or f"ran to t = {d['lastTime']:g}, max abs(U) {d['UmaxEnd']:.3g}"
+            fx = planar.force(case)[1][-1, 0]
             most = d["illPosedMost"]
             most = f"{most[0]} of {most[1]} ({most[2]:.3g})" if most else ""
             lines.append(f"| {n} x {n} | {setup} | {d['illPosedAt']} ({d['illPosedCells']}) | {most} | "
-                         f"{d['blowUpAt']} | {end[:110]} |")
+                         f"{d['blowUpAt']} | {end[:80]} | {fx:.5g} |")
     md("published", lines)
 
 
@@ -203,6 +212,8 @@ if __name__ == "__main__":
     for a in args:
         if a in opt:
             key = a
+        elif a.startswith("--"):   # a flag (--reuse)
+            key = None
         elif key:
             opt[key].append(float(a))
         else:
