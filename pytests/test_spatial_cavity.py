@@ -7,18 +7,18 @@ oscillation grow until the thickened interior collapsed (t = 13 to 25):
 the coupling was left unconverged within the step. The tutorial iterates
 SIMPLEC outer correctors to a residual of 1e-6.
 
-The reference is the lid force at t = 10 on 40 x 40 (scripts/spatial/
-cavity_convergence.py mesh table): the test runs the 20 x 20 mesh and allows
-1.5 times the measured difference between the two meshes (ERR20, relative);
-it also fails if |U| anywhere exceeds the lid speed.
+The reference is the Richardson value of the lid force at t = 10 on 20, 40
+and 80 cells (scripts/spatial/cavity_convergence.py mesh table; order 0.82):
+the test runs the 20 x 20 mesh, whose error against it was measured as ERR20,
+and allows 1.5 times that; it also fails if |U| anywhere exceeds the lid speed.
 """
 import numpy as np
 import pytest
 
 from shearthickening import planar
 
-FX10 = -11.5462   # Fx at t = 10 on 40 x 40 (20 x 20: -9.67847)
-ERR20 = 0.162     # |Fx(20) - Fx(40)| / |Fx(40)|
+FX10 = -13.9794   # Richardson value of Fx at t = 10 (-9.67847, -11.5462, -12.6029 on 20, 40, 80)
+ERR20 = 0.308     # relative error of the 20 x 20 mesh against it
 LID = 0.1
 TOL = 1e-5
 
