@@ -97,7 +97,7 @@ def commonEntries(s, endTime, deltaT, start=0.0):
             "constant/transportProperties": {"nu": float(s["nu"])},
             "system/fvSchemes": {"ddtSchemes/default": s["ddt"]},
             "system/fvSolution": {"PIMPLE/nOuterCorrectors": int(s["nOuter"]),
-                                  "PIMPLE/outerCorrectorResidualControl/U/tolerance": float(s["outerTol"])}}
+                                  "PIMPLE/residualControl/U/tolerance": float(s["outerTol"])}}
 
 
 def blocks(cells, grading="(1 1 1)"):
