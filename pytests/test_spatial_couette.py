@@ -16,7 +16,7 @@ library (xfail below).
 import numpy as np
 import pytest
 
-from shearthickening.foamcase import readSeries
+from shearthickening.foamcase import readSeries, run, setEntries
 from shearthickening.cases import runCase
 from shearthickening import casecheck
 from shearthickening import spatial as ref
@@ -73,3 +73,28 @@ def test_couette_reversal_quadratic_wall_gradient(tmp_path):
     assert c["errStart"] < 5e-4, c["errStart"]
     assert c["errRevFirst"] < 1e-2, c["errRevFirst"]
     assert c["errRevLate"] < 5e-4, c["errRevLate"]
+
+
+@pytest.mark.parametrize("model", [[], ["regularisation=xiRelaxation", "gammaXi=0.1", "ell=0", "advection=off"]],
+                         ids=["published", "regularised"])
+def test_couette_restart_across_reversal_is_exact(tmp_path, model):
+    # 10 steps of start-up, the wall speed reversed through its table over the
+    # next step, 10 steps after: straight through, or stopped at the
+    # reversal and restarted from the written time.  The restart rebuilds the
+    # last step's stress exactly (Pi_0, dnnds written with the fields), so
+    # the files are equal text (writePrecision 17: equal doubles).  deltaT =
+    # 1/32 so that every time is exact in binary: OpenFOAM restarts at the
+    # time of the directory's name, not at uniform/time's value, and with
+    # deltaT 0.05 the table's wall speed in the reversal step differed in
+    # the last bit (0.5 against the uninterrupted run's 0.49999999999999994)
+    args = ["gr=0.125", "stepsPerStrain=256", "strain1=0.0390625", "strain2=0.0390625", "n=10", "writes=2",
+            *model]
+    a, _, _ = runCase("couetteTransient", tmp_path / "a", *args)
+    b, _, _ = runCase("couetteTransient", tmp_path / "b", *args,
+                      edit=lambda c: setEntries(c / "system" / "controlDict", {"endTime": 0.3125}))
+    setEntries(b / "system" / "controlDict", {"endTime": 0.625})
+    run("pimpleFoam > log.pimpleFoam.2 2>&1", b)
+    assert (b / "0.3125" / "Pi_0").is_file() and (b / "0.3125" / "dnnds").is_file()
+    fields = ["U", "p", "nn", "Pi", "phi"] + (["xi"] if model else [])
+    for f in fields:
+        assert (a / "0.625" / f).read_text() == (b / "0.625" / f).read_text(), f

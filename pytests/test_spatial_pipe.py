@@ -69,22 +69,22 @@ def test_pipe_wall_gradient_across_processors(tmp_path):
 
 def test_pipe_wall_gradient_restart(tmp_path):
     # mid start-up (G = 30, 10 cells): 20 steps, or 10 then a restart for 10.
-    # The quadratic wall gradient keeps no state (it is evaluated from U), so
-    # the restart continues as with the one-sided gradient: to round-off, not
-    # bit for bit, since validate() re-solves Pi from the read one (Newton to
-    # its tolerance) with either gradient (measured: U 1.2e-15 linear,
-    # 3.1e-16 quadratic; Pi 2.4e-12, 6.9e-13)
+    # Bit for bit: the restart rebuilds the last step's stress from the
+    # written fields and the restart state Pi_0 and dnnds (validate());
+    # before those were written the restart re-solved Pi from the read one
+    # with the tangent frozen, off by U 1.2e-15, Pi 2.4e-12.  The files are
+    # written with writePrecision 17, so equal text is equal doubles.
     a = pipeCase(tmp_path / "a", G=30.0, n=10, t1=0.0032)
     setEntries(a / "system" / "controlDict", {"writeInterval": 0.0016})
     runPipe(a)
     b = pipeCase(tmp_path / "b", G=30.0, n=10, t1=0.0032)
     setEntries(b / "system" / "controlDict", {"endTime": 0.0016, "writeInterval": 0.0016})
     runPipe(b)
+    assert (b / "0.0016" / "Pi_0").is_file() and (b / "0.0016" / "dnnds").is_file()
     setEntries(b / "system" / "controlDict", {"endTime": 0.0032})
     run("pimpleFoam > log.pimpleFoam.2 2>&1", b)
-    for f, tol in (("U", 1e-13), ("nn", 1e-13), ("Pi", 1e-10)):
-        x, y = readField(a / "0.0032" / f), readField(b / "0.0032" / f)
-        assert np.max(np.abs(x - y)) <= tol * np.max(np.abs(x)), f
+    for f in ("U", "p", "nn", "Pi", "phi"):
+        assert (a / "0.0032" / f).read_text() == (b / "0.0032" / f).read_text(), f
 
 
 def test_pipe_wall_gradient_needs_a_second_cell(tmp_path):

@@ -112,6 +112,19 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     ),
     PiRead_(false),
     firstTimeIndex_(-1),
+    dnnds_
+    (
+        IOobject
+        (
+            IOobject::groupName("dnnds", alphaRhoPhi.group()),
+            this->runTime_.timeName(),
+            this->mesh_,
+            IOobject::NO_READ,
+            IOobject::NO_WRITE
+        ),
+        this->mesh_,
+        dimensionedSymmTensor(dimless, Zero)
+    ),
     Sigma_
     (
         diagnosticIO("Sigma", this->mesh_),
@@ -162,6 +175,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     ).typeHeaderOk<volSymmTensorField>(false);
 
     readCoeffs();
+    readDnnds();
     initialiseNN(nnFound);
     // Boundary values from the cells, whatever was read: decomposePar gives
     // a processor face that was on a cyclic the owner cell's value instead
@@ -252,8 +266,15 @@ void shearThickening<BasicTurbulenceModel>::validate()
 {
     laminarModel<BasicTurbulenceModel>::validate();
     // Stress of the initial state, so that the first momentum solve (and
-    // the first after a restart) does not run with Sigma = 0
-    updateStress();
+    // the first after a restart) does not run with Sigma = 0.  On a restart
+    // from a written time with Pi_0 and dnnds: the last correct()'s stress
+    // exactly (same nn, U, phi, old Pi and tangent), so the run continues
+    // bit for bit; without them: Pi re-solved from the read one, the
+    // tangent frozen (round-off away from the uninterrupted run)
+    initialiseXi();
+    tmp<volTensorField> tgradU(velocityGradient());
+    checkInputs(tgradU(), this->nu()(), this->runTime_.deltaTValue());
+    evaluateStress(tgradU(), dnnds_, PiRead_);
 }
 
 
@@ -284,12 +305,15 @@ void shearThickening<BasicTurbulenceModel>::correct()
         dimensionedSymmTensor(dimless, Zero)
     );
     // dnn/ds of the update under L -> sL, for the consistent tangent
-    DimensionedField<symmTensor, volMesh> dAds
-    (
-        IOobject("dnnds", runTime.timeName(), this->mesh_),
-        this->mesh_,
-        dimensionedSymmTensor(dimless, Zero)
-    );
+    DimensionedField<symmTensor, volMesh>& dAds = dnnds_;
+    dAds = dimensionedSymmTensor(dimless, Zero);
+    // Restart state written with the fields: Pi_0 where the branch came
+    // from the old Pi, dnnds where it is not zero
+    Pi_.oldTime().writeOpt() =
+        havePrev ? IOobject::AUTO_WRITE : IOobject::NO_WRITE;
+    dAds.writeOpt() =
+        tangent_ == tangentType::consistent && !steady_
+      ? IOobject::AUTO_WRITE : IOobject::NO_WRITE;
     // Balanced splitting (Speth, Green, MacNamara & Strang, SIAM J. Numer.
     // Anal. 51, 2013): the local step carries minus the advection of the
     // old state as a constant source, the transport step only the change

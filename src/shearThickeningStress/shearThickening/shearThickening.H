@@ -11,7 +11,10 @@ Description
     at the case's first time by initialNN: see shearThickeningInitial.C) and
     the particle pressure Pi (READ_IF_PRESENT, always written: it selects
     the branch of the self-consistent friction solve, so an exact restart
-    needs it).  The pointwise physics is in localModel/shearThickeningLocal.
+    needs it).  Restart state, written at write times: Pi_0 (old-time Pi)
+    and dnnds (the consistent tangent's dnn/ds), with which validate()
+    rebuilds the last step's stress exactly, so a restart continues bit for
+    bit.  The pointwise physics is in localModel/shearThickeningLocal.
 
     Per time step (correct(), in shearThickening.C):
       1. local update of nn over dt with L = T(grad U) frozen
@@ -245,6 +248,13 @@ protected:
     bool PiRead_;           // Pi was read: previous value valid from step 1
     label firstTimeIndex_;  // time index of the first correct()
 
+    // Restart state: what the last correct() used besides the written
+    // fields, so that validate() on a restart rebuilds its stress exactly.
+    // Pi_0 (the old-time Pi, Newton's start and branch) is written by
+    // GeometricField as U_0 is and read with Pi; dnnds, the response of nn
+    // to the rate over the step (consistent tangent, in nuStab), here
+    DimensionedField<symmTensor, volMesh> dnnds_;
+
     // Derived fields (written on request)
     volSymmTensorField Sigma_;
     volScalarField xi_;
@@ -275,6 +285,9 @@ protected:
         const IOobject& io,
         const fvMesh& mesh
     );
+
+    // dnnds read from the start time if written there (consistent tangent)
+    void readDnnds();
 
     // Whether the run starts at the case's first time
     bool startsAtFirstTime() const;

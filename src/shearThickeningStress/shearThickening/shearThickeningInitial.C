@@ -46,6 +46,28 @@ tmp<volSymmTensorField> shearThickening<BasicTurbulenceModel>::readOrZeroNN
 
 
 template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::readDnnds()
+{
+    // Written at each write time with the consistent tangent (correct());
+    // used only by validate() to rebuild the last step's nuStab
+    IOobject io
+    (
+        dnnds_.name(), this->runTime_.timeName(), this->mesh_,
+        IOobject::MUST_READ, IOobject::NO_WRITE, false
+    );
+    if
+    (
+        tangent_ == tangentType::consistent && !steady_
+     && io.typeHeaderOk<DimensionedField<symmTensor, volMesh>>(true)
+    )
+    {
+        dnnds_.field() =
+            DimensionedField<symmTensor, volMesh>(io, this->mesh_).field();
+    }
+}
+
+
+template<class BasicTurbulenceModel>
 bool shearThickening<BasicTurbulenceModel>::startsAtFirstTime() const
 {
     const Time& runTime = this->runTime_;
