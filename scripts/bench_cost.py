@@ -28,6 +28,8 @@ own initial field) differ:
                      the balanced split's own cost
   ST regularised ell split plain   the same for the regularised model (the
                      old transport of nn and xi, advection and gradient term)
+  ST wallGradient quadratic  the second-order wall gradient (its default is
+                     linear) in the 2 x 400 wall cells of the 20^3 box
 
 Each variant is run REPEAT times, interleaved, and the median is reported.
 Nothing is subtracted: the solver time is pimpleFoam's final ExecutionTime
@@ -36,6 +38,7 @@ Writes output/bench_cost.csv and prints a table.
 
     .venv/bin/python scripts/bench_cost.py [--cells 20 20 20] [--steps 40]
                                            [--repeat 3] [--callgrind STEPS]
+                                           [--build OTHER_TREE]
 
 --callgrind STEPS runs only the default variant (ST exact; or each of
 --variants), once, for STEPS steps under valgrind's callgrind and prints
@@ -111,7 +114,13 @@ VARIANTS = [
      "shearThickeningCoeffs {" + COEFFS_ST.format(
          integ="exact", adv="on", fields="")
      + " regularisation xiRelaxation; gammaXi 0.005; ell 0.05; split plain; }"),
+    ("ST wallGradient quadratic", "shearThickening",
+     "shearThickeningCoeffs {" + COEFFS_ST.format(
+         integ="exact", adv="on", fields="") + " wallGradient quadratic; }"),
 ]
+
+
+BUILD = ROOT      # the tree whose library runs (--build)
 
 
 def foam_env():
@@ -119,7 +128,7 @@ def foam_env():
     env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
     if not Path(env["WM_PROJECT_DIR"], "etc").is_dir():
         env["WM_PROJECT_DIR"] = "/usr/share/openfoam"
-    lib = str(ROOT / "platforms" / "lib")
+    lib = str(BUILD / "platforms" / "lib")
     env["LD_LIBRARY_PATH"] = lib + (":" + env["LD_LIBRARY_PATH"]
                                     if env.get("LD_LIBRARY_PATH") else "")
     return env
@@ -252,12 +261,8 @@ def run_case(case):
     return wall, cpu[-1], steps
 
 
-def callgrind(args, case, name="ST exact"):
-    """Instructions of one pimpleFoam run of case over args.callgrind steps."""
-    dt = args.strain_step/args.rate
-    ctrl = case / "system" / "controlDict"
-    ctrl.write_text(re.sub(r"endTime [^;]*;", f"endTime {args.callgrind*dt!r};",
-                           ctrl.read_text(), count=1))
+def instructions(case):
+    """(instructions, steps) of one pimpleFoam run of case under valgrind's callgrind."""
     out = case / "callgrind.out"
     with open(case / "log.pimpleFoam", "w") as log:
         r = subprocess.run(["valgrind", "--tool=callgrind",
@@ -266,11 +271,22 @@ def callgrind(args, case, name="ST exact"):
                            stdout=log, stderr=subprocess.STDOUT, env=foam_env())
     text = (case / "log.pimpleFoam").read_text()
     m = re.search(r"Collected : (\d+)", text)
-    steps = len(re.findall(r"^Time = ", text, re.M))
-    if r.returncode != 0 or not m or steps != args.callgrind:
+    if r.returncode != 0 or not m:
+        sys.exit(f"bench_cost: callgrind run failed in {case}")
+    return int(m.group(1)), len(re.findall(r"^Time = ", text, re.M))
+
+
+def callgrind(args, case, name="ST exact"):
+    """Instructions of one pimpleFoam run of case over args.callgrind steps."""
+    dt = args.strain_step/args.rate
+    ctrl = case / "system" / "controlDict"
+    ctrl.write_text(re.sub(r"endTime [^;]*;", f"endTime {args.callgrind*dt!r};",
+                           ctrl.read_text(), count=1))
+    count, steps = instructions(case)
+    if steps != args.callgrind:
         sys.exit(f"bench_cost: callgrind run failed in {case}")
     print(f"{name}, {steps} steps, {args.cells[0]}x{args.cells[1]}x{args.cells[2]}"
-          f" cells: {int(m.group(1))} instructions (callgrind, start-up included)")
+          f" cells: {count} instructions (callgrind, start-up included)")
 
 
 def main():
@@ -290,9 +306,14 @@ def main():
     ap.add_argument("-o", "--output", default=str(ROOT / "output" / "bench_cost.csv"))
     ap.add_argument("--callgrind", type=int, metavar="STEPS",
                     help="instruction count of ST exact (or each of --variants) over STEPS steps")
+    ap.add_argument("--build", type=Path, default=ROOT,
+                    help="project tree whose platforms/lib to run (another "
+                    "checkout's build, to compare two commits with this script)")
     args = ap.parse_args()
 
-    lib = ROOT / "platforms" / "lib" / "libshearThickeningStress.so"
+    global BUILD
+    BUILD = args.build.resolve()
+    lib = BUILD / "platforms" / "lib" / "libshearThickeningStress.so"
     if not lib.exists():
         sys.exit("bench_cost: build the library first (./Allwmake)")
     ncell = args.cells[0]*args.cells[1]*args.cells[2]
