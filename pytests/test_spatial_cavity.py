@@ -5,45 +5,53 @@ Before (README, Lid-driven cavity) the 40 x 40 cavity diverged with
 PISO and 4 correctors, and on 40 x 40 even 30 correctors let a step-to-step
 oscillation grow until the thickened interior collapsed (t = 13 to 25):
 the coupling was left unconverged within the step. The tutorial iterates
-SIMPLEC outer correctors to a residual of 1e-6.
+SIMPLEC outer correctors to a residual of 1e-6 and transports nn and xi with
+vanAlbada (second order, smooth limiter).
 
-The reference is the Richardson value of the lid force at t = 10 on 20, 40
-and 80 cells (scripts/spatial/cavity_convergence.py mesh table; order 0.82):
-the test runs the 20 x 20 mesh, whose error against it was measured as ERR20,
-and allows 1.5 times that; it also fails if |U| anywhere exceeds the lid speed.
+The reference is the Richardson value of the lid force at t = 20 (deltaT 0.5)
+on 20, 40 and 80 cells (scripts/spatial/cavity_convergence.py mesh table;
+observed order 1.19): the test runs the 20 x 20 mesh, whose error against it
+was measured as ERR20, and allows 1.5 times that; it also fails if |U|
+anywhere exceeds the lid speed or nn loses positive semidefiniteness
+(vanAlbada's limiter goes below 0 for -1 < r < 0, so the scheme is not
+strictly bounded).
 """
 import numpy as np
 import pytest
 
 from shearthickening import planar
+from shearthickening.foamcase import readField
 
-FX10 = -13.9794   # Richardson value of Fx at t = 10 (-9.67847, -11.5462, -12.6029 on 20, 40, 80)
-ERR20 = 0.308     # relative error of the 20 x 20 mesh against it
+FX20 = -10.8703   # Richardson value of Fx at t = 20 (-8.61155, -9.87885, -10.4351 on 20, 40, 80)
+ERR20 = 0.208     # relative error of the 20 x 20 mesh against it (observed order 1.19)
 LID = 0.1
 TOL = 1e-5
 
 
 def test_regularised_cavity_lid_force_within_mesh_error(tmp_path):
-    case = planar.copy("cavityRegularised", tmp_path / "c", endTime=10)
+    case = planar.copy("cavityRegularised", tmp_path / "c", endTime=20)
     rc, _ = planar.run(case)
     assert rc == 0, (case / "log.pimpleFoam").read_text()[-2000:]
     t, U = planar.umax(case)
-    assert t[-1] == pytest.approx(10.0) and np.all(U <= LID * (1 + 1e-9))   # no velocity above the lid's
+    assert t[-1] == pytest.approx(20.0) and np.all(U <= LID * (1 + 1e-9))   # no velocity above the lid's
     t, F = planar.force(case)
-    assert abs(F[-1, 0] - FX10) < 1.5 * ERR20 * abs(FX10), (F[-1, 0], FX10)
+    assert abs(F[-1, 0] - FX20) < 1.5 * ERR20 * abs(FX20), (F[-1, 0], FX20)
+    nn = readField(case / "20" / "nn")[:, [0, 1, 2, 1, 3, 4, 2, 4, 5]].reshape(-1, 3, 3)
+    assert np.linalg.eigvalsh(nn).min() > 0
 
 
 def test_regularised_cavity_two_ranks_equal_serial(tmp_path):
     """Both runs end each step's outer loop at initial residuals below 1e-6 and, taking the
     same number of outer iterations, differ by the linear solvers' 1e-10 only (measured
-    2.7e-9 of the lid force over 50 steps). TOL = 1e-5 allows one outer iteration more or
-    less at the tolerance (a change of about 1e-6 per iteration) and still catches a
-    decomposition error, which would be of the order of the mesh error."""
-    s = planar.copy("cavityRegularised", tmp_path / "s", endTime=2, writeInterval=10)
-    p = planar.copy("cavityRegularised", tmp_path / "p", endTime=2, writeInterval=10, np_=2)
+    6.4e-9 of the lid force over 20 steps, cavity_convergence.py parallel). TOL = 1e-5
+    allows one outer iteration more or less at the tolerance (a change of about 1e-6 per
+    iteration) and still catches a decomposition error, which would be of the order of the
+    mesh error."""
+    # 10 steps; writeInterval 10: the last one is written (reconstructPar needs a time)
+    s = planar.copy("cavityRegularised", tmp_path / "s", endTime=5, writeInterval=10)
+    p = planar.copy("cavityRegularised", tmp_path / "p", endTime=5, writeInterval=10, np_=2)
     assert planar.run(s)[0] == 0 and planar.run(p, np_=2)[0] == 0
     _, Fs = planar.force(s)
     _, Fp = planar.force(p)
     assert Fs.shape == Fp.shape
     assert np.max(np.abs(Fs[:, 0] - Fp[:, 0])) < TOL * np.max(np.abs(Fs[:, 0]))
-

@@ -2,27 +2,28 @@
 of the regularised model's lid force, its time-step dependence, 2 ranks
 against serial, and the published model on the same meshes.
 
-    .venv/bin/python scripts/spatial/cavity_convergence.py [mesh] [table] [dt] [parallel] [published] [render]
-                                                           [--n 20 40 80] [--end 40] [--reuse]
+    .venv/bin/python scripts/spatial/cavity_convergence.py [pu] [mesh] [table] [dt] [parallel] [published] [render]
+                          [--n 20 40 80] [--end 20] [--schemes vanAlbada limitedLinear upwind] [--reuse]
 
-mesh       the tutorial at fixed ell on n x n cells (default 20, 40, 80) to t = end
-           (a finished run is kept, so a mesh can be run to another end on its own)
+mesh       the tutorial at fixed ell and deltaT on n x n cells (default 20, 40, 80) to t = end
+           (default 20), with nn and xi transported by each of the schemes (default: the
+           tutorial's vanAlbada, limitedLinear 1, upwind); a finished run is kept, a
+           shorter one continued
 pu         pressure-velocity settings on 40 x 40 (PISO with 4 to 80 correctors, the
            tutorial's PIMPLE): the Newtonian twin (nu = 450) to t = 10 and the
            regularised tutorial to t = 24 (when its lid force collapses); `twin`: the twin only
-table      the lid force Fx at t = 10 and 40 on the meshes that reached them, the
-           observed order and Richardson value, the drift over the last 5 time
-           units and an Aitken estimate of the steady value; the series as a PNG
-dt         20 x 20 at deltaT 0.2, 0.1, 0.05: the lid force at t = 40 (--reuse: finished runs kept)
+table      the lid force Fx at t = end per scheme and mesh, its step-to-step chatter, the
+           smallest eigenvalue of nn, the observed order and Richardson value; the series as a PNG
+dt         20 x 20 at deltaT 1, 0.5 (the tutorial's), 0.25, 0.125: the lid force at t = end
+           (--reuse: finished runs kept)
 parallel   20 x 20 on 2 MPI ranks against serial to t = 10 (largest difference in Fx over time)
 published  the published model (cases/cavity with the regularised lid and the
            tutorial's pressure-velocity settings, and as shipped) on the same meshes to t = 10:
            when the ill-posedness diagnostic fires, when |U| passes 10 lid speeds,
            how the run ends
-render     pictures of the finest regularised run and of the published one (pyvista)
+render     pictures of the finest regularised run at t = end and of the published one (pyvista)
 Output: output/spatial/cavity/ (CSV, PNG, a markdown table per study).
 """
-import json
 import shutil
 import sys
 from pathlib import Path
@@ -33,18 +34,31 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from shearthickening import planar  # noqa: E402
-from shearthickening.foamcase import ROOT, CASES, setEntries  # noqa: E402
+from shearthickening.foamcase import ROOT, CASES, setEntries, setEntry, readField  # noqa: E402
 
 OUT = ROOT / "output" / "spatial" / "cavity"
 LID = 0.1
 
 
-def runReg(name, reuse=False, **kw):
-    """The tutorial with entries kw in runs/<name>; reuse: keep a run already there."""
+# transport of nn and xi: the tutorial's (first), and the schemes it is compared with
+SCHEMES = {"vanAlbada": "Gauss vanAlbada", "limitedLinear": "Gauss limitedLinear 1", "upwind": "Gauss upwind"}
+TUTORIAL = next(iter(SCHEMES))
+TUTORIAL_DT = 0.5
+
+
+def runName(n, scheme=TUTORIAL):
+    return f"mesh{n}" + ("" if scheme == TUTORIAL else f"_{scheme}")
+
+
+def runReg(name, reuse=False, scheme=TUTORIAL, **kw):
+    """The tutorial with entries kw (and nn, xi transported by `scheme`) in runs/<name>;
+    reuse: keep a run already there."""
     case = OUT / "runs" / name
     if reuse and planar.finished(case, kw.get("endTime", 40.0)):
         return case, 0, float("nan"), *planar.force(case)[:1], planar.force(case)[1][:, 0]
     case = planar.copy("cavityRegularised", case, **kw)
+    for f in ("nn", "xi"):
+        setEntry(case / "system" / "fvSchemes", f"div(phi,{f})", SCHEMES[scheme])
     rc, wall = planar.run(case, np_=kw.get("np_", 1))
     t, F = planar.force(case)
     return case, rc, wall, t, F[:, 0]
@@ -56,62 +70,82 @@ def md(name, lines):
     print("\n".join(lines), flush=True)
 
 
-def mesh(ns, end):
-    """Run the tutorial on each mesh to t = end (skipped where a finished run is there)."""
-    for n in ns:
-        case = OUT / "runs" / f"mesh{n}"
-        if planar.finished(case, end):
-            continue
-        if planar.finished(case, 1e-9):    # a shorter run of this mesh: continue it
-            planar.resume(case, end)
-        else:
-            runReg(f"mesh{n}", n=n, endTime=end)
+def mesh(ns, end, schemes):
+    """Run the tutorial on each mesh to t = end (skipped where a finished run is there), for each scheme."""
+    for scheme in schemes:
+        for n in ns:
+            case = OUT / "runs" / runName(n, scheme)
+            if planar.finished(case, end):
+                continue
+            if planar.finished(case, 1e-9):    # a shorter run of this mesh: continue it
+                planar.resume(case, end)
+            else:
+                runReg(runName(n, scheme), scheme=scheme, n=n, endTime=end)
 
 
-def table(ns, times=(10.0, 40.0)):
-    """Lid force at the given times on every mesh that reached them, with the observed order."""
-    runs = {n: planar.force(OUT / "runs" / f"mesh{n}") for n in ns}
-    lines = ["| cells | " + " | ".join(f"Fx at t = {T:g}" for T in times) + " | drift over the last 5 | "
-             "steady estimate (Aitken) | pimpleFoam [s per step] |", "|---" * (len(times) + 4) + "|"]
-    at = {T: [] for T in times}
-    for n, (t, F) in runs.items():
-        fx = F[:, 0]
-        cols = []
-        for T in times:
-            i = np.flatnonzero(np.isclose(t, T))
-            cols.append(f"{fx[i[0]]:.6g}" if i.size else "")
-            if i.size:
-                at[T].append(fx[i[0]])
-        _, drift = planar.steady(t, fx, 5.0)
-        sec = planar.secondsPerStep(OUT / "runs" / f"mesh{n}")
-        lines.append(f"| {n} x {n} | " + " | ".join(cols) + f" | {drift:.1e} at t = {t[-1]:g} | "
-                     f"{planar.aitken(t, fx, 5.0):.5g} | {sec:.2g} |")
-    for T, q in at.items():
-        if len(q) >= 3:
-            p, rich = planar.observedOrder(q)
-            lines.append(f"\nt = {T:g}: " + (f"observed order {p:.2f}, Richardson value {rich:.6g}; errors "
-                                             + ", ".join(f"{abs(x - rich) / abs(rich):.2e}" for x in q)
-                                             if p else "the differences do not shrink monotonically"))
-    md("mesh", lines)
+def minEigenNN(case, T):
+    """Smallest eigenvalue of nn over the cells at t = T (nn must stay positive semidefinite)."""
+    nn = readField(Path(case) / f"{T:g}" / "nn")
+    A = nn[:, [0, 1, 2, 1, 3, 4, 2, 4, 5]].reshape(-1, 3, 3)   # xx xy xz yy yz zz
+    return float(np.linalg.eigvalsh(A).min())
+
+
+def table(ns, end, schemes):
+    """Lid force at t = end on every mesh, per scheme: its step-to-step chatter (second
+    differences in time, relative to Fx; the transient's own are O(dt^2 Fx'') and small), the
+    smallest eigenvalue of nn, the cost, and the observed order with the Richardson value."""
+    lines = ["| scheme (nn, xi) | cells | Fx at t = " + f"{end:g}" + " | error against the Richardson value | "
+             "chatter: largest second difference over the last 5 | smallest eigenvalue of nn | "
+             "pimpleFoam [CPU s per step] |", "|---|---|---|---|---|---|---|"]
+    notes, series = [], {}
+    for scheme in schemes:
+        q, rows = [], []
+        for n in ns:
+            case = OUT / "runs" / runName(n, scheme)
+            t, F = planar.force(case)
+            k = np.flatnonzero(t <= end * (1 + 1e-9))
+            t, fx = t[k], F[k, 0]
+            series[(scheme, n)] = (t, fx)
+            q.append(fx[-1])
+            last = t >= t[-1] - 5.0
+            chatter = float(np.max(np.abs(np.diff(fx[last], 2))) / abs(fx[-1]))   # a smooth transient: ~0
+            rows.append((n, fx[-1], chatter, minEigenNN(case, t[-1]), planar.secondsPerStep(case)))
+        p, rich = planar.observedOrder(q) if len(q) >= 3 else (None, None)
+        for n, f, ch, ev, sec in rows:
+            err = f"{abs(f - rich) / abs(rich):.1e}" if p else ""
+            lines.append(f"| {scheme} | {n} x {n} | {f:.6g} | {err} | {ch:.1e} | {ev:.3g} | {sec:.2g} |")
+        d = np.diff(q)
+        notes.append(f"{scheme}: " + (f"observed order {p:.2f}, Richardson value {rich:.6g}" if p else
+                     "no observed order (the differences " + ", ".join(f"{x:.4g}" for x in d) + " do not shrink "
+                     "monotonically)"))
+    md("mesh", lines + [""] + notes)
     fig, ax = plt.subplots(figsize=(6, 3.6))
-    for n, (t, F) in runs.items():
-        ax.plot(t, F[:, 0], label=f"{n} x {n}")
-    ax.set(xlabel="t", ylabel="lid force Fx (kinematic)", title="regularised cavity, gammaXi 0.05, ell 0.05")
-    ax.legend()
+    for (scheme, n), (t, fx) in series.items():   # colour: mesh; line: scheme
+        ax.plot(t, fx, label=f"{scheme}, {n} x {n}", color=f"C{ns.index(n)}",
+                ls=("-", "--", ":")[list(SCHEMES).index(scheme) % 3])
+    ax.set(xlabel="t", ylabel="lid force Fx (kinematic)", title=f"regularised cavity, gammaXi 0.05, ell 0.1, deltaT {TUTORIAL_DT:g}")
+    ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(OUT / "lid_force.png", dpi=120)
 
 
-def dt():
+def dt(end):
+    """20 x 20 at twice the tutorial's deltaT and at 1, 1/2, 1/4 of it: the lid force at t = end
+    (or where and why a run stopped), the order in deltaT from the last three."""
     rows = []
-    for d in (0.2, 0.1, 0.05):
-        case, rc, wall, t, fx = runReg(f"dt{d:g}", reuse="--reuse" in sys.argv, n=20, deltaT=d,
+    for d in (2 * TUTORIAL_DT, TUTORIAL_DT, TUTORIAL_DT / 2, TUTORIAL_DT / 4):
+        case, rc, wall, t, fx = runReg(f"dt{d:g}", reuse="--reuse" in sys.argv, n=20, deltaT=d, endTime=end,
                                        writeInterval=round(10 / d))
-        rows.append((d, fx[-1], planar.steady(t, fx, 5.0)[1], wall))
-    lines = ["| deltaT | lid force Fx at t = 40 | drift over t = 35..40 | pimpleFoam [s] |", "|---|---|---|---|"]
-    lines += [f"| {d:g} | {q:.6g} | {dr:.1e} | {w:.0f} |" for d, q, dr, w in rows]
-    p, rich = planar.observedOrder([r[1] for r in rows])
-    lines.append(f"\norder in deltaT {p:.2f}, extrapolated {rich:.6g}" if p else "\nno order in deltaT")
+        fatal = planar.diagnostic(case, LID)["fatal"] if t[-1] < end * (1 - 1e-9) else None
+        rows.append((d, fx[-1], planar.steady(t, fx, 5.0)[1], planar.secondsPerStep(case) * len(t),
+                     fatal and f"stops at t = {t[-1] + d:g}: {fatal.split(':')[0]}"))
+    lines = [f"| deltaT | lid force Fx at t = {end:g} | change over the last 5 time units | pimpleFoam [CPU s] |",
+             "|---|---|---|---|"]
+    lines += [f"| {d:g} | {stop or f'{q:.6g}'} | {'' if stop else f'{dr:.1e}'} | {w:.0f} |"
+              for d, q, dr, w, stop in rows]
+    p, rich = planar.observedOrder([r[1] for r in rows[1:]])
+    lines.append(f"\norder in deltaT {p:.2f}, extrapolated {rich:.6g}; deltaT {TUTORIAL_DT:g} is "
+                 f"{abs(rows[1][1] - rich) / abs(rich):.1e} from it" if p else "\nno order in deltaT")
     md("dt", lines)
 
 
@@ -124,16 +158,19 @@ def parallel():
 
 
 def published(ns):
-    """cases/cavity with the tutorial's lid and p-U settings (so only the model differs), and as shipped."""
+    """cases/cavity with the tutorial's lid, p-U settings, nn transport and deltaT (so only the model
+    differs), and as shipped."""
     lines = ["| cells | setup | ill-posed warning at t (cells) | most cells flagged (smallest Q) | "
              "abs(U) > 10 lid at t | end | Fx at the end |", "|---|---|---|---|---|---|---|"]
     for n in ns:
-        for setup in ("regularised lid, PIMPLE", "as shipped (uniform lid, PISO 4)"):
-            tag = f"pub{n}" + ("" if setup.startswith("reg") else "shipped")
+        for setup in ("tutorial's lid, PIMPLE, vanAlbada, deltaT 0.5", "as shipped (uniform lid, PISO 4)"):
+            tag = f"pub{n}" + ("" if setup.startswith("tut") else "shipped")
             case = planar.copy("cavity", OUT / "runs" / tag, n=n, endTime=10)
-            if setup.startswith("reg"):
-                for src, f in (("0.orig/U", "0/U"), ("system/fvSolution", "system/fvSolution")):
+            if setup.startswith("tut"):   # the tutorial's lid, coupling, transport scheme and deltaT
+                for src, f in (("0.orig/U", "0/U"), ("system/fvSolution", "system/fvSolution"),
+                               ("system/fvSchemes", "system/fvSchemes")):
                     shutil.copy(CASES / "cavityRegularised" / src, case / f)
+                setEntries(case / "system" / "controlDict", {"deltaT": TUTORIAL_DT, "writeInterval": 20})
             if not planar.finished(case, 1e-9):   # kept from an earlier call
                 planar.run(case)
             d = planar.diagnostic(case, LID)
@@ -195,11 +232,12 @@ def pu(regularised=True):
     md("pu", lines)
 
 
-def render(ns):
+def render(ns, end):
     from shearthickening.render import renderPlanar
-    done = [n for n in ns if planar.finished(OUT / "runs" / f"mesh{n}", 40.0)] or ns
-    n = done[-1]   # the finest mesh run to t = 40
-    renderPlanar(OUT / "runs" / f"mesh{n}", OUT / "cavity_regularised.png", title=f"regularised, {n} x {n}")
+    done = [n for n in ns if planar.finished(OUT / "runs" / runName(n), end)] or ns
+    n = done[-1]   # the finest mesh run to t = end
+    renderPlanar(OUT / "runs" / runName(n), OUT / "cavity_regularised.png", time=end,
+                 title=f"regularised, {n} x {n}")
     pub = OUT / "runs" / f"pub{ns[0]}"
     if (pub / "log.pimpleFoam").exists():
         renderPlanar(pub, OUT / "cavity_published.png", title=f"published, {ns[0]} x {ns[0]}", logU=True)
@@ -207,7 +245,7 @@ def render(ns):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    opt = {k: [] for k in ("--n", "--end")}
+    opt = {k: [] for k in ("--n", "--end", "--schemes")}
     key, todo = None, []
     for a in args:
         if a in opt:
@@ -215,12 +253,13 @@ if __name__ == "__main__":
         elif a.startswith("--"):   # a flag (--reuse)
             key = None
         elif key:
-            opt[key].append(float(a))
+            opt[key].append(a)
         else:
             todo.append(a)
     ns = [int(x) for x in opt["--n"]] or [20, 40, 80]
-    end = opt["--end"][0] if opt["--end"] else 40.0
+    end = float(opt["--end"][0]) if opt["--end"] else 20.0
+    schemes = opt["--schemes"] or list(SCHEMES)
     for job in todo or ["pu", "mesh", "table", "dt", "parallel", "published", "render"]:
-        {"pu": pu, "twin": lambda: pu(False), "mesh": lambda: mesh(ns, end), "table": lambda: table(ns), "dt": dt,
-         "parallel": parallel,
-         "published": lambda: published(ns), "render": lambda: render(ns)}[job]()
+        {"pu": pu, "twin": lambda: pu(False), "mesh": lambda: mesh(ns, end, schemes),
+         "table": lambda: table(ns, end, schemes), "dt": lambda: dt(end), "parallel": parallel,
+         "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()
