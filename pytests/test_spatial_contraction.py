@@ -10,11 +10,12 @@ the published model on the same case is flagged at its first step (and
 'illPosed stop' stops it naming the cell), and the Newtonian twin's order.
 """
 import math
+import shutil
 
 import pytest
 
 from shearthickening.contraction import contractionCase, runContraction, flowRate, settled, observedOrder
-from shearthickening.foamcase import setEntries
+from shearthickening.foamcase import setEntries, runContinued
 
 
 def test_contraction_regularised_settles(tmp_path):
@@ -52,18 +53,27 @@ def test_contraction_regularised_steady_state_independent_of_time_step(tmp_path)
 
 
 def test_contraction_two_ranks_equal_serial(tmp_path):
+    # the tutorial's limitedLinear for nn and xi.  Both runs continue the same
+    # serial first step: from the uniform initial nn, OpenFOAM's limiter
+    # (NVDTVD) has no gradient across a face and takes linear or upwind by the
+    # sign of round-off in grad(magSqr(nn)), which the decomposition changes,
+    # so a run decomposed from t = 0 differs from serial by 1.2e-4 in nn after
+    # step 1 (5.5e-6 of Q over 100 steps); stock scalarTransportFoam does the
+    # same (test_foam_parallel_limiter.py).  From a non-uniform state the two
+    # runs differ only by the linear solvers (tolerances 1e-10 and 1e-12,
+    # preconditioned per rank): 3e-13 of Q with every tolerance 1e-14
+    start = contractionCase(tmp_path / "start", n=4, deltaT=0.05, endTime=0.05, np_=2)
+    rc, log, _ = runContraction(start)
+    assert rc == 0, log[-3000:]
     q = []
     for np_ in (1, 2):
-        case = contractionCase(tmp_path / f"np{np_}", n=4, deltaT=0.05, endTime=5, np_=np_)
-        # upwind (1.4e-9 apart): with the tutorial's limitedLinear for nn and
-        # xi the two runs differ by 5.5e-6 (stock v1912 scheme; open, README)
-        setEntries(case / "system" / "fvSchemes", {"divSchemes/div(phi,nn)": "Gauss upwind",
-                                                   "divSchemes/div(phi,xi)": "Gauss upwind"})
-        rc, log, _ = runContraction(case, np_=np_)
+        case = tmp_path / f"np{np_}"
+        shutil.copytree(start, case)
+        setEntries(case / "system" / "controlDict", {"endTime": 5.05, "writeInterval": 5.0})
+        rc, log = runContinued(case, np_)
         assert rc == 0, log[-3000:]
-        q.append(flowRate(case)[1])
-    # split along the flow (plain processor faces); the decomposition changes
-    # only the linear solvers' preconditioning (tolerances 1e-10 and 1e-12)
+        q.append(flowRate(case, "0.05")[1])
+    # split along the flow (plain processor faces), 100 steps
     assert len(q[0]) == len(q[1]) == 100
     assert max(abs(q[1] - q[0]) / abs(q[0])) < 1e-8
 

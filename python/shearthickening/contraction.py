@@ -52,9 +52,10 @@ def runContraction(case, np_=1, timeout=1800):
     return runAllrun(case, np_, timeout)
 
 
-def flowRate(case):
-    """(t, Q): the outlet flow rate of every step (postProcessing/flowRate)."""
-    d = np.loadtxt(Path(case) / "postProcessing" / "flowRate" / "0" / "surfaceFieldValue.dat", comments="#")
+def flowRate(case, start="0"):
+    """(t, Q): the outlet flow rate of every step (postProcessing/flowRate) of the
+    run that started at time start (its directory name)."""
+    d = np.loadtxt(Path(case) / "postProcessing" / "flowRate" / start / "surfaceFieldValue.dat", comments="#")
     return d[:, 0], d[:, 1]
 
 

@@ -53,6 +53,21 @@ def runAllrun(case, np_=1, timeout=1800):
     return r.returncode, (log.read_text() if log.exists() else ""), time.perf_counter() - t0
 
 
+def runContinued(case, np_=1, decompose=True, log="log.pimpleFoam.2", timeout=1800):
+    """Continue a case from its latest written time (startFrom latestTime): serial,
+    or on np_ ranks, from processor*/ as they are (decompose False: a decomposed
+    run's restart) or decomposed from the latest reconstructed time (decompose
+    True); not reconstructed.  Returns (returncode, text of the log)."""
+    if np_ > 1:
+        cmd = (("decomposePar -latestTime -force > log.decomposePar 2>&1 && " if decompose else "")
+               + f"mpirun --allow-run-as-root --oversubscribe -np {np_} pimpleFoam -parallel > {log} 2>&1")
+    else:
+        cmd = f"pimpleFoam > {log} 2>&1"
+    r = run(cmd, case, check=False, timeout=timeout)
+    path = Path(case) / log
+    return r.returncode, (path.read_text() if path.exists() else "")
+
+
 def copyCase(src, dest):
     """Fresh copy of a case without its results; 0.orig (if any) becomes 0."""
     src, dest = Path(src), Path(dest)
