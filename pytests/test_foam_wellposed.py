@@ -126,3 +126,36 @@ def test_cavity_warns_long_before_it_blows_up(tmp_path):
             if not ln.startswith("#")]
     umax = {float(r[0]): float(r[6]) for r in rows}  # time, mag(U), min, (location), max, (location)
     assert umax[0.4] == pytest.approx(0.1)  # nothing has grown yet: the lid speed
+
+
+def checkedSteps(log, dt):
+    """Steps (time / dt) whose ill-posedness check reported, from a pimpleFoam log."""
+    steps, t = [], None
+    for line in log.splitlines():
+        if line.startswith("Time = "):
+            t = float(line.split()[2])
+        elif "ill-posed in" in line:
+            steps.append(round(t / dt))
+    return steps
+
+
+def test_check_schedule_counts_the_time_index(tmp_path):
+    # published contraction (ill-posed from its first step): the checks at
+    # steps 1, 2, 4, 8, 10, 20, 30 of the run, or, stopped after step 15 and
+    # restarted, at 20 and 30 too (counted from the restart's own first step
+    # they were at steps 16, 17, 19, 23, 25)
+    from shearthickening.contraction import contractionCase, runContraction
+    from shearthickening.foamcase import runContinued, setEntries
+    dt, logs = 0.03125, []
+    for name, end in (("a", 30 * dt), ("b", 15 * dt)):
+        case = contractionCase(tmp_path / name, n=4, model="published", deltaT=dt, endTime=end)
+        setEntries(case / "system" / "controlDict", {"writeInterval": 15 * dt})
+        rc, log, _ = runContraction(case)
+        assert rc == 0, log[-3000:]
+        logs.append(log)
+    setEntries(case / "system" / "controlDict", {"endTime": 30 * dt})
+    rc, log = runContinued(case)
+    assert rc == 0, log[-3000:]
+    assert checkedSteps(logs[0], dt) == [1, 2, 4, 8, 10, 20, 30]
+    assert checkedSteps(logs[1], dt) == [1, 2, 4, 8, 10]
+    assert checkedSteps(log, dt) == [20, 30]

@@ -442,8 +442,10 @@ void shearThickening<BasicTurbulenceModel>::correct()
 
     // 4. The ill-posedness diagnostic at steps 1, 2, 4, 8, ... below
     //    illPosedCheck (a start-up is where thickening first appears), then
-    //    every illPosedCheck steps
-    const label n = runTime.timeIndex() - firstTimeIndex_ + 1;
+    //    every illPosedCheck steps, counted by the time index (read back
+    //    from uniform/time on a restart), so that a restarted run checks,
+    //    warns and stops at the steps of the uninterrupted one
+    const label n = runTime.timeIndex();
     if
     (
         illPosed_ != illPosedPolicy::off
