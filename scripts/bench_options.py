@@ -2,21 +2,22 @@
 """Cost of two numerical options against their defaults, on the tutorials
 they are meant for (scripts/bench_cost.py measures the model on the 3D box).
 
-Each pair copies one tutorial twice (shearthickening.planar.copy), the
-second copy with one setting changed, and runs both for STEPS steps of the
-tutorial's own time step:
+Each pair copies one tutorial (shearthickening.planar.copy) once for the
+default and once for each option, with one setting changed, and runs them
+for STEPS steps of the tutorial's time step:
 
   pipe      cases/pipe (20 radial cells, wedge): wallGradient quadratic
             (as shipped) against linear (the default)
   channel   cases/channel (40 cells): wallGradient linear (as shipped, the
             default) against quadratic
   cavity    cases/cavityRegularised, 20 x 20: div(phi,nn) and div(phi,xi)
-            Gauss upwind (as shipped) against Gauss limitedLinear 1
-  contraction  cases/contraction, 8 cells across (576): Gauss limitedLinear 1
-            (as shipped) against Gauss upwind
+            Gauss upwind against Gauss limitedLinear 1 and Gauss vanAlbada
+            (as shipped)
+  contraction  cases/contraction, 8 cells across (576): Gauss upwind
+            against Gauss limitedLinear 1 (as shipped)
 
 CPU: pimpleFoam's final ExecutionTime (start-up included), median of REPEAT
-runs interleaved between the two settings.  --callgrind STEPS instead counts
+runs interleaved between the settings.  --callgrind STEPS instead counts
 the instructions (valgrind's callgrind, independent of the load) of a run of
 STEPS and of 2 STEPS steps; their difference / STEPS is the cost of one step
 without the start-up.
@@ -38,7 +39,7 @@ from bench_cost import instructions, run_case  # noqa: E402  (one runner for bot
 ROOT = Path(__file__).resolve().parent.parent
 COEFFS = "constant/turbulenceProperties"
 WALL = "laminar/shearThickeningCoeffs/wallGradient"
-LL, UP = "Gauss limitedLinear 1", "Gauss upwind"
+LL, UP, VA = "Gauss limitedLinear 1", "Gauss upwind", "Gauss vanAlbada"
 
 
 def schemes(s):
@@ -47,24 +48,26 @@ def schemes(s):
 
 CONTRACTION_MESH = {"system/blockMeshDict": {"n": 8, "nUp": 24, "nCon": 16, "nDown": 32}}
 
-# name: tutorial, cells, deltaT, steps, (label, entries) of the default, of the option
+# name: tutorial, cells, deltaT, steps, [(label, entries)]: the default first,
+# then the options measured against it
 PAIRS = {
     "pipe": ("pipe", 20, 1.6e-4, 250,
-             ("wallGradient linear", {COEFFS: {WALL: "linear"}}),
-             ("wallGradient quadratic", {COEFFS: {WALL: "quadratic"}})),
+             [("wallGradient linear", {COEFFS: {WALL: "linear"}}),
+              ("wallGradient quadratic", {COEFFS: {WALL: "quadratic"}})]),
     "channel": ("channel", 40, 0.0003674580207892093, 240,
-                ("wallGradient linear", {COEFFS: {WALL: "linear"}}),
-                ("wallGradient quadratic", {COEFFS: {WALL: "quadratic"}})),
-    "cavity": ("cavityRegularised", 400, 0.2, 50,
-               ("upwind nn xi", schemes(UP)), ("limitedLinear 1 nn xi", schemes(LL))),
+                [("wallGradient linear", {COEFFS: {WALL: "linear"}}),
+                 ("wallGradient quadratic", {COEFFS: {WALL: "quadratic"}})]),
+    "cavity": ("cavityRegularised", 400, 0.5, 50,
+               [("upwind nn xi", schemes(UP)), ("limitedLinear 1 nn xi", schemes(LL)),
+                ("vanAlbada nn xi", schemes(VA))]),
     "contraction": ("contraction", 576, 0.1, 300,
-                    ("upwind nn xi", {**schemes(UP), **CONTRACTION_MESH}),
-                    ("limitedLinear 1 nn xi", {**schemes(LL), **CONTRACTION_MESH})),
+                    [("upwind nn xi", {**schemes(UP), **CONTRACTION_MESH}),
+                     ("limitedLinear 1 nn xi", {**schemes(LL), **CONTRACTION_MESH})]),
 }
 
 
 def make(pair, which, steps, work):
-    tutorial, _, dt, _, *settings = PAIRS[pair]
+    tutorial, _, dt, _, settings = PAIRS[pair]
     label, entries = settings[which]
     case = work / f"{pair}_{which}"
     planar.copy(tutorial, case, deltaT=dt, endTime=steps*dt, entries=entries)
@@ -82,10 +85,10 @@ def main():
     work = ROOT / "output" / "bench_options"
 
     for pair in args.pairs:
-        tutorial, cells, dt, steps = PAIRS[pair][:4]
+        tutorial, cells, dt, steps, settings = PAIRS[pair]
         if args.callgrind:
             per = []
-            for which in (0, 1):
+            for which in range(len(settings)):
                 counts = []
                 for s in (args.callgrind, 2*args.callgrind):
                     label, case = make(pair, which, s, work)
@@ -97,10 +100,11 @@ def main():
                 print(f"{pair} ({tutorial}, {cells} cells) {label}: {counts[0]} / {counts[1]} instructions "
                       f"in {args.callgrind} / {2*args.callgrind} steps, {per[-1]:.4e} per step, "
                       f"{per[-1]/cells:.4e} per cell and step", flush=True)
-            print(f"{pair}: option / default {per[1]/per[0]:.4f} instructions per step", flush=True)
+            for (label, _), x in zip(settings[1:], per[1:]):
+                print(f"{pair}: {label} / {settings[0][0]} {x/per[0]:.4f} instructions per step", flush=True)
             continue
-        cases = [make(pair, which, steps, work) for which in (0, 1)]
-        cpu = [[], []]
+        cases = [make(pair, which, steps, work) for which in range(len(settings))]
+        cpu = [[] for _ in cases]
         for _ in range(args.repeat):          # interleaved: drift hits both
             for which, (label, case) in enumerate(cases):
                 for t in case.iterdir():
@@ -112,7 +116,8 @@ def main():
             print(f"{pair} ({tutorial}, {cells} cells, {steps} steps) {label}: CPU {m:.3f} s "
                   f"(runs {', '.join(f'{x:.3f}' for x in c)}), {1e3*m/steps:.3f} ms per step, "
                   f"{1e6*m/(steps*cells):.2f} us per cell and step", flush=True)
-        print(f"{pair}: option / default {med[1]/med[0]:.4f} CPU", flush=True)
+        for (label, _), m in zip(cases[1:], med[1:]):
+            print(f"{pair}: {label} / {cases[0][0]} {m/med[0]:.4f} CPU", flush=True)
 
 
 if __name__ == "__main__":
