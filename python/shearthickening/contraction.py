@@ -21,10 +21,13 @@ from .foamcase import CASES, copyCase, setEntries, runAllrun
 MODELS = ("regularised", "published", "newtonian")
 
 
-def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, np_=1, nu=None, **coeffs):
+def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, np_=1, nu=None, advection=None,
+                    **coeffs):
     """Copy cases/contraction to dest.  model: regularised (as shipped), published
     (regularisation entries removed) or newtonian (laminar Stokes model, nu, default
-    the tutorial's nu); coeffs go to shearThickeningCoeffs (e.g. ell=0.05)."""
+    the tutorial's nu); advection: the scheme of nn and xi after 'Gauss' (default
+    the tutorial's, e.g. "upwind", "limitedLinear 1"); coeffs go to
+    shearThickeningCoeffs (e.g. ell=0.05)."""
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, not {model!r}")
     dest = copyCase(CASES / "contraction", dest)
@@ -43,6 +46,8 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
             setEntries(dest / "constant" / "transportProperties", {"nu": float(nu)})
     if coeffs:
         setEntries(props, {sub + k: v for k, v in coeffs.items()})
+    if advection is not None:
+        setEntries(dest / "system" / "fvSchemes", {f"divSchemes/div(phi,{f})": f"Gauss {advection}" for f in ("nn", "xi")})
     setEntries(dest / "system" / "decomposeParDict", {"numberOfSubdomains": int(np_), "coeffs/n": f"({int(np_)} 1 1)"})
     return dest
 
@@ -64,6 +69,14 @@ def settled(t, q, window):
     sel = t >= t[-1] - window
     w, half = q[sel], np.count_nonzero(sel) // 2
     return float(w.mean()), 0.5 * float(w.max() - w.min()), float((w[half:].mean() - w[:half].mean()) / w.mean())
+
+
+def settledFrom(t, q, tol):
+    """The first time from which q stays within tol (relative) of its last value,
+    nan if only the last step does: a steady run is settled to tol from then on."""
+    inside = np.abs(q - q[-1]) <= tol * abs(q[-1])
+    k = len(q) - np.argmin(inside[::-1]) if not inside.all() else 0
+    return float(t[k]) if k < len(q) - 1 else math.nan
 
 
 def observedOrder(q, r):
