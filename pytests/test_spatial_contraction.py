@@ -18,37 +18,29 @@ from shearthickening.contraction import contractionCase, runContraction, flowRat
 from shearthickening.foamcase import setEntries, runContinued
 
 
-def test_contraction_regularised_settles(tmp_path):
-    case = contractionCase(tmp_path / "c", n=4, deltaT=0.05, endTime=100)
-    rc, log, _ = runContraction(case)
-    assert rc == 0, log[-3000:]
-    assert "Ill-posed" not in log and "ill-posed in" not in log   # the regularised model is well-posed
-    mean, amplitude, drift = settled(*flowRate(case), 30.0)
-    # with limitedLinear advection of nn and xi this mesh (dx = 0.25, more than
-    # ell) keeps a slowly decaying oscillation of 9e-4 of Q at t = 70..100 (8
-    # cells across: 1.3e-2; 12 to 27 cells steady, README); a jam, a growing
-    # mode or one of the 8-cell mesh's size fails
-    assert amplitude / mean < 2e-3 and abs(drift) < 2e-3, (amplitude / mean, drift)
-
-
-def test_contraction_regularised_steady_state_independent_of_time_step(tmp_path):
-    # balanced split: the local step carries the old transport (advection and
+def test_contraction_regularised_settles_independent_of_time_step(tmp_path):
+    # upwind for nn and xi: on meshes below 12 cells across the tutorial's
+    # linearUpwind keeps a pseudo-transient oscillation (half range 0.6 % of Q
+    # and growing at t = 300 on 4 cells, 1.4 and 1.7 % on 6 and 8, period about
+    # 15; steady to round-off from 12 cells across, README), and an
+    # oscillation's mean is not the point.
+    # Upwind settles here: half range 5e-5 of Q over t = 70..100 at deltaT 0.1.
+    # Balanced split: the local step carries the old transport (advection and
     # the gradient term) as a source, so the steady state is that of the
-    # continuous-time problem.  The plain split's steady Q moved by 47 % from
-    # deltaT 0.1 to 0.05 on 12 cells; with the balanced one 8 cells (upwind)
-    # give 4.531e-3 at both to 1e-4 (README).  Here (4 cells, upwind) balanced:
-    # 4.0e-6 apart; plain split: 0.18 apart.  1e-4: the settling left after
-    # t = 100 (drift 1e-6) and the SIMPLEC iteration, far below the split error
+    # continuous-time problem: deltaT 0.1 and 0.05 measured 4.0e-6 apart, the
+    # plain split 0.18 apart (12 cells, linearUpwind, deltaT 0.1 and 0.25:
+    # 3e-10, README).  1e-4: the settling left after t = 100, far below the
+    # split error
     means = []
     for dt in (0.1, 0.05):
-        case = contractionCase(tmp_path / f"dt{dt:g}", n=4, deltaT=dt, endTime=100)
-        # upwind: steady on this mesh (limitedLinear oscillates here, see above,
-        # and a pseudo-transient oscillation's mean is not the point)
-        setEntries(case / "system" / "fvSchemes", {"divSchemes/div(phi,nn)": "Gauss upwind",
-                                                   "divSchemes/div(phi,xi)": "Gauss upwind"})
+        case = contractionCase(tmp_path / f"dt{dt:g}", n=4, deltaT=dt, endTime=100, advection="upwind")
         rc, log, _ = runContraction(case)
         assert rc == 0, log[-3000:]
-        means.append(settled(*flowRate(case), 30.0)[0])
+        assert "Ill-posed" not in log and "ill-posed in" not in log   # the regularised model is well-posed
+        mean, amplitude, drift = settled(*flowRate(case), 30.0)
+        # a jam, a growing mode or an oscillation like linearUpwind's fails
+        assert amplitude / mean < 1e-3 and abs(drift) < 1e-3, (dt, amplitude / mean, drift)
+        means.append(mean)
     assert abs(means[0] - means[1]) / means[1] < 1e-4, means
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .foamcase import CASES, copyCase, setEntries, runAllrun
+from .foamcase import CASES, copyCase, setEntries, runAllrun, runContinued
 
 MODELS = ("regularised", "published", "newtonian")
 
@@ -64,6 +64,22 @@ def flowRate(case, start="0"):
     return d[:, 0], d[:, 1]
 
 
+def continueRun(case, deltaT, endTime, timeout=1800):
+    """Continue a finished serial run from its last written time at another
+    deltaT (the start-up needs deltaT 0.1; the steady state does not depend on
+    it); returns (returncode, text of log.pimpleFoam.2)."""
+    setEntries(Path(case) / "system" / "controlDict",
+               {"deltaT": float(deltaT), "endTime": float(endTime), "writeInterval": float(endTime) / 4})
+    return runContinued(case, timeout=timeout)
+
+
+def flowRateSeries(case):
+    """(t, Q) of every step of a run and its continuations, in time order."""
+    starts = sorted((d.name for d in (Path(case) / "postProcessing" / "flowRate").iterdir()), key=float)
+    t, q = zip(*(flowRate(case, s) for s in starts))
+    return np.concatenate(t), np.concatenate(q)
+
+
 def settled(t, q, window):
     """Mean, half the peak-to-peak range and the drift (last half against first half
     of the window, relative) of q over the last `window` of time."""
@@ -80,10 +96,22 @@ def settledFrom(t, q, tol):
     return float(t[k]) if k < len(q) - 1 else math.nan
 
 
-def observedOrder(q, r):
-    """Order and Richardson value from three values on meshes refined by r each."""
+def observedOrder(q, r=None, n=None):
+    """Order p and Richardson value from three values on meshes refined by r each,
+    or of n cells across (any ratios): q = Q + C n^-p through the three."""
+    n = np.asarray(n if n is not None else (1.0, r, r * r), float)
     d1, d2 = q[0] - q[1], q[1] - q[2]
     if d1 * d2 <= 0 or abs(d2) >= abs(d1):
         return math.nan, math.nan   # not in the asymptotic range
-    p = math.log(d1 / d2) / math.log(r)
-    return p, q[2] - d2 / (r ** p - 1)
+
+    def ratio(p):   # (q1 - q2) / (q2 - q3) of the model, rising with p
+        h = n ** -p
+        return (h[0] - h[1]) / (h[1] - h[2])
+    lo, hi = 1e-3, 50.0
+    if not ratio(lo) < d1 / d2 < ratio(hi):
+        return math.nan, math.nan
+    for _ in range(200):   # bisection: ratio is monotone in p
+        p = 0.5 * (lo + hi)
+        lo, hi = (p, hi) if ratio(p) < d1 / d2 else (lo, p)
+    h = n ** -p
+    return p, q[2] - d2 * h[2] / (h[1] - h[2])

@@ -84,14 +84,15 @@ def gridCells(g, n):
     return np.unique(k[d < 0.5 * sp]), sp
 
 
-def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), logU=False, seeds=None):
+def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), logU=False, seeds=None, extra=None):
     """Three panels (nn ellipses, f, velocity with streamlines) in one PNG; returns png.
 
     seeds: points (x, y) to start streamlines from (e.g. across an inlet); by
-    default evenly spaced streamlines from the middle (closed ones too)."""
+    default evenly spaced streamlines from the middle (closed ones too).
+    extra: a written cell field (e.g. "wellPosed") for a fourth panel."""
     pv = _pv()
     t, g = readPlanar(case, time)
-    for k in ("nn", "U", "f"):
+    for k in ("nn", "U", "f") + ((extra,) if extra else ()):
         if k not in g.cell_data:
             raise KeyError(f"{case}: field {k} not written at t = {t:g}"
                            + (" (add writeFields (f) to shearThickeningCoeffs)" if k == "f" else ""))
@@ -105,7 +106,9 @@ def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), 
     g.cell_data["log10 speed"] = np.log10(np.maximum(g.cell_data["speed"], 1e-12 * g.cell_data["speed"].max()))
     sb = dict(vertical=False, position_x=0.15, position_y=0.03, width=0.7, title_font_size=14,
               label_font_size=12, fmt="%.3g")
-    p = pv.Plotter(shape=(1, 3), off_screen=True, window_size=window, border=False)
+    panels = ["microstructure nn", "friction fraction f", "velocity"] + ([extra] if extra else [])
+    window = (window[0] * len(panels) // 3, window[1])
+    p = pv.Plotter(shape=(1, len(panels)), off_screen=True, window_size=window, border=False)
     p.subplot(0, 0)
     p.add_mesh(g.outline(), color="black")
     p.add_mesh(ell, scalars="anisotropy", cmap="viridis", scalar_bar_args=dict(title="nn: in-plane anisotropy", **sb))
@@ -134,7 +137,10 @@ def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), 
             p.add_mesh(lines, color="white", line_width=1.5)
     except Exception:   # no streamlines (e.g. U = 0): the colour alone
         pass
-    for k, name in enumerate(("microstructure nn", "friction fraction f", "velocity")):
+    if extra:
+        p.subplot(0, 3)
+        p.add_mesh(g, scalars=extra, cmap="coolwarm_r", scalar_bar_args=dict(title=extra, **sb))
+    for k, name in enumerate(panels):
         p.subplot(0, k)
         p.view_xy()
         p.reset_camera()

@@ -2,7 +2,7 @@
 """Mesh convergence of the planar contraction (cases/contraction).
 
     contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200]
-                         [--advection "limitedLinear 1"] [--reuse]
+                         [--advection "limitedLinear 1"] [--startup 20] [--reuse] [--pictures]
 
 For each model (newtonian: nu 500, about the suspension's apparent viscosity;
 regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
@@ -12,17 +12,21 @@ kept.  Over the last 50 time units: the mean, half the peak-to-peak range
 (fluctuation amplitude) and the drift, and the time from which Q stays within
 1e-8 of its last value (settled; nan if it never does); over the meshes, the
 observed order of the mean and its Richardson value.  --advection replaces the
-tutorial's scheme for nn and xi.  Writes output/spatial/contraction/
-study_<models>_n<meshes>_dt<dt>.csv, series_....csv, flowrate_....png and prints
-the README's table.
+tutorial's scheme for nn and xi; --startup T runs to T at the tutorial's
+deltaT 0.1 (the start-up jams at 0.25) and continues at --dt; --pictures renders each run's last time
+(nn ellipses, f, velocity with streamlines from the inlet; the published
+model also where its diagnostic finds it ill-posed) to picture_<run>.png.
+Writes output/spatial/contraction/study_<models>_n<meshes>_dt<dt>.csv,
+series_....csv, flowrate_....png and prints the README's table.
 """
 import argparse
 import csv
+import time
 
 import numpy as np
 
-from shearthickening.contraction import (contractionCase, runContraction, flowRate, settled, settledFrom,
-                                         observedOrder)
+from shearthickening.contraction import (contractionCase, runContraction, continueRun, flowRateSeries, settled,
+                                         settledFrom, observedOrder)
 from shearthickening.foamcase import ROOT
 
 OUT = ROOT / "output" / "spatial" / "contraction"
@@ -40,49 +44,72 @@ def illPosedCount(log):
     return n, t
 
 
-def runOne(model, n, dt, end, reuse=False, advection=None):
+def runOne(model, n, dt, end, reuse=False, advection=None, startup=None):
     scheme = "" if advection is None else "_" + "".join(c for c in advection if c.isalnum())
-    case = OUT / f"{model}_n{n}_dt{dt:g}{scheme}"
-    if reuse and (case / "log.pimpleFoam").exists() and flowRate(case)[0][-1] > end - 0.5 * dt:
+    case = OUT / (f"{model}_n{n}_dt{dt:g}{scheme}" + ("" if startup is None else f"_from{startup:g}"))
+    if reuse and (case / "log.pimpleFoam").exists() and flowRateSeries(case)[0][-1] > end - 0.5 * dt:
         rc, log, sec = 0, (case / "log.pimpleFoam").read_text(), float("nan")   # finished earlier
     else:
-        case = contractionCase(case, n=n, model=model, deltaT=dt, endTime=end, advection=advection,
-                               nu=NU_NEWTONIAN if model == "newtonian" else None)
+        # the published model also writes where it is ill-posed (its diagnostic)
+        extra = {"writeFields": "(xi f wellPosed)"} if model == "published" else {}
+        t0 = time.perf_counter()
+        case = contractionCase(case, n=n, model=model, deltaT=dt if startup is None else 0.1,
+                               endTime=end if startup is None else startup, advection=advection,
+                               nu=NU_NEWTONIAN if model == "newtonian" else None, **extra)
         rc, log, sec = runContraction(case)
+        if startup is not None and rc == 0:
+            rc, log = continueRun(case, dt, end)
+        sec = time.perf_counter() - t0
     row = dict(model=model, n=n, cells=9 * n * n, dt=dt, rc=rc, seconds=round(sec, 1))
     if rc != 0:
         row["failure"] = next((l.strip() for l in log.splitlines() if "FATAL" in l or "jammed" in l.lower()
                                or "diverging" in l.lower()), "exit %d" % rc)
-    t, q = flowRate(case)
+    t, q = flowRateSeries(case)
     row["tEnd"] = float(t[-1])
     if rc == 0:
         row["mean"], row["amplitude"], row["drift"] = settled(t, q, WINDOW)
         row["last"], row["settledFrom"] = float(q[-1]), settledFrom(t, q, SETTLED)
     row["illPosed"], row["illPosedFrom"] = illPosedCount(log)
     print(row, flush=True)
-    return row, t, q
+    return row, t, q, case
+
+
+def picture(case, model, n, name):
+    from shearthickening.render import renderPlanar
+    renderPlanar(case, OUT / f"picture_{name}.png", title=f"{model}, {n} cells across",
+                 seeds=[(-1.45, 0.05 + 0.1 * k) for k in range(10)],
+                 extra="wellPosed" if model == "published" else None)
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("models", nargs="*", default=["newtonian", "regularised", "published"])
     ap.add_argument("--meshes", nargs="+", type=int, default=[8, 12, 18])
-    ap.add_argument("--dt", type=float, default=0.05)
+    ap.add_argument("--dt", nargs="+", type=float, default=[0.05], help="one for all meshes or one per mesh")
     ap.add_argument("--end", type=float, default=200.0)
     ap.add_argument("--advection", help="scheme for nn and xi after 'Gauss' (default: the tutorial's)")
+    ap.add_argument("--startup", type=float, help="run to this time at deltaT 0.1, then at --dt")
+    ap.add_argument("--pictures", action="store_true", help="render each run's last written time")
     ap.add_argument("--reuse", action="store_true", help="read runs already finished to this end time or later")
     a = ap.parse_args()
+    dts = a.dt * len(a.meshes) if len(a.dt) == 1 else a.dt
+    if len(dts) != len(a.meshes):
+        ap.error("--dt: one value, or one per mesh")
     OUT.mkdir(parents=True, exist_ok=True)
     rows, series = [], {}
     for model in a.models:
-        for n in a.meshes:
-            row, t, q = runOne(model, n, a.dt, a.end, a.reuse, a.advection)
+        for n, dt in zip(a.meshes, dts):
+            row, t, q, case = runOne(model, n, dt, a.end, a.reuse, a.advection, a.startup)
             rows.append(row)
+            if a.pictures and model != "newtonian":
+                picture(case, model, n, case.name)
             series[f"{model}_n{n}"] = (t, q)
     keys = sorted({k for r in rows for k in r})
-    tag = f"{'_'.join(a.models)}_n{'_'.join(map(str, a.meshes))}_dt{a.dt:g}"
+    tag = f"{'_'.join(a.models)}_n{'_'.join(map(str, a.meshes))}_dt{'_'.join(f'{d:g}' for d in set(dts))}"
     if a.advection:
         tag += "_" + "".join(c for c in a.advection if c.isalnum())
+    if a.startup is not None:
+        tag += f"_from{a.startup:g}"
     with open(OUT / f"study_{tag}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, keys)
         w.writeheader()
@@ -91,18 +118,26 @@ def main():
         f.write("case,t,Q\n")
         for k, (t, q) in series.items():
             f.writelines(f"{k},{ti!r},{qi!r}\n" for ti, qi in zip(t, q))
-    r = a.meshes[1] / a.meshes[0] if len(a.meshes) > 1 else float("nan")
-    print(f"\n| model | n = {' | '.join(map(str, a.meshes))} (cells {' / '.join(str(9 * m * m) for m in a.meshes)}) "
-          "| observed order | Richardson | amplitude (finest) | settled to 1e-8 from t (finest) "
-          "| ill-posed cells (finest) |")
-    for model in a.models:
+    table(rows, a.models, a.meshes)
+    plot(series, tag)
+
+
+def table(rows, models, meshes):
+    """The README's table: per model the mean Q, its fluctuation and settling on
+    every mesh, and the observed order of every three consecutive meshes."""
+    print(f"\n| model | n = {' | '.join(f'{m} ({9 * m * m} cells)' for m in meshes)} |")
+    print("|---" * (len(meshes) + 1) + "|")
+    for model in models:
         rs = [x for x in rows if x["model"] == model]
         qs = [x.get("mean", np.nan) for x in rs]
-        p, rich = observedOrder(qs[-3:], r) if len(qs) >= 3 and not np.isnan(qs).any() else (np.nan, np.nan)
-        cells = " | ".join(f"{q:.6e}" if not np.isnan(q) else f"failed at t = {x['tEnd']:g}" for q, x in zip(qs, rs))
-        print(f"| {model} | {cells} | {p:.2f} | {rich:.6e} | {rs[-1].get('amplitude', np.nan):.1e} "
-              f"| {rs[-1].get('settledFrom', np.nan):g} | {rs[-1]['illPosed']} |")
-    plot(series, tag)
+        fmt = {"mean Q": lambda x: f"{x['mean']:.7e}", "half range / mean": lambda x: f"{x['amplitude'] / x['mean']:.1e}",
+               "settled to 1e-8 from t": lambda x: f"{x['settledFrom']:g}", "ill-posed cells": lambda x: x["illPosed"]}
+        for name, f in fmt.items():
+            cells = " | ".join(f(x) if "mean" in x else f"failed at t = {x['tEnd']:g}" for x in rs)
+            print(f"| {model}: {name} | {cells} |")
+        for k in range(len(rs) - 2):
+            p, rich = observedOrder(qs[k:k + 3], n=meshes[k:k + 3])
+            print(f"{model}, n = {'/'.join(map(str, meshes[k:k + 3]))}: observed order {p:.2f}, Richardson {rich:.7e}")
 
 
 def plot(series, tag):
@@ -114,6 +149,9 @@ def plot(series, tag):
     models = sorted({k.split("_")[0] for k in series})
     fig, axs = plt.subplots(len(models), 2, figsize=(11, 3.6 * len(models)), squeeze=False)
     for (ax, ax2), m in zip(axs, models):
+        late = [q[t >= 0.3 * t[-1]] for k, (t, q) in series.items() if k.startswith(m + "_")]
+        lo, hi = min(x.min() for x in late), max(x.max() for x in late)
+        ax.set_ylim(lo - 0.1 * (hi - lo + 1e-3 * hi), hi + 0.1 * (hi - lo + 1e-3 * hi))   # the late part, start-up cut
         for k, (t, q) in series.items():
             if k.startswith(m + "_"):
                 ax.plot(t, q, lw=0.8, label=k.split("_")[1])
