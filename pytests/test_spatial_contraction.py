@@ -29,7 +29,7 @@ def test_contraction_regularised_settles_independent_of_time_step(tmp_path):
     # the gradient term) as a source, so the steady state is that of the
     # continuous-time problem: deltaT 0.1 and 0.05 measured 4.0e-6 apart, the
     # plain split 0.18 apart (12 cells, linearUpwind, deltaT 0.1 and 0.25:
-    # 3e-10, README).  1e-4: the settling left after t = 100, far below the
+    # 1.7e-9, README).  1e-4: the settling left after t = 100, far below the
     # split error
     means = []
     for dt in (0.1, 0.05):

@@ -75,10 +75,14 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None):
 
 
 def picture(case, model, n, name):
+    """The last written time (of a failed run too); none if only t = 0 is written."""
     from shearthickening.render import renderPlanar
-    renderPlanar(case, OUT / f"picture_{name}.png", title=f"{model}, {n} cells across",
-                 seeds=[(-1.45, 0.05 + 0.1 * k) for k in range(10)],
-                 extra="wellPosed" if model == "published" else None)
+    try:
+        renderPlanar(case, OUT / f"picture_{name}.png", title=f"{model}, {n} cells across",
+                     seeds=[(-1.45, 0.05 + 0.1 * k) for k in range(10)],
+                     extra="wellPosed" if model == "published" else None)
+    except KeyError as e:
+        print("no picture:", e)
 
 
 def main():
