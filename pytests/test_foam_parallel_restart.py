@@ -5,8 +5,9 @@ Run on 2 ranks to T straight through, or to T/2, stop, and restart with
 writes at T must be equal text (writePrecision 17: equal doubles).  The
 restart state (Pi_0, dnnds) is written per rank with the fields, as the
 serial restart tests check (test_spatial_pipe.py, test_spatial_couette.py).
-Cases: the planar contraction, regularised (nn and xi advected with
-limitedLinear, xi's gradient term, both across the processor faces), and the
+Cases: the planar contraction, regularised (nn and xi advected with the
+tutorial's linearUpwind, or limitedLinear, xi's gradient term, all across the
+processor faces), and the
 pipe at G = 30, published, with the quadratic wall gradient (its second
 cell coupled across a processor patch: the wall cell alone on one rank).
 """
@@ -17,10 +18,10 @@ from shearthickening.contraction import contractionCase, runContraction
 from shearthickening.foamcase import runContinued, setEntries
 
 
-def contraction(dest, endTime):
+def contraction(dest, endTime, advection=None):
     # deltaT = 1/32: every time exact in binary, so the restart (which starts
     # at the time of the directory's name) sees the same pressure ramp
-    case = contractionCase(dest, n=4, deltaT=0.03125, endTime=endTime, np_=2)
+    case = contractionCase(dest, n=4, deltaT=0.03125, endTime=endTime, np_=2, advection=advection)
     setEntries(case / "system" / "controlDict", {"writeInterval": 0.3125})
     rc, log, _ = runContraction(case, np_=2)
     assert rc == 0, log[-3000:]
@@ -38,8 +39,14 @@ def pipe(dest, endTime):
     return case
 
 
-@pytest.mark.parametrize("build, half, end", [(contraction, "0.3125", "0.625"), (pipe, "0.0016", "0.0032")],
-                         ids=["contraction", "pipe"])
+def contractionLimited(dest, endTime):
+    return contraction(dest, endTime, "limitedLinear 1")
+
+
+@pytest.mark.parametrize("build, half, end", [(contraction, "0.3125", "0.625"),
+                                              (contractionLimited, "0.3125", "0.625"),
+                                              (pipe, "0.0016", "0.0032")],
+                         ids=["contraction", "contraction-limitedLinear", "pipe"])
 def test_two_rank_restart_is_exact(tmp_path, build, half, end):
     a = build(tmp_path / "a", float(end))
     b = build(tmp_path / "b", float(half))

@@ -44,30 +44,50 @@ def test_contraction_regularised_settles_independent_of_time_step(tmp_path):
     assert abs(means[0] - means[1]) / means[1] < 1e-4, means
 
 
+def twoRankGap(serial, parallel, start="0"):
+    """Largest relative difference of the outlet flow rate between two runs
+    (of the same 100 steps)."""
+    q = [flowRate(c, start)[1] for c in (serial, parallel)]
+    assert len(q[0]) == len(q[1]) == 100
+    return max(abs(q[1] - q[0]) / abs(q[0]))
+
+
 def test_contraction_two_ranks_equal_serial(tmp_path):
-    # the tutorial's limitedLinear for nn and xi.  Both runs continue the same
-    # serial first step: from the uniform initial nn, OpenFOAM's limiter
-    # (NVDTVD) has no gradient across a face and takes linear or upwind by the
-    # sign of round-off in grad(magSqr(nn)), which the decomposition changes,
-    # so a run decomposed from t = 0 differs from serial by 1.2e-4 in nn after
-    # step 1 (5.5e-6 of Q over 100 steps); stock scalarTransportFoam does the
-    # same (test_foam_parallel_limiter.py).  From a non-uniform state the two
-    # runs differ only by the linear solvers (tolerances 1e-10 and 1e-12,
-    # preconditioned per rank): 3e-13 of Q with every tolerance 1e-14
-    start = contractionCase(tmp_path / "start", n=4, deltaT=0.05, endTime=0.05, np_=2)
+    # the tutorial's linearUpwind for nn and xi, decomposed from t = 0 and
+    # split along the flow (plain processor faces), 100 steps: the runs differ
+    # only by the linear solvers (tolerances 1e-10 and 1e-12, preconditioned
+    # per rank); measured 2.4e-9
+    cases = []
+    for np_ in (1, 2):
+        case = contractionCase(tmp_path / f"np{np_}", n=4, deltaT=0.05, endTime=5, np_=np_)
+        rc, log, _ = runContraction(case, np_=np_)
+        assert rc == 0, log[-3000:]
+        cases.append(case)
+    assert twoRankGap(*cases) < 1e-8
+
+
+def test_contraction_two_ranks_limited_scheme_from_a_serial_step(tmp_path):
+    # limitedLinear for nn and xi (the tutorial's scheme before linearUpwind).
+    # Decomposed from t = 0 it differs from serial by 1.2e-4 in nn after step
+    # 1 (5.5e-6 of Q over 100 steps): from the uniform initial nn OpenFOAM's
+    # limiter (NVDTVD) has no difference across a face and takes linear or
+    # upwind by the sign of round-off in grad(magSqr(nn)), which the
+    # decomposition changes (stock scalarTransportFoam does the same,
+    # test_foam_parallel_limiter.py).  Continuing one serial step, from a
+    # non-uniform state, the runs differ only by the linear solvers as above
+    # (measured 1.7e-9; 3e-13 with every tolerance 1e-14)
+    start = contractionCase(tmp_path / "start", n=4, deltaT=0.05, endTime=0.05, np_=2, advection="limitedLinear 1")
     rc, log, _ = runContraction(start)
     assert rc == 0, log[-3000:]
-    q = []
+    cases = []
     for np_ in (1, 2):
         case = tmp_path / f"np{np_}"
         shutil.copytree(start, case)
         setEntries(case / "system" / "controlDict", {"endTime": 5.05, "writeInterval": 5.0})
         rc, log = runContinued(case, np_)
         assert rc == 0, log[-3000:]
-        q.append(flowRate(case, "0.05")[1])
-    # split along the flow (plain processor faces), 100 steps
-    assert len(q[0]) == len(q[1]) == 100
-    assert max(abs(q[1] - q[0]) / abs(q[0])) < 1e-8
+        cases.append(case)
+    assert twoRankGap(*cases, start="0.05") < 1e-8
 
 
 def test_contraction_published_model_is_flagged(tmp_path):
