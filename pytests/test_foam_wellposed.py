@@ -143,15 +143,22 @@ def test_check_schedule_counts_the_time_index(tmp_path):
     # published contraction (ill-posed from its first step): the checks at
     # steps 1, 2, 4, 8, 10, 20, 30 of the run, or, stopped after step 15 and
     # restarted, at 20 and 30 too (counted from the restart's own first step
-    # they were at steps 16, 17, 19, 23, 25)
+    # they were at steps 16, 17, 19, 23, 25).  Written every 3 steps with
+    # wellPosed and modeStiffness, which hold the last check's values between
+    # checks: read back on the restart, so that step 18 writes step 10's
+    # check as the uninterrupted run does (it wrote 1 and GREAT before);
+    # every file of every time after the restart is equal text.  deltaT 1/32:
+    # exact times (the pressure ramp; test_foam_parallel_restart.py)
     from shearthickening.contraction import contractionCase, runContraction
     from shearthickening.foamcase import runContinued, setEntries
-    dt, logs = 0.03125, []
+    dt, cases, logs = 0.03125, [], []
     for name, end in (("a", 30 * dt), ("b", 15 * dt)):
-        case = contractionCase(tmp_path / name, n=4, model="published", deltaT=dt, endTime=end)
-        setEntries(case / "system" / "controlDict", {"writeInterval": 15 * dt})
+        case = contractionCase(tmp_path / name, n=4, model="published", deltaT=dt, endTime=end,
+                               writeFields="(wellPosed modeStiffness)")
+        setEntries(case / "system" / "controlDict", {"writeInterval": 3 * dt})
         rc, log, _ = runContraction(case)
         assert rc == 0, log[-3000:]
+        cases.append(case)
         logs.append(log)
     setEntries(case / "system" / "controlDict", {"endTime": 30 * dt})
     rc, log = runContinued(case)
@@ -159,3 +166,9 @@ def test_check_schedule_counts_the_time_index(tmp_path):
     assert checkedSteps(logs[0], dt) == [1, 2, 4, 8, 10, 20, 30]
     assert checkedSteps(logs[1], dt) == [1, 2, 4, 8, 10]
     assert checkedSteps(log, dt) == [20, 30]
+    for step in range(18, 31, 3):
+        a, b = (c / f"{step * dt:g}" for c in cases)
+        files = sorted(p.name for p in a.iterdir() if p.is_file())
+        assert {"U", "nn", "Pi", "wellPosed", "modeStiffness"} <= set(files), files
+        for f in files:
+            assert (a / f).read_text() == (b / f).read_text(), (step, f)

@@ -175,7 +175,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     ).typeHeaderOk<volSymmTensorField>(false);
 
     readCoeffs();
-    readDnnds();
+    readRestartState();
     initialiseNN(nnFound);
     // Boundary values from the cells, whatever was read: decomposePar gives
     // a processor face that was on a cyclic the owner cell's value instead

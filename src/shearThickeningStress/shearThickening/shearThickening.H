@@ -286,8 +286,9 @@ protected:
         const fvMesh& mesh
     );
 
-    // dnnds read from the start time if written there (consistent tangent)
-    void readDnnds();
+    // Restart state read from the start time if written there: dnnds
+    // (consistent tangent), wellPosed and modeStiffness (when written)
+    void readRestartState();
 
     // Whether the run starts at the case's first time
     bool startsAtFirstTime() const;

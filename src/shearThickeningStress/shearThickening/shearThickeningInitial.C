@@ -46,10 +46,10 @@ tmp<volSymmTensorField> shearThickening<BasicTurbulenceModel>::readOrZeroNN
 
 
 template<class BasicTurbulenceModel>
-void shearThickening<BasicTurbulenceModel>::readDnnds()
+void shearThickening<BasicTurbulenceModel>::readRestartState()
 {
-    // Written at each write time with the consistent tangent (correct());
-    // used only by validate() to rebuild the last step's nuStab
+    // dnnds: written at each write time with the consistent tangent
+    // (correct()); used only by validate() to rebuild the last step's nuStab
     IOobject io
     (
         dnnds_.name(), this->runTime_.timeName(), this->mesh_,
@@ -63,6 +63,26 @@ void shearThickening<BasicTurbulenceModel>::readDnnds()
     {
         dnnds_.field() =
             DimensionedField<symmTensor, volMesh>(io, this->mesh_).field();
+    }
+
+    // wellPosed, modeStiffness (when written): between checks they hold
+    // the last check's values, so a write before the restarted run's first
+    // check writes what the uninterrupted run does
+    for (volScalarField* fld : {&wellPosed_, &modeStiffness_})
+    {
+        IOobject fio
+        (
+            fld->name(), this->runTime_.timeName(), this->mesh_,
+            IOobject::MUST_READ, IOobject::NO_WRITE, false
+        );
+        if
+        (
+            fld->writeOpt() == IOobject::AUTO_WRITE
+         && fio.typeHeaderOk<volScalarField>(true)
+        )
+        {
+            *fld == volScalarField(fio, this->mesh_);
+        }
     }
 }
 
