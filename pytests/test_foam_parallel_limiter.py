@@ -8,8 +8,9 @@ faces sum in another order, their weights are computed from the other side),
 so the limiter, and with it the implicit matrix, takes linear on a face in one
 run and upwind in the other.  From a non-uniform field (or from zero, whose
 gradient is exactly zero) the runs agree to round-off.  This is why the
-contraction's 2-rank test (test_spatial_contraction.py) starts both runs from
-one serial step instead of the uniform initial nn.
+contraction's 2-rank test with limitedLinear (test_spatial_contraction.py)
+starts both runs from one serial step instead of the uniform initial nn
+(the tutorial's linearUpwind has no limiter and is tested from t = 0).
 
 scalarTransportFoam on the contraction's mesh (4 cells across, split in two
 along the flow as cases/contraction/system/decomposeParDict), uniform U, inlet
