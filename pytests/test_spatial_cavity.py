@@ -6,15 +6,14 @@ PISO and 4 correctors, and on 40 x 40 even 30 correctors let a step-to-step
 oscillation grow until the thickened interior collapsed (t = 13 to 25):
 the coupling was left unconverged within the step. The tutorial iterates
 SIMPLEC outer correctors to a residual of 1e-6 and transports nn and xi with
-vanAlbada (second order, smooth limiter).
+linearUpwind (second order, unlimited).
 
 The reference is the Richardson value of the lid force at t = 20 (deltaT 0.5)
 on 20, 40 and 80 cells (scripts/spatial/cavity_convergence.py mesh table;
-observed order 1.19): the test runs the 20 x 20 mesh, whose error against it
+observed order 3.85): the test runs the 20 x 20 mesh, whose error against it
 was measured as ERR20, and allows 1.5 times that; it also fails if |U|
 anywhere exceeds the lid speed or nn loses positive semidefiniteness
-(vanAlbada's limiter goes below 0 for -1 < r < 0, so the scheme is not
-strictly bounded).
+(linearUpwind is not bounded).
 """
 import numpy as np
 import pytest
@@ -22,8 +21,8 @@ import pytest
 from shearthickening import planar
 from shearthickening.foamcase import readField
 
-FX20 = -10.8703   # Richardson value of Fx at t = 20 (-8.61155, -9.87885, -10.4351 on 20, 40, 80)
-ERR20 = 0.208     # relative error of the 20 x 20 mesh against it (observed order 1.19)
+FX20 = -10.8575   # Richardson value of Fx at t = 20, deltaT 0.5 (-10.3069, -10.8193, -10.8548 on 20, 40, 80)
+ERR20 = 0.051     # relative error of the 20 x 20 mesh against it
 LID = 0.1
 TOL = 1e-5
 
@@ -43,7 +42,7 @@ def test_regularised_cavity_lid_force_within_mesh_error(tmp_path):
 def test_regularised_cavity_two_ranks_equal_serial(tmp_path):
     """Both runs end each step's outer loop at initial residuals below 1e-6 and, taking the
     same number of outer iterations, differ by the linear solvers' 1e-10 only (measured
-    6.4e-9 of the lid force over 20 steps, cavity_convergence.py parallel). TOL = 1e-5
+    3.1e-9 of the lid force over 20 steps, cavity_convergence.py parallel). TOL = 1e-5
     allows one outer iteration more or less at the tolerance (a change of about 1e-6 per
     iteration) and still catches a decomposition error, which would be of the order of the
     mesh error."""

@@ -7,15 +7,16 @@ against serial, and the published model on the same meshes.
 
 mesh       the tutorial at fixed ell and deltaT on n x n cells (default 20, 40, 80) to t = end
            (default 20), with nn and xi transported by each of the schemes (default: the
-           tutorial's vanAlbada, limitedLinear 1, upwind); a finished run is kept, a
+           tutorial's linearUpwind, vanAlbada, limitedLinear 1, upwind); a finished run is kept, a
            shorter one continued
 pu         pressure-velocity settings on 40 x 40 (PISO with 4 to 80 correctors, the
            tutorial's PIMPLE): the Newtonian twin (nu = 450) to t = 10 and the
            regularised tutorial to t = 24 (when its lid force collapses); `twin`: the twin only
 table      the lid force Fx at t = end per scheme and mesh, its step-to-step chatter, the
            smallest eigenvalue of nn, the observed order and Richardson value; the series as a PNG
-dt         20 x 20 at deltaT 1, 0.5 (the tutorial's), 0.25, 0.125: the lid force at t = end
-           (--reuse: finished runs kept)
+           (--end 10: the same runs at t = 10, output/spatial/cavity/mesh_t10.md)
+dt         20 x 20 at deltaT 1, 0.5 (the tutorial's), 0.25, 0.125: the lid force at t = end,
+           and 40 x 40 at 0.25 against the mesh run (--reuse: finished runs kept)
 parallel   20 x 20 on 2 MPI ranks against serial to t = 10 (largest difference in Fx over time)
 published  the published model (cases/cavity with the regularised lid and the
            tutorial's pressure-velocity settings, and as shipped) on the same meshes to t = 10:
@@ -41,7 +42,9 @@ LID = 0.1
 
 
 # transport of nn and xi: the tutorial's (first), and the schemes it is compared with
-SCHEMES = {"vanAlbada": "Gauss vanAlbada", "limitedLinear": "Gauss limitedLinear 1", "upwind": "Gauss upwind"}
+# ({f}: the field's name)
+SCHEMES = {"linearUpwind": "Gauss linearUpwind grad({f})", "vanAlbada": "Gauss vanAlbada",
+           "limitedLinear": "Gauss limitedLinear 1", "upwind": "Gauss upwind"}
 TUTORIAL = next(iter(SCHEMES))
 TUTORIAL_DT = 0.5
 
@@ -58,7 +61,7 @@ def runReg(name, reuse=False, scheme=TUTORIAL, **kw):
         return case, 0, float("nan"), *planar.force(case)[:1], planar.force(case)[1][:, 0]
     case = planar.copy("cavityRegularised", case, **kw)
     for f in ("nn", "xi"):
-        setEntry(case / "system" / "fvSchemes", f"div(phi,{f})", SCHEMES[scheme])
+        setEntry(case / "system" / "fvSchemes", f"div(phi,{f})", SCHEMES[scheme].format(f=f))
     rc, wall = planar.run(case, np_=kw.get("np_", 1))
     t, F = planar.force(case)
     return case, rc, wall, t, F[:, 0]
@@ -91,11 +94,11 @@ def minEigenNN(case, T):
 
 
 def table(ns, end, schemes):
-    """Lid force at t = end on every mesh, per scheme: its step-to-step chatter (second
-    differences in time, relative to Fx; the transient's own are O(dt^2 Fx'') and small), the
+    """Lid force at t = end on every mesh, per scheme: its step-to-step chatter (third
+    differences in time, relative to Fx; a smooth transient's are of order dt^3 d3Fx/dt3, small), the
     smallest eigenvalue of nn, the cost, and the observed order with the Richardson value."""
     lines = ["| scheme (nn, xi) | cells | Fx at t = " + f"{end:g}" + " | error against the Richardson value | "
-             "chatter: largest second difference over the last 5 | smallest eigenvalue of nn | "
+             "chatter: largest third difference over the last 5 | smallest eigenvalue of nn | "
              "pimpleFoam [CPU s per step] |", "|---|---|---|---|---|---|---|"]
     notes, series = [], {}
     for scheme in schemes:
@@ -108,7 +111,7 @@ def table(ns, end, schemes):
             series[(scheme, n)] = (t, fx)
             q.append(fx[-1])
             last = t >= t[-1] - 5.0
-            chatter = float(np.max(np.abs(np.diff(fx[last], 2))) / abs(fx[-1]))   # a smooth transient: ~0
+            chatter = float(np.max(np.abs(np.diff(fx[last], 3))) / abs(fx[-1]))   # a smooth transient: ~0
             rows.append((n, fx[-1], chatter, minEigenNN(case, t[-1]), planar.secondsPerStep(case)))
         p, rich = planar.observedOrder(q) if len(q) >= 3 else (None, None)
         for n, f, ch, ev, sec in rows:
@@ -116,13 +119,15 @@ def table(ns, end, schemes):
             lines.append(f"| {scheme} | {n} x {n} | {f:.6g} | {err} | {ch:.1e} | {ev:.3g} | {sec:.2g} |")
         d = np.diff(q)
         notes.append(f"{scheme}: " + (f"observed order {p:.2f}, Richardson value {rich:.6g}" if p else
-                     "no observed order (the differences " + ", ".join(f"{x:.4g}" for x in d) + " do not shrink "
-                     "monotonically)"))
-    md("mesh", lines + [""] + notes)
+                     "no observed order (the differences " + ", ".join(f"{x:.4g}" for x in d) + (
+                         " do not shrink monotonically)" if len(q) >= 3 else ": fewer than 3 meshes)")))
+    md("mesh" if end == 20.0 else f"mesh_t{end:g}", lines + [""] + notes)
+    if end != 20.0:   # an earlier time of the same runs: the table only
+        return
     fig, ax = plt.subplots(figsize=(6, 3.6))
     for (scheme, n), (t, fx) in series.items():   # colour: mesh; line: scheme
         ax.plot(t, fx, label=f"{scheme}, {n} x {n}", color=f"C{ns.index(n)}",
-                ls=("-", "--", ":")[list(SCHEMES).index(scheme) % 3])
+                ls=("-", "--", ":", "-.")[list(SCHEMES).index(scheme) % 4])
     ax.set(xlabel="t", ylabel="lid force Fx (kinematic)", title=f"regularised cavity, gammaXi 0.05, ell 0.1, deltaT {TUTORIAL_DT:g}")
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -146,6 +151,12 @@ def dt(end):
     p, rich = planar.observedOrder([r[1] for r in rows[1:]])
     lines.append(f"\norder in deltaT {p:.2f}, extrapolated {rich:.6g}; deltaT {TUTORIAL_DT:g} is "
                  f"{abs(rows[1][1] - rich) / abs(rich):.1e} from it" if p else "\nno order in deltaT")
+    # the same pair of steps on 40 x 40 (Courant number twice as large): is the time error mesh-independent?
+    half = runReg("dt_n40", reuse="--reuse" in sys.argv, n=40, deltaT=TUTORIAL_DT / 2, endTime=end)[4][-1]
+    t, F = planar.force(OUT / "runs" / runName(40))
+    full = F[np.flatnonzero(np.isclose(t, end))[0], 0]
+    lines.append(f"\n40 x 40: deltaT {TUTORIAL_DT:g} {full:.6g} (mesh run), {TUTORIAL_DT / 2:g} {half:.6g}: "
+                 f"{abs(full - half) / abs(half):.1e} apart (20 x 20: {abs(rows[1][1] - rows[2][1]) / abs(rows[2][1]):.1e})")
     md("dt", lines)
 
 
@@ -163,7 +174,7 @@ def published(ns):
     lines = ["| cells | setup | ill-posed warning at t (cells) | most cells flagged (smallest Q) | "
              "abs(U) > 10 lid at t | end | Fx at the end |", "|---|---|---|---|---|---|---|"]
     for n in ns:
-        for setup in ("tutorial's lid, PIMPLE, vanAlbada, deltaT 0.5", "as shipped (uniform lid, PISO 4)"):
+        for setup in ("tutorial's lid, PIMPLE, linearUpwind, deltaT 0.5", "as shipped (uniform lid, PISO 4)"):
             tag = f"pub{n}" + ("" if setup.startswith("tut") else "shipped")
             case = planar.copy("cavity", OUT / "runs" / tag, n=n, endTime=10)
             if setup.startswith("tut"):   # the tutorial's lid, coupling, transport scheme and deltaT
@@ -181,7 +192,7 @@ def published(ns):
             most = d["illPosedMost"]
             most = f"{most[0]} of {most[1]} ({most[2]:.3g})" if most else ""
             lines.append(f"| {n} x {n} | {setup} | {d['illPosedAt']} ({d['illPosedCells']}) | {most} | "
-                         f"{d['blowUpAt']} | {end[:80]} | {fx:.5g} |")
+                         f"{d['blowUpAt'] or 'no'} | {end[:80]} | {fx:.5g} |")
     md("published", lines)
 
 
