@@ -18,64 +18,76 @@ from shearthickening.contraction import contractionCase, runContraction, flowRat
 from shearthickening.foamcase import setEntries, runContinued
 
 
-def test_contraction_regularised_settles(tmp_path):
-    case = contractionCase(tmp_path / "c", n=4, deltaT=0.05, endTime=100)
-    rc, log, _ = runContraction(case)
-    assert rc == 0, log[-3000:]
-    assert "Ill-posed" not in log and "ill-posed in" not in log   # the regularised model is well-posed
-    mean, amplitude, drift = settled(*flowRate(case), 30.0)
-    # with limitedLinear advection of nn and xi this mesh (dx = 0.25, more than
-    # ell) keeps a slowly decaying oscillation of 9e-4 of Q at t = 70..100 (8
-    # cells across: 1.3e-2; 12 to 27 cells steady, README); a jam, a growing
-    # mode or one of the 8-cell mesh's size fails
-    assert amplitude / mean < 2e-3 and abs(drift) < 2e-3, (amplitude / mean, drift)
-
-
-def test_contraction_regularised_steady_state_independent_of_time_step(tmp_path):
-    # balanced split: the local step carries the old transport (advection and
+def test_contraction_regularised_settles_independent_of_time_step(tmp_path):
+    # upwind for nn and xi: on meshes below 12 cells across the tutorial's
+    # linearUpwind keeps a pseudo-transient oscillation (half range 0.6 % of Q
+    # and growing at t = 300 on 4 cells, 1.4 and 1.7 % on 6 and 8, period about
+    # 15; steady to round-off from 12 cells across, README), and an
+    # oscillation's mean is not the point.
+    # Upwind settles here: half range 5e-5 of Q over t = 70..100 at deltaT 0.1.
+    # Balanced split: the local step carries the old transport (advection and
     # the gradient term) as a source, so the steady state is that of the
-    # continuous-time problem.  The plain split's steady Q moved by 47 % from
-    # deltaT 0.1 to 0.05 on 12 cells; with the balanced one 8 cells (upwind)
-    # give 4.531e-3 at both to 1e-4 (README).  Here (4 cells, upwind) balanced:
-    # 4.0e-6 apart; plain split: 0.18 apart.  1e-4: the settling left after
-    # t = 100 (drift 1e-6) and the SIMPLEC iteration, far below the split error
+    # continuous-time problem: deltaT 0.1 and 0.05 measured 4.0e-6 apart, the
+    # plain split 0.18 apart (12 cells, linearUpwind, deltaT 0.1 and 0.25:
+    # 3e-10, README).  1e-4: the settling left after t = 100, far below the
+    # split error
     means = []
     for dt in (0.1, 0.05):
-        case = contractionCase(tmp_path / f"dt{dt:g}", n=4, deltaT=dt, endTime=100)
-        # upwind: steady on this mesh (limitedLinear oscillates here, see above,
-        # and a pseudo-transient oscillation's mean is not the point)
-        setEntries(case / "system" / "fvSchemes", {"divSchemes/div(phi,nn)": "Gauss upwind",
-                                                   "divSchemes/div(phi,xi)": "Gauss upwind"})
+        case = contractionCase(tmp_path / f"dt{dt:g}", n=4, deltaT=dt, endTime=100, advection="upwind")
         rc, log, _ = runContraction(case)
         assert rc == 0, log[-3000:]
-        means.append(settled(*flowRate(case), 30.0)[0])
+        assert "Ill-posed" not in log and "ill-posed in" not in log   # the regularised model is well-posed
+        mean, amplitude, drift = settled(*flowRate(case), 30.0)
+        # a jam, a growing mode or an oscillation like linearUpwind's fails
+        assert amplitude / mean < 1e-3 and abs(drift) < 1e-3, (dt, amplitude / mean, drift)
+        means.append(mean)
     assert abs(means[0] - means[1]) / means[1] < 1e-4, means
 
 
+def twoRankGap(serial, parallel, start="0"):
+    """Largest relative difference of the outlet flow rate between two runs
+    (of the same 100 steps)."""
+    q = [flowRate(c, start)[1] for c in (serial, parallel)]
+    assert len(q[0]) == len(q[1]) == 100
+    return max(abs(q[1] - q[0]) / abs(q[0]))
+
+
 def test_contraction_two_ranks_equal_serial(tmp_path):
-    # the tutorial's limitedLinear for nn and xi.  Both runs continue the same
-    # serial first step: from the uniform initial nn, OpenFOAM's limiter
-    # (NVDTVD) has no gradient across a face and takes linear or upwind by the
-    # sign of round-off in grad(magSqr(nn)), which the decomposition changes,
-    # so a run decomposed from t = 0 differs from serial by 1.2e-4 in nn after
-    # step 1 (5.5e-6 of Q over 100 steps); stock scalarTransportFoam does the
-    # same (test_foam_parallel_limiter.py).  From a non-uniform state the two
-    # runs differ only by the linear solvers (tolerances 1e-10 and 1e-12,
-    # preconditioned per rank): 3e-13 of Q with every tolerance 1e-14
-    start = contractionCase(tmp_path / "start", n=4, deltaT=0.05, endTime=0.05, np_=2)
+    # the tutorial's linearUpwind for nn and xi, decomposed from t = 0 and
+    # split along the flow (plain processor faces), 100 steps: the runs differ
+    # only by the linear solvers (tolerances 1e-10 and 1e-12, preconditioned
+    # per rank); measured 2.4e-9
+    cases = []
+    for np_ in (1, 2):
+        case = contractionCase(tmp_path / f"np{np_}", n=4, deltaT=0.05, endTime=5, np_=np_)
+        rc, log, _ = runContraction(case, np_=np_)
+        assert rc == 0, log[-3000:]
+        cases.append(case)
+    assert twoRankGap(*cases) < 1e-8
+
+
+def test_contraction_two_ranks_limited_scheme_from_a_serial_step(tmp_path):
+    # limitedLinear for nn and xi (the tutorial's scheme before linearUpwind).
+    # Decomposed from t = 0 it differs from serial by 1.2e-4 in nn after step
+    # 1 (5.5e-6 of Q over 100 steps): from the uniform initial nn OpenFOAM's
+    # limiter (NVDTVD) has no difference across a face and takes linear or
+    # upwind by the sign of round-off in grad(magSqr(nn)), which the
+    # decomposition changes (stock scalarTransportFoam does the same,
+    # test_foam_parallel_limiter.py).  Continuing one serial step, from a
+    # non-uniform state, the runs differ only by the linear solvers as above
+    # (measured 1.7e-9; 3e-13 with every tolerance 1e-14)
+    start = contractionCase(tmp_path / "start", n=4, deltaT=0.05, endTime=0.05, np_=2, advection="limitedLinear 1")
     rc, log, _ = runContraction(start)
     assert rc == 0, log[-3000:]
-    q = []
+    cases = []
     for np_ in (1, 2):
         case = tmp_path / f"np{np_}"
         shutil.copytree(start, case)
         setEntries(case / "system" / "controlDict", {"endTime": 5.05, "writeInterval": 5.0})
         rc, log = runContinued(case, np_)
         assert rc == 0, log[-3000:]
-        q.append(flowRate(case, "0.05")[1])
-    # split along the flow (plain processor faces), 100 steps
-    assert len(q[0]) == len(q[1]) == 100
-    assert max(abs(q[1] - q[0]) / abs(q[0])) < 1e-8
+        cases.append(case)
+    assert twoRankGap(*cases, start="0.05") < 1e-8
 
 
 def test_contraction_published_model_is_flagged(tmp_path):

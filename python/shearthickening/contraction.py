@@ -16,15 +16,18 @@ from pathlib import Path
 
 import numpy as np
 
-from .foamcase import CASES, copyCase, setEntries, runAllrun
+from .foamcase import CASES, copyCase, setEntries, runAllrun, runContinued
 
 MODELS = ("regularised", "published", "newtonian")
 
 
-def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, np_=1, nu=None, **coeffs):
+def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, np_=1, nu=None, advection=None,
+                    **coeffs):
     """Copy cases/contraction to dest.  model: regularised (as shipped), published
     (regularisation entries removed) or newtonian (laminar Stokes model, nu, default
-    the tutorial's nu); coeffs go to shearThickeningCoeffs (e.g. ell=0.05)."""
+    the tutorial's nu); advection: the scheme of nn and xi after 'Gauss' (default
+    the tutorial's, e.g. "upwind", "limitedLinear 1"); coeffs go to
+    shearThickeningCoeffs (e.g. ell=0.05)."""
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, not {model!r}")
     dest = copyCase(CASES / "contraction", dest)
@@ -43,6 +46,8 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
             setEntries(dest / "constant" / "transportProperties", {"nu": float(nu)})
     if coeffs:
         setEntries(props, {sub + k: v for k, v in coeffs.items()})
+    if advection is not None:
+        setEntries(dest / "system" / "fvSchemes", {f"divSchemes/div(phi,{f})": f"Gauss {advection}" for f in ("nn", "xi")})
     setEntries(dest / "system" / "decomposeParDict", {"numberOfSubdomains": int(np_), "coeffs/n": f"({int(np_)} 1 1)"})
     return dest
 
@@ -59,6 +64,22 @@ def flowRate(case, start="0"):
     return d[:, 0], d[:, 1]
 
 
+def continueRun(case, deltaT, endTime, timeout=1800):
+    """Continue a finished serial run from its last written time at another
+    deltaT (the start-up needs deltaT 0.1; the steady state does not depend on
+    it); returns (returncode, text of log.pimpleFoam.2)."""
+    setEntries(Path(case) / "system" / "controlDict",
+               {"deltaT": float(deltaT), "endTime": float(endTime), "writeInterval": float(endTime) / 4})
+    return runContinued(case, timeout=timeout)
+
+
+def flowRateSeries(case):
+    """(t, Q) of every step of a run and its continuations, in time order."""
+    starts = sorted((d.name for d in (Path(case) / "postProcessing" / "flowRate").iterdir()), key=float)
+    t, q = zip(*(flowRate(case, s) for s in starts))
+    return np.concatenate(t), np.concatenate(q)
+
+
 def settled(t, q, window):
     """Mean, half the peak-to-peak range and the drift (last half against first half
     of the window, relative) of q over the last `window` of time."""
@@ -67,10 +88,30 @@ def settled(t, q, window):
     return float(w.mean()), 0.5 * float(w.max() - w.min()), float((w[half:].mean() - w[:half].mean()) / w.mean())
 
 
-def observedOrder(q, r):
-    """Order and Richardson value from three values on meshes refined by r each."""
+def settledFrom(t, q, tol):
+    """The first time from which q stays within tol (relative) of its last value,
+    nan if only the last step does: a steady run is settled to tol from then on."""
+    inside = np.abs(q - q[-1]) <= tol * abs(q[-1])
+    k = len(q) - np.argmin(inside[::-1]) if not inside.all() else 0
+    return float(t[k]) if k < len(q) - 1 else math.nan
+
+
+def observedOrder(q, r=None, n=None):
+    """Order p and Richardson value from three values on meshes refined by r each,
+    or of n cells across (any ratios): q = Q + C n^-p through the three."""
+    n = np.asarray(n if n is not None else (1.0, r, r * r), float)
     d1, d2 = q[0] - q[1], q[1] - q[2]
     if d1 * d2 <= 0 or abs(d2) >= abs(d1):
         return math.nan, math.nan   # not in the asymptotic range
-    p = math.log(d1 / d2) / math.log(r)
-    return p, q[2] - d2 / (r ** p - 1)
+
+    def ratio(p):   # (q1 - q2) / (q2 - q3) of the model, rising with p
+        h = n ** -p
+        return (h[0] - h[1]) / (h[1] - h[2])
+    lo, hi = 1e-3, 50.0
+    if not ratio(lo) < d1 / d2 < ratio(hi):
+        return math.nan, math.nan
+    for _ in range(200):   # bisection: ratio is monotone in p
+        p = 0.5 * (lo + hi)
+        lo, hi = (p, hi) if ratio(p) < d1 / d2 else (lo, p)
+    h = n ** -p
+    return p, q[2] - d2 * h[2] / (h[1] - h[2])
