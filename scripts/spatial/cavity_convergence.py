@@ -182,6 +182,9 @@ def published(ns):
                                ("system/fvSchemes", "system/fvSchemes")):
                     shutil.copy(CASES / "cavityRegularised" / src, case / f)
                 setEntries(case / "system" / "controlDict", {"deltaT": TUTORIAL_DT, "writeInterval": 20})
+                # where the diagnostic fires, for the picture
+                setEntries(case / "constant" / "turbulenceProperties",
+                           {"laminar/shearThickeningCoeffs/writeFields": "(xi f wellPosed)"})
             if not planar.finished(case, 1e-9):   # kept from an earlier call
                 planar.run(case)
             d = planar.diagnostic(case, LID)
@@ -251,7 +254,8 @@ def render(ns, end):
                  title=f"regularised, {n} x {n}")
     pub = OUT / "runs" / f"pub{ns[0]}"
     if (pub / "log.pimpleFoam").exists():
-        renderPlanar(pub, OUT / "cavity_published.png", title=f"published, {ns[0]} x {ns[0]}", logU=True)
+        renderPlanar(pub, OUT / "cavity_published.png", title=f"published, {ns[0]} x {ns[0]}", logU=True,
+                     extra="wellPosed")
 
 
 if __name__ == "__main__":
