@@ -2,8 +2,9 @@
 of the regularised model's lid force, its time-step dependence, 2 ranks
 against serial, and the published model on the same meshes.
 
-    .venv/bin/python scripts/spatial/cavity_convergence.py [pu] [mesh] [table] [dt] [parallel] [published] [render]
-                          [--n 20 40 80] [--end 20] [--schemes vanAlbada limitedLinear upwind] [--reuse]
+    .venv/bin/python scripts/spatial/cavity_convergence.py [pu] [mesh] [table] [steady] [dt] [parallel]
+                          [published] [render] [--n 20 40 80] [--end 20]
+                          [--schemes linearUpwind vanAlbada limitedLinear upwind] [--reuse]
 
 mesh       the tutorial at fixed ell and deltaT on n x n cells (default 20, 40, 80) to t = end
            (default 20), with nn and xi transported by each of the schemes (default: the
@@ -15,6 +16,7 @@ pu         pressure-velocity settings on 40 x 40 (PISO with 4 to 80 correctors, 
 table      the lid force Fx at t = end per scheme and mesh, its step-to-step chatter, the
            smallest eigenvalue of nn, the observed order and Richardson value; the series as a PNG
            (--end 10: the same runs at t = 10, output/spatial/cavity/mesh_t10.md)
+steady     the tutorial on each mesh (--n, e.g. 20 40) to t = 400: the approach to a steady lid force
 dt         20 x 20 at deltaT 1, 0.5 (the tutorial's), 0.25, 0.125: the lid force at t = end,
            and 40 x 40 at 0.25 against the mesh run (--reuse: finished runs kept)
 parallel   20 x 20 on 2 MPI ranks against serial to t = 10 (largest difference in Fx over time)
@@ -25,6 +27,7 @@ published  the published model (cases/cavity with the regularised lid and the
 render     pictures of the finest regularised run at t = end and of the published one (pyvista)
 Output: output/spatial/cavity/ (CSV, PNG, a markdown table per study).
 """
+import re
 import shutil
 import sys
 from pathlib import Path
@@ -86,6 +89,26 @@ def mesh(ns, end, schemes):
                 runReg(runName(n, scheme), scheme=scheme, n=n, endTime=end)
 
 
+def steadyRuns(ns, end=400.0):
+    """The tutorial (deltaT 0.5) on each mesh to t = end: how close to a steady state the lid force gets."""
+    lines = ["| cells | " + " | ".join(f"Fx at t = {T:g}" for T in (100, 200, 300, 400)) +
+             " | change over the last 5 | steady estimate (Aitken, 100 apart) | outer iterations per step |",
+             "|---" * 8 + "|"]
+    for n in ns:
+        case = OUT / "runs" / f"steady{n}"
+        if not planar.finished(case, end):
+            runReg(f"steady{n}", n=n, endTime=end, writeInterval=200)
+        t, F = planar.force(case)
+        fx = F[:, 0]
+        at = [fx[np.flatnonzero(np.isclose(t, T))[0]] for T in (100, 200, 300, 400)]
+        outer = [int(k) for k in re.findall(r"PIMPLE: (?:converged in|not converged within) (\d+) iterations",
+                                            (case / "log.pimpleFoam").read_text())]
+        lines.append(f"| {n} x {n} | " + " | ".join(f"{x:.6g}" for x in at) +
+                     f" | {planar.steady(t, fx, 5.0)[1]:.1e} | {planar.aitken(t, fx, 100.0):.6g} | "
+                     f"{np.mean(outer):.0f} |")
+    md("steady", lines)
+
+
 def minEigenNN(case, T):
     """Smallest eigenvalue of nn over the cells at t = T (nn must stay positive semidefinite)."""
     nn = readField(Path(case) / f"{T:g}" / "nn")
@@ -128,7 +151,8 @@ def table(ns, end, schemes):
     for (scheme, n), (t, fx) in series.items():   # colour: mesh; line: scheme
         ax.plot(t, fx, label=f"{scheme}, {n} x {n}", color=f"C{ns.index(n)}",
                 ls=("-", "--", ":", "-.")[list(SCHEMES).index(scheme) % 4])
-    ax.set(xlabel="t", ylabel="lid force Fx (kinematic)", title=f"regularised cavity, gammaXi 0.05, ell 0.1, deltaT {TUTORIAL_DT:g}")
+    ax.set(xlabel="t", ylabel="lid force Fx (kinematic)",
+           title=f"regularised cavity, gammaXi 0.05, ell 0.1, deltaT {TUTORIAL_DT:g}")
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(OUT / "lid_force.png", dpi=120)
@@ -156,7 +180,8 @@ def dt(end):
     t, F = planar.force(OUT / "runs" / runName(40))
     full = F[np.flatnonzero(np.isclose(t, end))[0], 0]
     lines.append(f"\n40 x 40: deltaT {TUTORIAL_DT:g} {full:.6g} (mesh run), {TUTORIAL_DT / 2:g} {half:.6g}: "
-                 f"{abs(full - half) / abs(half):.1e} apart (20 x 20: {abs(rows[1][1] - rows[2][1]) / abs(rows[2][1]):.1e})")
+                 f"{abs(full - half) / abs(half):.1e} apart "
+                 f"(20 x 20: {abs(rows[1][1] - rows[2][1]) / abs(rows[2][1]):.1e})")
     md("dt", lines)
 
 
@@ -277,4 +302,5 @@ if __name__ == "__main__":
     for job in todo or ["pu", "mesh", "table", "dt", "parallel", "published", "render"]:
         {"pu": pu, "twin": lambda: pu(False), "mesh": lambda: mesh(ns, end, schemes),
          "table": lambda: table(ns, end, schemes), "dt": lambda: dt(end), "parallel": parallel,
+         "steady": lambda: steadyRuns(ns),
          "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()
