@@ -11,10 +11,10 @@ for STEPS steps of the tutorial's time step:
   channel   cases/channel (40 cells): wallGradient linear (as shipped, the
             default) against quadratic
   cavity    cases/cavityRegularised, 20 x 20: div(phi,nn) and div(phi,xi)
-            Gauss upwind against Gauss limitedLinear 1 and Gauss vanAlbada
-            (as shipped)
+            Gauss upwind against Gauss limitedLinear 1, Gauss vanAlbada
+            and Gauss linearUpwind grad(nn|xi) (as shipped)
   contraction  cases/contraction, 8 cells across (576): Gauss upwind
-            against Gauss limitedLinear 1 (as shipped)
+            against Gauss limitedLinear 1 and linearUpwind (as shipped)
 
 CPU: pimpleFoam's final ExecutionTime (start-up included), median of REPEAT
 runs interleaved between the settings.  --callgrind STEPS instead counts
@@ -40,10 +40,11 @@ ROOT = Path(__file__).resolve().parent.parent
 COEFFS = "constant/turbulenceProperties"
 WALL = "laminar/shearThickeningCoeffs/wallGradient"
 LL, UP, VA = "Gauss limitedLinear 1", "Gauss upwind", "Gauss vanAlbada"
+LU = "Gauss linearUpwind grad({f})"   # each field's own gradient
 
 
 def schemes(s):
-    return {"system/fvSchemes": {"divSchemes/div(phi,nn)": s, "divSchemes/div(phi,xi)": s}}
+    return {"system/fvSchemes": {f"divSchemes/div(phi,{f})": s.format(f=f) for f in ("nn", "xi")}}
 
 
 CONTRACTION_MESH = {"system/blockMeshDict": {"n": 8, "nUp": 24, "nCon": 16, "nDown": 32}}
@@ -59,10 +60,11 @@ PAIRS = {
                  ("wallGradient quadratic", {COEFFS: {WALL: "quadratic"}})]),
     "cavity": ("cavityRegularised", 400, 0.5, 50,
                [("upwind nn xi", schemes(UP)), ("limitedLinear 1 nn xi", schemes(LL)),
-                ("vanAlbada nn xi", schemes(VA))]),
+                ("vanAlbada nn xi", schemes(VA)), ("linearUpwind nn xi", schemes(LU))]),
     "contraction": ("contraction", 576, 0.1, 300,
                     [("upwind nn xi", {**schemes(UP), **CONTRACTION_MESH}),
-                     ("limitedLinear 1 nn xi", {**schemes(LL), **CONTRACTION_MESH})]),
+                     ("limitedLinear 1 nn xi", {**schemes(LL), **CONTRACTION_MESH}),
+                     ("linearUpwind nn xi", {**schemes(LU), **CONTRACTION_MESH})]),
 }
 
 
