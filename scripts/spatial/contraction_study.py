@@ -3,6 +3,7 @@
 
     contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200]
                          [--advection "limitedLinear 1"] [--startup 20] [--reuse] [--pictures]
+                         [--wall-gradient quadratic]
 
 For each model (newtonian: nu 500, about the suspension's apparent viscosity;
 regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
@@ -16,6 +17,7 @@ tutorial's scheme for nn and xi; --startup T runs to T at the tutorial's
 deltaT 0.1 (the start-up jams at 0.25) and continues at --dt; --pictures renders each run's last time
 (nn ellipses, f, velocity with streamlines from the inlet; the published
 model also where its diagnostic finds it ill-posed) to picture_<run>.png.
+--wall-gradient sets the model's wallGradient (default: the tutorial's, linear).
 Writes output/spatial/contraction/study_<models>_n<meshes>_dt<dt>.csv,
 series_....csv, flowrate_....png and prints the README's table.
 """
@@ -44,14 +46,17 @@ def illPosedCount(log):
     return n, t
 
 
-def runOne(model, n, dt, end, reuse=False, advection=None, startup=None):
+def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGradient=None):
     scheme = "" if advection is None else "_" + "".join(c for c in advection if c.isalnum())
+    scheme += "" if wallGradient is None else "_" + wallGradient
     case = OUT / (f"{model}_n{n}_dt{dt:g}{scheme}" + ("" if startup is None else f"_from{startup:g}"))
     if reuse and (case / "log.pimpleFoam").exists() and flowRateSeries(case)[0][-1] > end - 0.5 * dt:
         rc, log, sec = 0, (case / "log.pimpleFoam").read_text(), float("nan")   # finished earlier
     else:
         # the published model also writes where it is ill-posed (its diagnostic)
         extra = {"writeFields": "(xi f wellPosed)"} if model == "published" else {}
+        if wallGradient is not None:
+            extra["wallGradient"] = wallGradient
         t0 = time.perf_counter()
         case = contractionCase(case, n=n, model=model, deltaT=dt if startup is None else 0.1,
                                endTime=end if startup is None else startup, advection=advection,
@@ -95,6 +100,7 @@ def main():
     ap.add_argument("--startup", type=float, help="run to this time at deltaT 0.1, then at --dt")
     ap.add_argument("--pictures", action="store_true", help="render each run's last written time")
     ap.add_argument("--reuse", action="store_true", help="read runs already finished to this end time or later")
+    ap.add_argument("--wall-gradient", choices=["linear", "quadratic"], help="the model's wallGradient")
     a = ap.parse_args()
     dts = a.dt * len(a.meshes) if len(a.dt) == 1 else a.dt
     if len(dts) != len(a.meshes):
@@ -103,7 +109,7 @@ def main():
     rows, series = [], {}
     for model in a.models:
         for n, dt in zip(a.meshes, dts):
-            row, t, q, case = runOne(model, n, dt, a.end, a.reuse, a.advection, a.startup)
+            row, t, q, case = runOne(model, n, dt, a.end, a.reuse, a.advection, a.startup, a.wall_gradient)
             rows.append(row)
             if a.pictures and model != "newtonian":
                 picture(case, model, n, case.name)
@@ -114,6 +120,8 @@ def main():
         tag += "_" + "".join(c for c in a.advection if c.isalnum())
     if a.startup is not None:
         tag += f"_from{a.startup:g}"
+    if a.wall_gradient:
+        tag += "_" + a.wall_gradient
     with open(OUT / f"study_{tag}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, keys)
         w.writeheader()
