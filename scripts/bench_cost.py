@@ -71,52 +71,31 @@ COEFFS_ST = """
         writeFields ({fields});
 """
 
+def st(name, extra="", integ="exact", adv="on", fields=""):
+    """A shearThickening variant: the common coefficients plus extra entries."""
+    return (name, "shearThickening", "shearThickeningCoeffs {" + COEFFS_ST.format(
+        integ=integ, adv=adv, fields=fields) + extra + "}")
+
+
+REG = " regularisation xiRelaxation; gammaXi 0.005;"
+
 VARIANTS = [
     # name, laminarModel, coeffs dict text
     ("Newtonian", "Stokes", ""),
     ("Maxwell", "Maxwell", "MaxwellCoeffs { nuM 500; lambda 0.01; }"),
-    ("ST exact", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on", fields="") + "}"),
+    st("ST exact"),
     # its accuracy guard would stop it at this step (strain 0.005, beta 50): timed beyond it
-    ("ST implicit", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="implicit", adv="on", fields="") + " implicitMaxStrainStep 1; }"),
-    ("ST advection off", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="off", fields="") + "}"),
-    ("ST writeFields all", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on",
-         fields="Sigma xi f chi nuP nuStab jammed") + "}"),
-    ("ST illPosed off", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on", fields="") + " illPosed off; }"),
-    ("ST illPosed every step", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on", fields="") + " illPosedCheck 1; }"),
-    ("ST regularised", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on", fields="")
-     + " regularisation xiRelaxation; gammaXi 0.005; ell 0; }"),
-    ("ST regularised ell", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on", fields="")
-     + " regularisation xiRelaxation; gammaXi 0.005; ell 0.05; }"),
-    ("ST regularised box3d", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on", fields="")
-     + " regularisation xiRelaxation; gammaXi 0.005; ell 1; }"),
-    ("ST split plain", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on", fields="") + " split plain; }"),
-    ("ST regularised ell split plain", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on", fields="")
-     + " regularisation xiRelaxation; gammaXi 0.005; ell 0.05; split plain; }"),
-    ("ST wallGradient quadratic", "shearThickening",
-     "shearThickeningCoeffs {" + COEFFS_ST.format(
-         integ="exact", adv="on", fields="") + " wallGradient quadratic; }"),
+    st("ST implicit", " implicitMaxStrainStep 1; ", integ="implicit"),
+    st("ST advection off", adv="off"),
+    st("ST writeFields all", fields="Sigma xi f chi nuP nuStab jammed"),
+    st("ST illPosed off", " illPosed off; "),
+    st("ST illPosed every step", " illPosedCheck 1; "),
+    st("ST regularised", REG + " ell 0; "),
+    st("ST regularised ell", REG + " ell 0.05; "),
+    st("ST regularised box3d", REG + " ell 1; "),
+    st("ST split plain", " split plain; "),
+    st("ST regularised ell split plain", REG + " ell 0.05; split plain; "),
+    st("ST wallGradient quadratic", " wallGradient quadratic; "),
 ]
 
 
