@@ -65,12 +65,38 @@ def run(case, np_=1, timeout=3600, nice=10):
     return r.returncode, wall
 
 
-def resume(case, endTime, timeout=3600, nice=10):
-    """Continue a serial run from its latest time to endTime (log.pimpleFoam.resume)."""
-    setEntries(Path(case) / "system" / "controlDict", {"endTime": float(endTime), "startFrom": "latestTime"})
-    r = foamcase.run(f"nice -n {int(nice)} pimpleFoam > log.pimpleFoam.resume 2>&1", case, check=False,
-                     timeout=timeout)
+def resume(case, endTime, deltaT=None, timeout=3600, nice=10):
+    """Continue a serial run from its latest written time to endTime, at a new deltaT if given
+    (the balanced split's steady state does not depend on it); each continuation logs to its own
+    file, log.pimpleFoam.resume, log.pimpleFoam.resume2, ..."""
+    case = Path(case)
+    e = {"endTime": float(endTime), "startFrom": "latestTime"}
+    if deltaT is not None:
+        e["deltaT"] = float(deltaT)
+    setEntries(case / "system" / "controlDict", e)
+    k = len(logs(case))
+    log = "log.pimpleFoam.resume" + (str(k) if k > 1 else "")
+    r = foamcase.run(f"nice -n {int(nice)} pimpleFoam > {log} 2>&1", case, check=False, timeout=timeout)
     return r.returncode
+
+
+def logs(case):
+    """pimpleFoam's logs of a run in the order they were written (the run, then its continuations)."""
+    case = Path(case)
+    more = sorted(case.glob("log.pimpleFoam.resume*"), key=lambda f: int(f.name[21:] or 1))
+    return [f for f in [case / "log.pimpleFoam", *more] if f.exists()]
+
+
+def outerIterations(case):
+    """(time, outer iterations) of every time step over the run and its continuations (a step at
+    the cap of nOuterCorrectors counts as the cap: its velocity is not converged to the tolerance)."""
+    out = {}
+    for f in logs(case):
+        for t, k in re.findall(r"^Time = ([0-9.e+-]+)\n.*?PIMPLE: (?:converged in|not converged within) (\d+)",
+                               f.read_text(), flags=re.M | re.S):
+            out[float(t)] = int(k)
+    t = np.array(sorted(out))
+    return t, np.array([out[x] for x in t])
 
 
 def _rows(path):

@@ -89,24 +89,64 @@ def mesh(ns, end, schemes):
                 runReg(runName(n, scheme), scheme=scheme, n=n, endTime=end)
 
 
-def steadyRuns(ns, end=400.0):
-    """The tutorial (deltaT 0.5) on each mesh to t = end: how close to a steady state the lid force gets."""
-    lines = ["| cells | " + " | ".join(f"Fx at t = {T:g}" for T in (100, 200, 300, 400)) +
-             " | change over the last 5 | steady estimate (Aitken, 100 apart) | outer iterations per step |",
-             "|---" * 8 + "|"]
+STEADY_END = 400.0
+WINDOW = 50.0   # time units between the points of the settling measures
+
+
+def steadyRuns(ns, end, dts):
+    """The tutorial on each mesh (deltaT per mesh, dts) to t = end: a run cut short or shorter is
+    continued from its last written time (every 20 time units), at the given deltaT."""
+    for n, d in zip(ns, dts):
+        case = OUT / "runs" / f"steady{n}"
+        if not planar.finished(case, 1e-9):
+            runReg(f"steady{n}", n=n, deltaT=d, endTime=end, writeInterval=round(20 / d))
+        elif not planar.finished(case, end):
+            planar.resume(case, end, deltaT=d, timeout=36000)
+
+
+def settling(t, fx):
+    """How far a run is from its steady lid force: the change over the last WINDOW, Aitken's
+    steady value from the last three points WINDOW apart (a monotone exponential approach), and
+    what is left to it from the last value (relative)."""
+    a = planar.aitken(t, fx, WINDOW)
+    return planar.steady(t, fx, WINDOW)[1], a, abs(fx[-1] - a) / abs(a)
+
+
+def steadyTable(ns, end):
+    """Steady lid force per mesh, how settled it is, and the observed order of each consecutive
+    triplet of meshes (any ratio of cells) with its Richardson value."""
+    from shearthickening.contraction import observedOrder   # q = Q + C n^-p through three meshes
+    cols = [end - 2 * WINDOW, end - WINDOW, end]
+    lines = ["| cells | deltaT | " + " | ".join(f"Fx at t = {T:g}" for T in cols) +
+             f" | change over the last {WINDOW:g} | steady estimate (Aitken) | left to it | "
+             f"outer iterations per step, last {WINDOW:g} | steps at the cap |", "|---" * 10 + "|"]
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    q = []
     for n in ns:
         case = OUT / "runs" / f"steady{n}"
-        if not planar.finished(case, end):
-            runReg(f"steady{n}", n=n, endTime=end, writeInterval=200)
         t, F = planar.force(case)
-        fx = F[:, 0]
-        at = [fx[np.flatnonzero(np.isclose(t, T))[0]] for T in (100, 200, 300, 400)]
-        outer = [int(k) for k in re.findall(r"PIMPLE: (?:converged in|not converged within) (\d+) iterations",
-                                            (case / "log.pimpleFoam").read_text())]
-        lines.append(f"| {n} x {n} | " + " | ".join(f"{x:.6g}" for x in at) +
-                     f" | {planar.steady(t, fx, 5.0)[1]:.1e} | {planar.aitken(t, fx, 100.0):.6g} | "
-                     f"{np.mean(outer):.0f} |")
+        k = np.flatnonzero(t <= end * (1 + 1e-9))
+        t, fx = t[k], F[k, 0]
+        drift, a, left = settling(t, fx)
+        q.append(a)
+        to, outer = planar.outerIterations(case)
+        cap = int(np.sum(outer >= 300))
+        at = [fx[int(np.argmin(abs(t - T)))] for T in cols]
+        lines.append(f"| {n} x {n} | {t[-1] - t[-2]:g} | " + " | ".join(f"{x:.6g}" for x in at) +
+                     f" | {drift:.1e} | {a:.6g} | {left:.1e} | {np.mean(outer[to > end - WINDOW]):.0f} | {cap} |")
+        ax[0].plot(t, fx, label=f"{n} x {n}")
+        ax[1].semilogy(t, np.abs(fx - a) / abs(a), label=f"{n} x {n}")
+    lines += ["", "| meshes | observed order | Richardson value | finest mesh against it |", "|---|---|---|---|"]
+    for i in range(len(ns) - 2):
+        p, rich = observedOrder(q[i:i + 3], n=ns[i:i + 3])
+        lines.append(f"| {', '.join(map(str, ns[i:i + 3]))} | {p:.2f} | {rich:.6g} | "
+                     f"{abs(q[i + 2] - rich) / abs(rich):.1e} |")
     md("steady", lines)
+    ax[0].set(xlabel="t", ylabel="lid force Fx", title="regularised cavity, approach to the steady state")
+    ax[1].set(xlabel="t", ylabel="|Fx - steady estimate| / |steady estimate|", ylim=(1e-7, 1))
+    ax[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(OUT / "steady.png", dpi=120)
 
 
 def minEigenNN(case, T):
@@ -285,7 +325,7 @@ def render(ns, end):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    opt = {k: [] for k in ("--n", "--end", "--schemes")}
+    opt = {k: [] for k in ("--n", "--end", "--schemes", "--dt")}
     key, todo = None, []
     for a in args:
         if a in opt:
@@ -299,8 +339,12 @@ if __name__ == "__main__":
     ns = [int(x) for x in opt["--n"]] or [20, 40, 80]
     end = float(opt["--end"][0]) if opt["--end"] else 20.0
     schemes = opt["--schemes"] or list(SCHEMES)
+    steadyEnd = float(opt["--end"][0]) if opt["--end"] else STEADY_END
+    dts = [float(x) for x in opt["--dt"]] or [TUTORIAL_DT]
+    dts = dts * len(ns) if len(dts) == 1 else dts   # one deltaT per mesh, or one for all
     for job in todo or ["pu", "mesh", "table", "dt", "parallel", "published", "render"]:
         {"pu": pu, "twin": lambda: pu(False), "mesh": lambda: mesh(ns, end, schemes),
          "table": lambda: table(ns, end, schemes), "dt": lambda: dt(end), "parallel": parallel,
-         "steady": lambda: steadyRuns(ns),
+         "steady": lambda: (steadyRuns(ns, steadyEnd, dts), steadyTable(ns, steadyEnd)),
+         "steadytable": lambda: steadyTable(ns, steadyEnd),
          "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()
