@@ -4,12 +4,12 @@ against serial, and the published model on the same meshes.
 
     .venv/bin/python scripts/spatial/cavity_convergence.py [pu] [mesh] [table] [steady] [dt] [parallel]
                           [published] [render] [--n 20 40 80] [--end 20] [--dt 0.5]
-                          [--schemes linearUpwind vanAlbada limitedLinear upwind] [--reuse]
+                          [--schemes linearUpwind vanAlbada limitedLinear upwind quadraticWall] [--reuse]
 
 mesh       the tutorial at fixed ell and deltaT on n x n cells (default 20, 40, 80) to t = end
            (default 20), with nn and xi transported by each of the schemes (default: the
-           tutorial's linearUpwind, vanAlbada, limitedLinear 1, upwind); a finished run is kept, a
-           shorter one continued
+           tutorial's linearUpwind, vanAlbada, limitedLinear 1, upwind; by name only: quadraticWall,
+           linearUpwind with wallGradient quadratic); a finished run is kept, a shorter one continued
 pu         pressure-velocity settings on 40 x 40 (PISO with 4 to 80 correctors, the
            tutorial's PIMPLE): the Newtonian twin (nu = 450) to t = 10 and the
            regularised tutorial to t = 24 (when its lid force collapses); `twin`: the twin only
@@ -55,6 +55,9 @@ SCHEMES = {"linearUpwind": "Gauss linearUpwind grad({f})", "vanAlbada": "Gauss v
            "limitedLinear": "Gauss limitedLinear 1", "upwind": "Gauss upwind"}
 TUTORIAL = next(iter(SCHEMES))
 TUTORIAL_DT = 0.5
+# a variant by name only (--schemes quadraticWall): the tutorial's transport with the library's
+# second-order wall gradient (wallGradient quadratic), for the mesh study
+SCHEMES_MORE = {"quadraticWall": SCHEMES[TUTORIAL]}
 
 
 def runName(n, scheme=TUTORIAL):
@@ -67,9 +70,11 @@ def runReg(name, reuse=False, scheme=TUTORIAL, pre=None, **kw):
     case = OUT / "runs" / name
     if reuse and planar.finished(case, kw.get("endTime", 40.0)):
         return case, 0, float("nan"), *planar.force(case)[:1], planar.force(case)[1][:, 0]
+    if scheme == "quadraticWall":
+        kw["coeffs"] = {**kw.get("coeffs", {}), "wallGradient": "quadratic"}
     case = planar.copy("cavityRegularised", case, **kw)
     for f in ("nn", "xi"):
-        setEntry(case / "system" / "fvSchemes", f"div(phi,{f})", SCHEMES[scheme].format(f=f))
+        setEntry(case / "system" / "fvSchemes", f"div(phi,{f})", {**SCHEMES, **SCHEMES_MORE}[scheme].format(f=f))
     rc, wall = planar.run(case, np_=kw.get("np_", 1), pre=pre, timeout=36000)
     t, F = planar.force(case)
     return case, rc, wall, t, F[:, 0]
@@ -199,6 +204,8 @@ def table(ns, end, schemes):
         q, rows = [], []
         for n in ns:
             case = OUT / "runs" / runName(n, scheme)
+            if scheme == TUTORIAL and not case.exists():   # the steady run: the same run, longer
+                case = OUT / "runs" / f"steady{n}"
             t, F = planar.force(case)
             k = np.flatnonzero(t <= end * (1 + 1e-9))
             t, fx = t[k], F[k, 0]
@@ -221,7 +228,7 @@ def table(ns, end, schemes):
     fig, ax = plt.subplots(figsize=(6, 3.6))
     for (scheme, n), (t, fx) in series.items():   # colour: mesh; line: scheme
         ax.plot(t, fx, label=f"{scheme}, {n} x {n}", color=f"C{ns.index(n)}",
-                ls=("-", "--", ":", "-.")[list(SCHEMES).index(scheme) % 4])
+                ls=("-", "--", ":", "-.", (0, (5, 1)))[list({**SCHEMES, **SCHEMES_MORE}).index(scheme) % 5])
     ax.set(xlabel="t", ylabel="lid force Fx (kinematic)",
            title=f"regularised cavity, gammaXi 0.05, ell 0.1, deltaT {TUTORIAL_DT:g}")
     ax.legend(fontsize=7)
