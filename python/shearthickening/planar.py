@@ -47,14 +47,12 @@ def copy(tutorial, dest, n=None, deltaT=None, endTime=None, writeInterval=None, 
     return case
 
 
-def run(case, np_=1, timeout=3600, nice=10, pre=None):
-    """blockMesh, the shell command pre if given (e.g. mapFields from a coarser run), and
-    pimpleFoam (decomposed on np_ ranks, then reconstructed). Returns (returncode of pimpleFoam, its wall seconds); a failed run is not an
+def run(case, np_=1, timeout=3600, nice=10):
+    """blockMesh and pimpleFoam (decomposed on np_ ranks, then reconstructed).
+    Returns (returncode of pimpleFoam, its wall seconds); a failed run is not an
     exception here (a diverging case is a result)."""
     case = Path(case)
     foamcase.run("blockMesh > log.blockMesh 2>&1", case, timeout=timeout)
-    if pre:
-        foamcase.run(pre, case, timeout=timeout)
     solver = "pimpleFoam"
     if np_ > 1:
         foamcase.run("decomposePar -force > log.decomposePar 2>&1", case, timeout=timeout)

@@ -64,9 +64,9 @@ def runName(n, scheme=TUTORIAL):
     return f"mesh{n}" + ("" if scheme == TUTORIAL else f"_{scheme}")
 
 
-def runReg(name, reuse=False, scheme=TUTORIAL, pre=None, **kw):
+def runReg(name, reuse=False, scheme=TUTORIAL, **kw):
     """The tutorial with entries kw (and nn, xi transported by `scheme`) in runs/<name>;
-    reuse: keep a run already there; pre: a command run after blockMesh (planar.run)."""
+    reuse: keep a run already there."""
     case = OUT / "runs" / name
     if reuse and planar.finished(case, kw.get("endTime", 40.0)):
         return case, 0, float("nan"), *planar.force(case)[:1], planar.force(case)[1][:, 0]
@@ -75,7 +75,7 @@ def runReg(name, reuse=False, scheme=TUTORIAL, pre=None, **kw):
     case = planar.copy("cavityRegularised", case, **kw)
     for f in ("nn", "xi"):
         setEntry(case / "system" / "fvSchemes", f"div(phi,{f})", {**SCHEMES, **SCHEMES_MORE}[scheme].format(f=f))
-    rc, wall = planar.run(case, np_=kw.get("np_", 1), pre=pre, timeout=36000)
+    rc, wall = planar.run(case, np_=kw.get("np_", 1), timeout=36000)
     t, F = planar.force(case)
     return case, rc, wall, t, F[:, 0]
 
@@ -103,24 +103,13 @@ STEADY_END = 400.0
 WINDOW = 50.0   # time units between the points of the settling measures
 
 
-def steadyName(n, mapped):
-    return f"steady{n}" + (f"_from{mapped}" if mapped else "")
-
-
-def steadyRuns(ns, end, dts, mapped=None):
-    """The tutorial on each mesh (deltaT per mesh, dts) to t = end: a run cut short or shorter is
-    continued from its last written time (every 20 time units), at the given deltaT. mapped: start
-    each mesh from the steady run of the mesh before it in ns (mapFields, a continuation in the
-    mesh; the first mesh must have its run), not from rest."""
-    for i, (n, d) in enumerate(zip(ns, dts)):
-        src = ns[i - 1] if mapped and i else None
-        if mapped and not i:
-            continue
-        case = OUT / "runs" / steadyName(n, src)
+def steadyRuns(ns, end, dts):
+    """The tutorial on each mesh (deltaT per mesh, dts) from rest to t = end: a run cut short or
+    shorter is continued from its last written time (every 20 time units), at the given deltaT."""
+    for n, d in zip(ns, dts):
+        case = OUT / "runs" / f"steady{n}"
         if not planar.finished(case, 1e-9):
-            pre = src and (f"mapFields {OUT / 'runs' / steadyName(src, None)} -consistent -sourceTime latestTime "
-                           "> log.mapFields 2>&1")
-            runReg(steadyName(n, src), n=n, deltaT=d, endTime=end, writeInterval=round(20 / d), pre=pre)
+            runReg(f"steady{n}", n=n, deltaT=d, endTime=end, writeInterval=round(20 / d))
         elif not planar.finished(case, end):
             planar.resume(case, end, deltaT=d, timeout=36000)
 
@@ -145,23 +134,20 @@ def steadyTable(ns, end):
     triplet of meshes (any ratio of cells) with its Richardson value."""
     from shearthickening.contraction import observedOrder   # q = Q + C n^-p through three meshes
     cols = [end - 2 * WINDOW, end - WINDOW, end]
-    lines = ["| cells | start | deltaT | " + " | ".join(f"Fx at t = {T:g}" for T in cols) +
+    lines = ["| cells | deltaT | " + " | ".join(f"Fx at t = {T:g}" for T in cols) +
              f" | change over the last {WINDOW:g} | steady estimate (Aitken) | left to it | "
-             f"outer iterations per step, last {WINDOW:g} | steps at the cap |", "|---" * 11 + "|"]
+             f"outer iterations per step, last {WINDOW:g} | steps at the cap |", "|---" * 10 + "|"]
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
     q = []
-    for n in ns:   # the run from rest, else one mapped from a coarser mesh
-        case = OUT / "runs" / steadyName(n, None)
-        if not case.exists():
-            case = sorted((OUT / "runs").glob(f"steady{n}_from*"))[0]
-        src = case.name.partition("_from")[2]
+    for n in ns:
+        case = OUT / "runs" / f"steady{n}"
         t, fx = endOf(case, end)
         drift, a, left = settling(t, fx)
         q.append(a)
         to, outer = planar.outerIterations(case)
         cap = int(np.sum(outer >= 300))
         at = [fx[int(np.argmin(abs(t - T)))] for T in cols]
-        lines.append(f"| {n} x {n} | {f'mapped from {src} x {src}' if src else 'rest'} | {t[-1] - t[-2]:g} | " +
+        lines.append(f"| {n} x {n} | {t[-1] - t[-2]:g} | " +
                      " | ".join(f"{x:.6g}" for x in at) +
                      f" | {drift:.1e} | {a:.6g} | {left:.1e} | {np.mean(outer[to > end - WINDOW]):.0f} | {cap} |")
         ax[0].plot(t, fx, label=f"{n} x {n}")
@@ -171,12 +157,6 @@ def steadyTable(ns, end):
         p, rich = observedOrder(q[i:i + 3], n=ns[i:i + 3])
         lines.append(f"| {', '.join(map(str, ns[i:i + 3]))} | {p:.2f} | {rich:.6g} | "
                      f"{abs(q[i + 2] - rich) / abs(rich):.1e} |")
-    for case in sorted((OUT / "runs").glob("steady*_from*")):   # the same mesh from rest and mapped
-        rest = OUT / "runs" / case.name.partition("_from")[0]
-        if rest.exists():
-            a = [settling(*endOf(c, end))[1] for c in (rest, case)]
-            lines.append(f"\n{case.name}: steady estimate {a[1]:.6g}, from rest {a[0]:.6g} "
-                         f"({abs(a[1] - a[0]) / abs(a[0]):.1e} apart)")
     md("steady", lines)
     ax[0].set(xlabel="t", ylabel="lid force Fx", title="regularised cavity, approach to the steady state")
     ax[1].set(xlabel="t", ylabel="|Fx - steady estimate| / |steady estimate|", ylim=(1e-7, 1))
@@ -383,6 +363,6 @@ if __name__ == "__main__":
     for job in todo or ["pu", "mesh", "table", "dt", "parallel", "published", "render"]:
         {"pu": pu, "twin": lambda: pu(False), "mesh": lambda: mesh(ns, end, schemes),
          "table": lambda: table(ns, end, schemes), "dt": lambda: dt(end), "parallel": parallel,
-         "steady": lambda: (steadyRuns(ns, steadyEnd, dts, "--mapped" in args), steadyTable(ns, steadyEnd)),
+         "steady": lambda: (steadyRuns(ns, steadyEnd, dts), steadyTable(ns, steadyEnd)),
          "steadytable": lambda: steadyTable(ns, steadyEnd),
          "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()
