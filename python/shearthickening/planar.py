@@ -193,3 +193,9 @@ def secondsPerStep(case):
     log = (Path(case) / "log.pimpleFoam").read_text()
     ex = re.findall(r"ExecutionTime = ([0-9.e+]+) s", log)
     return float(ex[-1]) / max(len(ex), 1) if ex else float("nan")
+
+
+def cpuSeconds(case):
+    """pimpleFoam's CPU seconds over a run and its continuations (the last ExecutionTime of each log)."""
+    ex = [re.findall(r"ExecutionTime = ([0-9.e+]+) s", f.read_text()) for f in logs(case)]
+    return sum(float(e[-1]) for e in ex if e)

@@ -116,10 +116,11 @@ def steadyRuns(ns, end, dts):
 
 def settling(t, fx):
     """How far a run is from its steady lid force: the change over the last WINDOW, Aitken's
-    steady value from the last three points WINDOW apart (a monotone exponential approach), and
-    what is left to it from the last value (relative)."""
-    a = planar.aitken(t, fx, WINDOW)
-    return planar.steady(t, fx, WINDOW)[1], a, abs(fx[-1] - a) / abs(a)
+    steady value from the last three points WINDOW and 4 WINDOW apart (a monotone exponential
+    approach; where the two agree, the slowest mode dominates), and what is left from the last
+    value to the first (relative)."""
+    a, a4 = planar.aitken(t, fx, WINDOW), planar.aitken(t, fx, 4 * WINDOW)
+    return planar.steady(t, fx, WINDOW)[1], a, a4, abs(fx[-1] - a) / abs(a)
 
 
 def endOf(case, end):
@@ -133,33 +134,37 @@ def steadyTable(ns, end):
     """Steady lid force per mesh, how settled it is, and the observed order of each consecutive
     triplet of meshes (any ratio of cells) with its Richardson value."""
     from shearthickening.contraction import observedOrder   # q = Q + C n^-p through three meshes
-    cols = [end - 2 * WINDOW, end - WINDOW, end]
-    lines = ["| cells | deltaT | " + " | ".join(f"Fx at t = {T:g}" for T in cols) +
-             f" | change over the last {WINDOW:g} | steady estimate (Aitken) | left to it | "
-             f"outer iterations per step, last {WINDOW:g} | steps at the cap |", "|---" * 10 + "|"]
+    cols = [T for T in (400.0, 1000.0) if T < end - WINDOW] + [end - WINDOW, end]
+    lines = ["| cells | " + " | ".join(f"Fx at t = {T:g}" for T in cols) +
+             f" | change over the last {WINDOW:g} | steady estimate (Aitken, {WINDOW:g} apart) | "
+             f"the same, {4 * WINDOW:g} apart | left to it | outer iterations per step, first 40 steps, "
+             f"last {WINDOW:g} | steps at the cap | pimpleFoam [CPU s] |", "|---" * (len(cols) + 8) + "|"]
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
     q = []
     for n in ns:
         case = OUT / "runs" / f"steady{n}"
         t, fx = endOf(case, end)
-        drift, a, left = settling(t, fx)
+        drift, a, a4, left = settling(t, fx)
         q.append(a)
         to, outer = planar.outerIterations(case)
-        cap = int(np.sum(outer >= 300))
         at = [fx[int(np.argmin(abs(t - T)))] for T in cols]
-        lines.append(f"| {n} x {n} | {t[-1] - t[-2]:g} | " +
-                     " | ".join(f"{x:.6g}" for x in at) +
-                     f" | {drift:.1e} | {a:.6g} | {left:.1e} | {np.mean(outer[to > end - WINDOW]):.0f} | {cap} |")
+        lines.append(f"| {n} x {n} | " + " | ".join(f"{x:.6g}" for x in at) +
+                     f" | {drift:.1e} | {a:.6g} | {a4:.6g} | {left:.1e} | {np.mean(outer[:40]):.0f}, "
+                     f"{np.mean(outer[to > end - WINDOW]):.0f} | {int(np.sum(outer >= 300))} | "
+                     f"{planar.cpuSeconds(case):.0f} |")
         ax[0].plot(t, fx, label=f"{n} x {n}")
-        ax[1].semilogy(t, np.abs(fx - a) / abs(a), label=f"{n} x {n}")
-    lines += ["", "| meshes | observed order | Richardson value | finest mesh against it |", "|---|---|---|---|"]
+        ax[1].semilogy(t, np.abs(fx - a) / abs(a) + 1e-12, label=f"{n} x {n}")
+    lines += ["", "| meshes | differences of the steady estimates | observed order | Richardson value |",
+              "|---|---|---|---|"]
     for i in range(len(ns) - 2):
         p, rich = observedOrder(q[i:i + 3], n=ns[i:i + 3])
-        lines.append(f"| {', '.join(map(str, ns[i:i + 3]))} | {p:.2f} | {rich:.6g} | "
-                     f"{abs(q[i + 2] - rich) / abs(rich):.1e} |")
+        d = np.diff(q[i:i + 3])
+        lines.append(f"| {', '.join(map(str, ns[i:i + 3]))} | {d[0]:.4g}, {d[1]:.4g} | " +
+                     (f"{p:.2f} | {rich:.6g} |" if np.isfinite(p) else
+                      "none (the differences do not shrink monotonically) | |"))
     md("steady", lines)
-    ax[0].set(xlabel="t", ylabel="lid force Fx", title="regularised cavity, approach to the steady state")
-    ax[1].set(xlabel="t", ylabel="|Fx - steady estimate| / |steady estimate|", ylim=(1e-7, 1))
+    ax[0].set(xlabel="t", ylabel="lid force Fx", title="regularised cavity, deltaT 0.5, from rest")
+    ax[1].set(xlabel="t", ylabel="|Fx - steady estimate| / |steady estimate|", ylim=(1e-8, 1))
     ax[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(OUT / "steady.png", dpi=120)
