@@ -163,7 +163,8 @@ def steadyTable(ns, end):
                      (f"{p:.2f} | {rich:.6g} |" if np.isfinite(p) else
                       "none (the differences do not shrink monotonically) | |"))
     md("steady", lines)
-    ax[0].set(xlabel="t", ylabel="lid force Fx", title="regularised cavity, deltaT 0.5, from rest")
+    ax[0].set(xlabel="t", ylabel="lid force Fx", title="regularised cavity, deltaT 0.5, from rest",
+              ylim=(1.02 * min(q), 0.98 * max(q)))   # Fx < 0: the approach, not the start-up
     ax[1].set(xlabel="t", ylabel="|Fx - steady estimate| / |steady estimate|", ylim=(1e-8, 1))
     ax[0].legend(fontsize=7)
     fig.tight_layout()
