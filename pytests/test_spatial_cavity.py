@@ -8,12 +8,14 @@ the coupling was left unconverged within the step. The tutorial iterates
 SIMPLEC outer correctors to a residual of 1e-6 and transports nn and xi with
 linearUpwind (second order, unlimited).
 
-The reference is the Richardson value of the lid force at t = 20 (deltaT 0.5)
-on 20, 40 and 80 cells (scripts/spatial/cavity_convergence.py mesh table;
-observed order 3.85): the test runs the 20 x 20 mesh, whose error against it
-was measured as ERR20, and allows 1.5 times that; it also fails if |U|
-anywhere exceeds the lid speed or nn loses positive semidefiniteness
-(linearUpwind is not bounded).
+The reference is the lid force at t = 20 (deltaT 0.5) on 80 x 80 cells
+(scripts/spatial/cavity_convergence.py mesh table): -10.3069, -10.6216,
+-10.8193, -10.9151, -10.8548 on 20, 28, 40, 57, 80 cells, not monotone (57
+is beyond 80), so there is no Richardson value; the test runs the 20 x 20
+mesh, whose difference from the 80 x 80 value was measured as ERR20 (the
+57 and 80 meshes are 5.5e-3 apart, a tenth of it), and allows 1.5 times
+that; it also fails if |U| anywhere exceeds the lid speed or nn loses
+positive semidefiniteness (linearUpwind is not bounded).
 """
 import numpy as np
 import pytest
@@ -21,8 +23,8 @@ import pytest
 from shearthickening import planar
 from shearthickening.foamcase import readField
 
-FX20 = -10.8575   # Richardson value of Fx at t = 20, deltaT 0.5 (-10.3069, -10.8193, -10.8548 on 20, 40, 80)
-ERR20 = 0.051     # relative error of the 20 x 20 mesh against it
+FX20 = -10.8548   # Fx at t = 20, deltaT 0.5, on 80 x 80 (the 20 x 20 mesh gives -10.3069)
+ERR20 = 0.0505    # relative difference of the 20 x 20 mesh from it
 LID = 0.1
 TOL = 1e-5
 

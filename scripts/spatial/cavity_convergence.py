@@ -21,7 +21,8 @@ steady     the tutorial on each mesh (--n, e.g. 20 28 40 57 80; ratio about sqrt
            continued from its last write (every 20 time units), at that deltaT; then the table:
            the lid force over the last 100 time units, its change over the last 50, Aitken's
            steady value from the points 50 apart and the distance to it, the observed order of
-           each consecutive triplet of meshes and its Richardson value (steadytable: the table only)
+           each consecutive triplet of meshes and its Richardson value (steadytable: the table only,
+           of each run as far as it went unless --end)
 dt         20 x 20 at deltaT 1, 0.5 (the tutorial's), 0.25, 0.125: the lid force at t = end,
            and 40 x 40 at 0.25 against the mesh run (--reuse: finished runs kept)
 parallel   20 x 20 on 2 MPI ranks against serial to t = 10 (largest difference in Fx over time)
@@ -131,14 +132,15 @@ def endOf(case, end):
 
 
 def steadyTable(ns, end):
-    """Steady lid force per mesh, how settled it is, and the observed order of each consecutive
-    triplet of meshes (any ratio of cells) with its Richardson value."""
+    """Steady lid force per mesh (each run up to t = end, or as far as it went), how settled it is,
+    and the observed order of each consecutive triplet of meshes (any ratio of cells) with its
+    Richardson value."""
     from shearthickening.contraction import observedOrder   # q = Q + C n^-p through three meshes
-    cols = [T for T in (400.0, 1000.0) if T < end - WINDOW] + [end - WINDOW, end]
+    cols = [T for T in (400.0, 1000.0) if T < end - WINDOW]
     lines = ["| cells | " + " | ".join(f"Fx at t = {T:g}" for T in cols) +
-             f" | change over the last {WINDOW:g} | steady estimate (Aitken, {WINDOW:g} apart) | "
+             f" | run to t | Fx there | change over the last {WINDOW:g} | steady estimate (Aitken, {WINDOW:g} apart) | "
              f"the same, {4 * WINDOW:g} apart | left to it | outer iterations per step, first 40 steps, "
-             f"last {WINDOW:g} | steps at the cap | pimpleFoam [CPU s] |", "|---" * (len(cols) + 8) + "|"]
+             f"last {WINDOW:g} | steps at the cap | pimpleFoam [CPU s] |", "|---" * (len(cols) + 10) + "|"]
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
     q = []
     for n in ns:
@@ -148,9 +150,9 @@ def steadyTable(ns, end):
         q.append(a)
         to, outer = planar.outerIterations(case)
         at = [fx[int(np.argmin(abs(t - T)))] for T in cols]
-        lines.append(f"| {n} x {n} | " + " | ".join(f"{x:.6g}" for x in at) +
+        lines.append(f"| {n} x {n} | " + " | ".join(f"{x:.6g}" for x in at) + f" | {t[-1]:g} | {fx[-1]:.6g}" +
                      f" | {drift:.1e} | {a:.6g} | {a4:.6g} | {left:.1e} | {np.mean(outer[:40]):.0f}, "
-                     f"{np.mean(outer[to > end - WINDOW]):.0f} | {int(np.sum(outer >= 300))} | "
+                     f"{np.mean(outer[to > t[-1] - WINDOW]):.0f} | {int(np.sum(outer >= 300))} | "
                      f"{planar.cpuSeconds(case):.0f} |")
         ax[0].plot(t, fx, label=f"{n} x {n}")
         ax[1].semilogy(t, np.abs(fx - a) / abs(a) + 1e-12, label=f"{n} x {n}")
@@ -370,5 +372,5 @@ if __name__ == "__main__":
         {"pu": pu, "twin": lambda: pu(False), "mesh": lambda: mesh(ns, end, schemes),
          "table": lambda: table(ns, end, schemes), "dt": lambda: dt(end), "parallel": parallel,
          "steady": lambda: (steadyRuns(ns, steadyEnd, dts), steadyTable(ns, steadyEnd)),
-         "steadytable": lambda: steadyTable(ns, steadyEnd),
+         "steadytable": lambda: steadyTable(ns, steadyEnd if opt["--end"] else np.inf),   # all of each run
          "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()
