@@ -188,9 +188,12 @@ def finished(case, end):
     return bool(t.size) and t[-1] >= end * (1 - 1e-9)
 
 
-def secondsPerStep(case):
-    """pimpleFoam's ExecutionTime (CPU seconds) per time step of a finished run."""
+def secondsPerStep(case, upTo=None):
+    """pimpleFoam's ExecutionTime (CPU seconds) per time step of a run (of its steps to t = upTo)."""
     log = (Path(case) / "log.pimpleFoam").read_text()
+    if upTo is not None:   # the log up to the step that ends at upTo
+        end = re.search(rf"^Time = {float(upTo):g}\n.*?^ExecutionTime[^\n]*\n", log, flags=re.M | re.S)
+        log = log[:end.end()] if end else log
     ex = re.findall(r"ExecutionTime = ([0-9.e+]+) s", log)
     return float(ex[-1]) / max(len(ex), 1) if ex else float("nan")
 

@@ -174,8 +174,12 @@ def steadyTable(ns, end):
 
 
 def minEigenNN(case, T):
-    """Smallest eigenvalue of nn over the cells at t = T (nn must stay positive semidefinite)."""
-    nn = readField(Path(case) / f"{T:g}" / "nn")
+    """Smallest eigenvalue of nn over the cells at t = T (nn must stay positive semidefinite);
+    nan where that time was not written."""
+    f = Path(case) / f"{T:g}" / "nn"
+    if not f.exists():
+        return float("nan")
+    nn = readField(f)
     A = nn[:, [0, 1, 2, 1, 3, 4, 2, 4, 5]].reshape(-1, 3, 3)   # xx xy xz yy yz zz
     return float(np.linalg.eigvalsh(A).min())
 
@@ -183,8 +187,11 @@ def minEigenNN(case, T):
 def table(ns, end, schemes):
     """Lid force at t = end on every mesh, per scheme: its step-to-step chatter (third
     differences in time, relative to Fx; a smooth transient's are of order dt^3 d3Fx/dt3, small), the
-    smallest eigenvalue of nn, the cost, and the observed order with the Richardson value."""
-    lines = ["| scheme (nn, xi) | cells | Fx at t = " + f"{end:g}" + " | error against the Richardson value | "
+    smallest eigenvalue of nn, the cost, and the observed order with the Richardson value of each
+    consecutive triplet of meshes (any ratios)."""
+    from shearthickening.contraction import observedOrder   # q = Q + C n^-p through three meshes
+    lines = ["| scheme (nn, xi) | cells | Fx at t = " + f"{end:g}" + " | error against the Richardson value of "
+             "the finest three (none there: difference from the finest mesh) | "
              "chatter: largest third difference over the last 5 | smallest eigenvalue of nn | "
              "pimpleFoam [CPU s per step] |", "|---|---|---|---|---|---|---|"]
     notes, series = [], {}
@@ -201,15 +208,16 @@ def table(ns, end, schemes):
             q.append(fx[-1])
             last = t >= t[-1] - 5.0
             chatter = float(np.max(np.abs(np.diff(fx[last], 3))) / abs(fx[-1]))   # a smooth transient: ~0
-            rows.append((n, fx[-1], chatter, minEigenNN(case, t[-1]), planar.secondsPerStep(case)))
-        p, rich = planar.observedOrder(q) if len(q) >= 3 else (None, None)
+            rows.append((n, fx[-1], chatter, minEigenNN(case, t[-1]), planar.secondsPerStep(case, t[-1])))
+        orders = [(ns[i:i + 3], *observedOrder(q[i:i + 3], n=ns[i:i + 3])) for i in range(len(q) - 2)]
+        ref = orders[-1][2] if orders and np.isfinite(orders[-1][2]) else q[-1]
         for n, f, ch, ev, sec in rows:
-            err = f"{abs(f - rich) / abs(rich):.1e}" if p else ""
-            lines.append(f"| {scheme} | {n} x {n} | {f:.6g} | {err} | {ch:.1e} | {ev:.3g} | {sec:.2g} |")
-        d = np.diff(q)
-        notes.append(f"{scheme}: " + (f"observed order {p:.2f}, Richardson value {rich:.6g}" if p else
-                     "no observed order (the differences " + ", ".join(f"{x:.4g}" for x in d) + (
-                         " do not shrink monotonically)" if len(q) >= 3 else ": fewer than 3 meshes)")))
+            lines.append(f"| {scheme} | {n} x {n} | {f:.6g} | {abs(f - ref) / abs(ref):.1e} | {ch:.1e} | "
+                         f"{ev:.3g} | {sec:.2g} |")
+        notes.append(f"{scheme}: differences " + ", ".join(f"{x:.4g}" for x in np.diff(q)) + "; " + (
+            "; ".join(f"{'/'.join(map(str, m))}: " + (f"order {p:.2f}, Richardson value {r:.6g}" if np.isfinite(p)
+                                                     else "no order (not monotone)") for m, p, r in orders)
+            or "fewer than 3 meshes"))
     md("mesh" if end == 20.0 else f"mesh_t{end:g}", lines + [""] + notes)
     if end != 20.0:   # an earlier time of the same runs: the table only
         return
