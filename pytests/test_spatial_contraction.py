@@ -14,7 +14,8 @@ import shutil
 
 import pytest
 
-from shearthickening.contraction import contractionCase, runContraction, flowRate, settled, observedOrder
+from shearthickening.contraction import (contractionCase, columnCase, columnExact, runContraction, flowRate, settled,
+                                         observedOrder)
 from shearthickening.foamcase import setEntries, runContinued
 
 
@@ -113,3 +114,39 @@ def test_contraction_newtonian_second_order(tmp_path):
     p, rich = observedOrder(q, 1.5)
     assert 1.8 < p < 2.3, (q, p)
     assert math.isfinite(rich)
+
+
+def test_contraction_column_converges_to_reference(tmp_path):
+    # the upstream channel (half-width 1, G 26) as a 1D column with the
+    # tutorial's model and numerics: in developed shear xi is uniform, so its
+    # steady flow rate is the reference's (contraction.columnExact).  Measured
+    # (scripts/spatial/contraction_column.py, README): error -1.75e-2 on 18
+    # cells and -5.41e-3 on 36 (settled to 1e-8 from t = 212 and 350), and on
+    # 18 cells graded by 8 towards the axis -1.19e-2 (settled from t = 408).
+    # The bounds leave 30 % of each measured error; the column's mesh is
+    # checked against the mapping of gradingRatio
+    exact = columnExact(26.0)
+    err = {}
+    for n, g in ((18, 1.0), (36, 1.0), (18, 8.0)):
+        case = columnCase(tmp_path / f"n{n}_g{g:g}", n=n, G=26.0, grading=g, endTime=500.0)
+        rc, log, _ = runContraction(case)
+        assert rc == 0, log[-3000:]
+        t, q = flowRate(case)
+        mean, amplitude, _ = settled(t, q, 50.0)
+        assert amplitude / mean < 1e-6, (n, g, amplitude / mean)   # steady (12 cells: a 3-step cycle of 1e-4)
+        err[n, g] = q[-1] / exact - 1
+    assert -2.3e-2 < err[18, 1.0] < -1.2e-2 and -7e-3 < err[36, 1.0] < -3.8e-3, err   # Q too low, converging
+    assert -1.55e-2 < err[18, 8.0] < -0.8e-2, err   # grading towards the axis: smaller than uniform
+
+
+def test_contraction_grading_maps_every_mesh_alike(tmp_path):
+    # gradingRatio(n, s) = s^((n-1)/n) puts the points at y = (s^(i/n) - 1)/(s - 1):
+    # blockMesh's geometric progression samples one mapping on every mesh
+    from shearthickening.foamcase import run
+    for n in (12, 18):
+        case = columnCase(tmp_path / f"n{n}", n=n, grading=4.0)
+        run("blockMesh", case)
+        pts = (case / "constant" / "polyMesh" / "points").read_text()
+        y = sorted({round(float(l.split()[1]), 12) for l in pts.splitlines() if l.startswith("(") and len(l.split()) == 3})
+        expected = [(4.0 ** (i / n) - 1) / 3.0 for i in range(n + 1)]
+        assert max(abs(a - b) for a, b in zip(y, expected)) < 1e-9 and len(y) == n + 1, (n, y[:3])

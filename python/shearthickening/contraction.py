@@ -21,18 +21,32 @@ from .foamcase import CASES, copyCase, setEntries, runAllrun, runContinued
 MODELS = ("regularised", "published", "newtonian")
 
 
+def gradingRatio(n, stretch):
+    """blockMesh's expansion ratio (last cell over first) of n cells whose points
+    sit at y/h = (stretch^s - 1)/(stretch - 1), s = i/n: one mapping for every n,
+    so that a mesh family is refined uniformly (in s); stretch is the ratio of the
+    wall cell to the axis cell as n grows (1: uniform)."""
+    if not stretch > 0:
+        raise ValueError(f"grading (stretch) must be > 0, not {stretch!r}")
+    return float(stretch) ** ((n - 1) / n)
+
+
 def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, np_=1, nu=None, advection=None,
-                    **coeffs):
+                    grading=None, **coeffs):
     """Copy cases/contraction to dest.  model: regularised (as shipped), published
     (regularisation entries removed) or newtonian (laminar Stokes model, nu, default
     the tutorial's nu); advection: the scheme of nn and xi after 'Gauss' (default
-    the tutorial's, e.g. "upwind", "limitedLinear 1"); coeffs go to
-    shearThickeningCoeffs (e.g. ell=0.05)."""
+    the tutorial's, e.g. "upwind", "limitedLinear 1"); grading: the stretch of
+    gradingRatio across the channel, the same in all three blocks (default the
+    tutorial's); coeffs go to shearThickeningCoeffs (e.g. ell=0.05)."""
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, not {model!r}")
     dest = copyCase(CASES / "contraction", dest)
     n = int(n)
-    setEntries(dest / "system" / "blockMeshDict", {"n": n, "nUp": 3 * n, "nCon": 2 * n, "nDown": 4 * n})
+    mesh = {"n": n, "nUp": 3 * n, "nCon": 2 * n, "nDown": 4 * n}
+    if grading is not None:
+        mesh["gy"] = gradingRatio(n, grading)
+    setEntries(dest / "system" / "blockMeshDict", mesh)
     # four written times (reconstructPar needs one)
     control = {"deltaT": deltaT, "endTime": endTime, "writeInterval": None if endTime is None else endTime / 4}
     setEntries(dest / "system" / "controlDict", {k: float(v) for k, v in control.items() if v is not None})
@@ -50,6 +64,63 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
         setEntries(dest / "system" / "fvSchemes", {f"divSchemes/div(phi,{f})": f"Gauss {advection}" for f in ("nn", "xi")})
     setEntries(dest / "system" / "decomposeParDict", {"numberOfSubdomains": int(np_), "coeffs/n": f"({int(np_)} 1 1)"})
     return dest
+
+
+COLUMN = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
+// the developed channel of the contraction (shearthickening.contraction.columnCase):
+// axis (symmetry plane) y = 0, wall y = h, one cell of length {L} along the flow
+scale 1;
+vertices ((0 0 0) ({L} 0 0) ({L} {h} 0) (0 {h} 0) (0 0 0.1) ({L} 0 0.1) ({L} {h} 0.1) (0 {h} 0.1));
+blocks (hex (0 1 2 3 4 5 6 7) (1 {n} 1) simpleGrading (1 {gy} 1));
+boundary
+(
+    inlet      {{ type patch; faces ((0 4 7 3)); }}
+    outlet     {{ type patch; faces ((1 2 6 5)); }}
+    wall       {{ type wall; faces ((3 7 6 2)); }}
+    centreline {{ type symmetryPlane; faces ((0 1 5 4)); }}
+    frontAndBack {{ type empty; faces ((0 3 2 1) (4 5 6 7)); }}
+);
+"""
+
+
+def columnCase(dest, n=12, G=1.0, h=1.0, grading=1.0, **kw):
+    """The contraction's developed channel (half-width h, pressure gradient G) as a
+    1D column of n cells from the axis to the wall: the tutorial with one cell
+    along the flow and the drop G L ramped like the tutorial's; kw as
+    contractionCase (model, deltaT, endTime, coeffs).  Its outlet flow rate is
+    the half channel's per depth 0.1, like the contraction's."""
+    dest = contractionCase(dest, n=n, **kw)
+    L = 0.1
+    (dest / "system" / "blockMeshDict").write_text(COLUMN.format(L=L, h=float(h), n=int(n),
+                                                                  gy=repr(gradingRatio(int(n), grading))))
+    setEntries(dest / "0.orig" / "p", {"boundaryField/inlet/uniformValue": f"table ((0 0) (10 {G * L!r}))"})
+    return dest
+
+
+def columnExact(G, h=1.0, phi=0.56):
+    """The column's steady flow rate from the reference (spatial.channelSteady,
+    the published model: in developed shear the steady A, hence xi_inst, is
+    uniform, so the regularised xi is too and the two models agree)."""
+    from . import spatial
+    return 0.05 * spatial.channelSteady(spatial.params(phi), G, h, n=20001)["Q"]   # half channel, depth 0.1
+
+
+def axisGradient(case, time=None):
+    """(x, -dp/dx, f) along the row of cells next to the axis at a written time
+    (default the latest): the pressure gradient that drives the channel parts.
+    blockMesh numbers each block's cells along x first, so the axis row is the
+    first nUp, nCon and nDown cells of the three blocks."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+    from .foamcase import run, latestTime, readField
+    t = time or latestTime(case)
+    run(f"postProcess -func writeCellCentres -time {t}", case)
+    d = ParsedParameterFile(str(Path(case) / "system" / "blockMeshDict"))
+    n, rows = int(d["n"]), [int(d[k]) for k in ("nUp", "nCon", "nDown")]
+    first = np.cumsum([0] + [r * n for r in rows[:-1]])
+    axis = np.concatenate([k + np.arange(r) for k, r in zip(first, rows)])
+    C, p, f = (readField(Path(case) / t / k) for k in ("C", "p", "f"))
+    x = C[axis, 0]
+    return x, -np.gradient(p[axis], x), f[axis]
 
 
 def runContraction(case, np_=1, timeout=1800):

@@ -3,7 +3,7 @@
 
     contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200]
                          [--advection "limitedLinear 1"] [--startup 20] [--reuse] [--pictures]
-                         [--wall-gradient quadratic]
+                         [--wall-gradient quadratic] [--grading 4]
 
 For each model (newtonian: nu 500, about the suspension's apparent viscosity;
 regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
@@ -17,7 +17,9 @@ tutorial's scheme for nn and xi; --startup T runs to T at the tutorial's
 deltaT 0.1 (the start-up jams at 0.25) and continues at --dt; --pictures renders each run's last time
 (nn ellipses, f, velocity with streamlines from the inlet; the published
 model also where its diagnostic finds it ill-posed) to picture_<run>.png.
---wall-gradient sets the model's wallGradient (default: the tutorial's, linear).
+--wall-gradient sets the model's wallGradient (default: the tutorial's, linear);
+--grading the stretch of the y grading (contraction.gradingRatio: wall cell over
+axis cell, one mapping on every mesh; default: the tutorial's).
 Writes output/spatial/contraction/study_<models>_n<meshes>_dt<dt>.csv,
 series_....csv, flowrate_....png and prints the README's table.
 """
@@ -46,9 +48,10 @@ def illPosedCount(log):
     return n, t
 
 
-def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGradient=None):
+def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGradient=None, grading=None):
     scheme = "" if advection is None else "_" + "".join(c for c in advection if c.isalnum())
     scheme += "" if wallGradient is None else "_" + wallGradient
+    scheme += "" if grading is None else f"_g{grading:g}"
     case = OUT / (f"{model}_n{n}_dt{dt:g}{scheme}" + ("" if startup is None else f"_from{startup:g}"))
     if reuse and (case / "log.pimpleFoam").exists() and flowRateSeries(case)[0][-1] > end - 0.5 * dt:
         rc, log, sec = 0, (case / "log.pimpleFoam").read_text(), float("nan")   # finished earlier
@@ -59,7 +62,7 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
             extra["wallGradient"] = wallGradient
         t0 = time.perf_counter()
         case = contractionCase(case, n=n, model=model, deltaT=dt if startup is None else 0.1,
-                               endTime=end if startup is None else startup, advection=advection,
+                               endTime=end if startup is None else startup, advection=advection, grading=grading,
                                nu=NU_NEWTONIAN if model == "newtonian" else None, **extra)
         rc, log, sec = runContraction(case)
         if startup is not None and rc == 0:
@@ -101,6 +104,7 @@ def main():
     ap.add_argument("--pictures", action="store_true", help="render each run's last written time")
     ap.add_argument("--reuse", action="store_true", help="read runs already finished to this end time or later")
     ap.add_argument("--wall-gradient", choices=["linear", "quadratic"], help="the model's wallGradient")
+    ap.add_argument("--grading", type=float, help="y grading: wall cell over axis cell (contraction.gradingRatio)")
     a = ap.parse_args()
     dts = a.dt * len(a.meshes) if len(a.dt) == 1 else a.dt
     if len(dts) != len(a.meshes):
@@ -109,7 +113,8 @@ def main():
     rows, series = [], {}
     for model in a.models:
         for n, dt in zip(a.meshes, dts):
-            row, t, q, case = runOne(model, n, dt, a.end, a.reuse, a.advection, a.startup, a.wall_gradient)
+            row, t, q, case = runOne(model, n, dt, a.end, a.reuse, a.advection, a.startup, a.wall_gradient,
+                                     a.grading)
             rows.append(row)
             if a.pictures and model != "newtonian":
                 picture(case, model, n, case.name)
@@ -122,6 +127,8 @@ def main():
         tag += f"_from{a.startup:g}"
     if a.wall_gradient:
         tag += "_" + a.wall_gradient
+    if a.grading is not None:
+        tag += f"_g{a.grading:g}"
     with open(OUT / f"study_{tag}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, keys)
         w.writeheader()
