@@ -104,13 +104,19 @@ STEADY_END = 400.0
 WINDOW = 50.0   # time units between the points of the settling measures
 
 
+def steadyName(n, d=TUTORIAL_DT):
+    """A steady run from rest at the tutorial's deltaT, or at another (the same steady state, if the
+    steady state is unique: the balanced split makes it free of deltaT)."""
+    return f"steady{n}" + ("" if d == TUTORIAL_DT else f"_dt{d:g}")
+
+
 def steadyRuns(ns, end, dts):
     """The tutorial on each mesh (deltaT per mesh, dts) from rest to t = end: a run cut short or
     shorter is continued from its last written time (every 20 time units), at the given deltaT."""
     for n, d in zip(ns, dts):
-        case = OUT / "runs" / f"steady{n}"
+        case = OUT / "runs" / steadyName(n, d)
         if not planar.finished(case, 1e-9):
-            runReg(f"steady{n}", n=n, deltaT=d, endTime=end, writeInterval=round(20 / d))
+            runReg(case.name, n=n, deltaT=d, endTime=end, writeInterval=round(20 / d))
         elif not planar.finished(case, end):
             planar.resume(case, end, deltaT=d, timeout=36000)
 
@@ -164,6 +170,14 @@ def steadyTable(ns, end):
         lines.append(f"| {', '.join(map(str, ns[i:i + 3]))} | {d[0]:.4g}, {d[1]:.4g} | " +
                      (f"{p:.2f} | {rich:.6g} |" if np.isfinite(p) else
                       "none (the differences do not shrink monotonically) | |"))
+    for case in sorted((OUT / "runs").glob("steady*_dt*")):   # the same mesh at another deltaT
+        n = int(case.name[6:].partition("_")[0])
+        if n in ns:
+            a = settling(*endOf(case, end))[1]
+            ref = q[ns.index(n)]
+            lines.append(f"\n{n} x {n} at deltaT {case.name.partition('_dt')[2]}, run to t = "
+                         f"{endOf(case, end)[0][-1]:g}: steady estimate {a:.6g}, {abs(a - ref) / abs(ref):.1e} "
+                         f"from deltaT {TUTORIAL_DT:g}'s")
     md("steady", lines)
     ax[0].set(xlabel="t", ylabel="lid force Fx", title="regularised cavity, deltaT 0.5, from rest",
               ylim=(1.02 * min(q), 0.98 * max(q)))   # Fx < 0: the approach, not the start-up
