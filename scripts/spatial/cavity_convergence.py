@@ -17,8 +17,9 @@ table      the lid force Fx at t = end per scheme and mesh, its step-to-step cha
            smallest eigenvalue of nn, the observed order and Richardson value; the series as a PNG
            (--end 10: the same runs at t = 10, output/spatial/cavity/mesh_t10.md)
 steady     the tutorial on each mesh (--n, e.g. 20 28 40 57 80; ratio about sqrt(2)) to t = 400 (--end),
-           at deltaT 0.5 (--dt: one for all meshes or one per mesh); a run cut short or shorter is
-           continued from its last write (every 20 time units), at that deltaT; then the table:
+           at deltaT 0.5 (--dt: one for all meshes or one per mesh; another deltaT is a run of its
+           own, steady<n>_dt<d>, compared with 0.5's in the table); a run cut short or shorter is
+           continued from its last write (every 20 time units); then the table:
            the lid force over the last 100 time units, its change over the last 50, Aitken's
            steady value from the points 50 apart and the distance to it, the observed order of
            each consecutive triplet of meshes and its Richardson value (steadytable: the table only,
