@@ -120,23 +120,23 @@ def test_contraction_column_converges_to_reference(tmp_path):
     # the upstream channel (half-width 1, G 26) as a 1D column with the
     # tutorial's model and numerics: in developed shear xi is uniform, so its
     # steady flow rate is the reference's (contraction.columnExact).  Measured
-    # (scripts/spatial/contraction_column.py, README): error -1.75e-2 on 18
-    # cells and -5.41e-3 on 36 (settled to 1e-8 from t = 212 and 350), and on
-    # 18 cells graded by 8 towards the axis -1.19e-2 (settled from t = 408).
-    # The bounds leave 30 % of each measured error; the column's mesh is
-    # checked against the mapping of gradingRatio
+    # (scripts/spatial/contraction_column.py, README): periodic ends, error
+    # +7.38e-4 on 18 cells and +1.99e-4 on 36 (order 1.9; settled to 1e-8 from
+    # t = 442 and 556); the tutorial's ends (uniform fixed pressures, which the
+    # suspension's normal stresses meet with a flow across the channel)
+    # -1.75e-2 on 18 cells.  The bounds leave about 30 % of each error
     exact = columnExact(26.0)
     err = {}
-    for n, g in ((18, 1.0), (36, 1.0), (18, 8.0)):
-        case = columnCase(tmp_path / f"n{n}_g{g:g}", n=n, G=26.0, grading=g, endTime=500.0)
+    for n, periodic in ((18, True), (36, True), (18, False)):
+        case = columnCase(tmp_path / f"n{n}_{periodic}", n=n, G=26.0, periodic=periodic, endTime=650.0)
         rc, log, _ = runContraction(case)
         assert rc == 0, log[-3000:]
-        t, q = flowRate(case)
-        mean, amplitude, _ = settled(t, q, 50.0)
-        assert amplitude / mean < 1e-6, (n, g, amplitude / mean)   # steady (12 cells: a 3-step cycle of 1e-4)
-        err[n, g] = q[-1] / exact - 1
-    assert -2.3e-2 < err[18, 1.0] < -1.2e-2 and -7e-3 < err[36, 1.0] < -3.8e-3, err   # Q too low, converging
-    assert -1.55e-2 < err[18, 8.0] < -0.8e-2, err   # grading towards the axis: smaller than uniform
+        mean, amplitude, _ = settled(*flowRate(case), 50.0)
+        assert amplitude / mean < 1e-6, (n, periodic, amplitude / mean)   # steady
+        err[n, periodic] = mean / exact - 1
+    assert 5e-4 < err[18, True] < 1e-3 and 1.4e-4 < err[36, True] < 2.6e-4, err
+    assert math.log(err[18, True] / err[36, True], 2) > 1.6, err   # towards second order
+    assert -2.3e-2 < err[18, False] < -1.2e-2, err   # the ends' error, 24 times larger
 
 
 def test_contraction_grading_maps_every_mesh_alike(tmp_path):

@@ -15,6 +15,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from .foamcase import CASES, copyCase, setEntries, runAllrun, runContinued
 
@@ -32,13 +33,15 @@ def gradingRatio(n, stretch):
 
 
 def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, np_=1, nu=None, advection=None,
-                    grading=None, **coeffs):
+                    grading=None, ends=None, **coeffs):
     """Copy cases/contraction to dest.  model: regularised (as shipped), published
     (regularisation entries removed) or newtonian (laminar Stokes model, nu, default
     the tutorial's nu); advection: the scheme of nn and xi after 'Gauss' (default
     the tutorial's, e.g. "upwind", "limitedLinear 1"); grading: the stretch of
     gradingRatio across the channel, the same in all three blocks (default the
-    tutorial's); coeffs go to shearThickeningCoeffs (e.g. ell=0.05)."""
+    tutorial's); ends: "fixedMean" fixes only the mean pressure of inlet and
+    outlet (the drop ramped alike), so that their profiles can carry the
+    suspension's normal stresses (default: the tutorial's uniform values); coeffs go to shearThickeningCoeffs (e.g. ell=0.05)."""
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, not {model!r}")
     dest = copyCase(CASES / "contraction", dest)
@@ -62,6 +65,13 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
         setEntries(props, {sub + k: v for k, v in coeffs.items()})
     if advection is not None:
         setEntries(dest / "system" / "fvSchemes", {f"divSchemes/div(phi,{f})": f"Gauss {advection}" for f in ("nn", "xi")})
+    if ends == "fixedMean":
+        f = ParsedParameterFile(str(dest / "0.orig" / "p"))
+        f["boundaryField"]["inlet"] = {"type": "fixedMean", "meanValue": "table ((0 0) (10 1000))", "value": "uniform 0"}
+        f["boundaryField"]["outlet"] = {"type": "fixedMean", "meanValue": "0", "value": "uniform 0"}
+        f.writeFile()
+    elif ends is not None:
+        raise ValueError(f"ends must be fixedMean or None (the tutorial's), not {ends!r}")
     setEntries(dest / "system" / "decomposeParDict", {"numberOfSubdomains": int(np_), "coeffs/n": f"({int(np_)} 1 1)"})
     return dest
 
@@ -74,8 +84,8 @@ vertices ((0 0 0) ({L} 0 0) ({L} {h} 0) (0 {h} 0) (0 0 0.1) ({L} 0 0.1) ({L} {h}
 blocks (hex (0 1 2 3 4 5 6 7) (1 {n} 1) simpleGrading (1 {gy} 1));
 boundary
 (
-    inlet      {{ type patch; faces ((0 4 7 3)); }}
-    outlet     {{ type patch; faces ((1 2 6 5)); }}
+    inlet      {{ {inlet} faces ((0 4 7 3)); }}
+    outlet     {{ {outlet} faces ((1 2 6 5)); }}
     wall       {{ type wall; faces ((3 7 6 2)); }}
     centreline {{ type symmetryPlane; faces ((0 1 5 4)); }}
     frontAndBack {{ type empty; faces ((0 3 2 1) (4 5 6 7)); }}
@@ -83,17 +93,34 @@ boundary
 """
 
 
-def columnCase(dest, n=12, G=1.0, h=1.0, grading=1.0, **kw):
+def columnCase(dest, n=12, G=1.0, h=1.0, grading=1.0, periodic=False, **kw):
     """The contraction's developed channel (half-width h, pressure gradient G) as a
     1D column of n cells from the axis to the wall: the tutorial with one cell
     along the flow and the drop G L ramped like the tutorial's; kw as
-    contractionCase (model, deltaT, endTime, coeffs).  Its outlet flow rate is
-    the half channel's per depth 0.1, like the contraction's."""
+    contractionCase (model, deltaT, endTime, coeffs).  periodic: inlet and outlet
+    cyclic, the drop a jump of p across them (uniformJump), instead of the
+    tutorial's uniform fixed pressures, which a fluid with normal stresses
+    cannot meet without a flow across the channel.  Its outlet flow rate is the
+    half channel's per depth 0.1, like the contraction's."""
     dest = contractionCase(dest, n=n, **kw)
     L = 0.1
-    (dest / "system" / "blockMeshDict").write_text(COLUMN.format(L=L, h=float(h), n=int(n),
+    ends = ("type patch;", "type patch;") if not periodic else \
+        ("type cyclic; neighbourPatch outlet;", "type cyclic; neighbourPatch inlet;")
+    (dest / "system" / "blockMeshDict").write_text(COLUMN.format(L=L, h=float(h), n=int(n), inlet=ends[0], outlet=ends[1],
                                                                   gy=repr(gradingRatio(int(n), grading))))
-    setEntries(dest / "0.orig" / "p", {"boundaryField/inlet/uniformValue": f"table ((0 0) (10 {G * L!r}))"})
+    if not periodic:
+        setEntries(dest / "0.orig" / "p", {"boundaryField/inlet/uniformValue": f"table ((0 0) (10 {G * L!r}))"})
+        return dest
+    for field in ("U", "p", "nn"):   # a named entry wins over the tutorial's patterns
+        f = ParsedParameterFile(str(dest / "0.orig" / field))
+        for end in ("inlet", "outlet"):
+            f["boundaryField"][end] = {"type": "cyclic"}
+        if field == "p":   # the drop as a jump across the cyclic pair, ramped like the tutorial's
+            f["boundaryField"]["inlet"] = {"type": "uniformJump", "patchType": "cyclic", "value": "uniform 0",
+                                           "jumpTable": f"table ((0 0) (10 {-G * L!r}))"}
+            f["boundaryField"]["outlet"] = {"type": "uniformJump", "patchType": "cyclic", "value": "uniform 0"}
+        f.writeFile()
+    setEntries(dest / "system" / "fvSolution", {"PIMPLE/pRefCell": 0, "PIMPLE/pRefValue": 0.0})
     return dest
 
 

@@ -4,7 +4,7 @@ flow rate against the exact value, uniform and graded towards the axis.
 
     contraction_column.py [--G 26] [--h 1] [--meshes 12 18 27 36 54 81] [--grading 1 4]
                           [--dt 0.1] [--end 2000]
-                          [--wall-gradient quadratic] [--stencil compact]
+                          [--wall-gradient quadratic] [--stencil compact] [--periodic]
     contraction_column.py --axis-of CASE
 
 A column of n cells from the axis (symmetry plane) to the wall at y = h
@@ -13,8 +13,11 @@ solver settings, one cell along the flow) is driven by the pressure gradient
 G (the contraction's upstream channel: h 1, G about 26 away from inlet and
 contraction; downstream: h 0.5, G 280 to 400; --axis-of).  --grading: the
 stretch of contraction.gradingRatio (wall cell over axis cell; the same
-mapping on every mesh).  Over the last 50 time units: mean Q and half its
-range, the time from which Q stays within 1e-8 of its last value; the error
+mapping on every mesh).  --periodic: cyclic ends and a body force G instead of
+the tutorial's inlet and outlet at uniform fixed pressures (which a fluid with
+normal stresses meets only with a flow across the channel).  Over the last 50 time units: mean Q and half its
+range, the time from which Q stays within 1e-8 of its last value, the
+largest |U_y| over the largest U_x and nn_yy of the cell at the axis; the error
 against the reference (contraction.columnExact) and the observed order of
 every three consecutive meshes.  --axis-of: the pressure gradient and f
 along the axis row of cells of a contraction run (its latest time), every
@@ -28,7 +31,7 @@ import numpy as np
 
 from shearthickening.contraction import (columnCase, columnExact, runContraction, flowRate, settled, settledFrom,
                                          observedOrder, axisGradient)
-from shearthickening.foamcase import ROOT
+from shearthickening.foamcase import ROOT, latestTime, readField
 
 OUT = ROOT / "output" / "spatial" / "contraction"
 WINDOW = 50.0
@@ -45,6 +48,7 @@ def main():
     ap.add_argument("--end", type=float, default=2000.0)
     ap.add_argument("--wall-gradient", choices=["linear", "quadratic"], help="the model's wallGradient")
     ap.add_argument("--stencil", choices=["wide", "compact"], help="the model's stabilisationStencil")
+    ap.add_argument("--periodic", action="store_true", help="cyclic ends and a body force (no inlet and outlet)")
     ap.add_argument("--axis-of", metavar="CASE", help="print the axis pressure gradient and f of a contraction run")
     a = ap.parse_args()
     if a.axis_of:
@@ -59,16 +63,20 @@ def main():
     print(f"G {a.G:g}, h {a.h:g}: exact Q {exact:.8e}")
     rows = []
     numerics = {k: v for k, v in (("wallGradient", a.wall_gradient), ("stabilisationStencil", a.stencil)) if v}
-    tag = "_".join([f"G{a.G:g}_h{a.h:g}_dt{a.dt:g}_end{a.end:g}", *numerics.values()])
+    tag = "_".join([f"G{a.G:g}_h{a.h:g}_dt{a.dt:g}_end{a.end:g}", *numerics.values()] + ["periodic"] * a.periodic)
     for g in a.grading:
         for n in a.meshes:
-            case = columnCase(OUT / f"column_{tag}_g{g:g}_n{n}", n=n, G=a.G, h=a.h, grading=g,
+            case = columnCase(OUT / f"column_{tag}_g{g:g}_n{n}", n=n, G=a.G, h=a.h, grading=g, periodic=a.periodic,
                               deltaT=a.dt, endTime=a.end, **numerics)
             rc, _, sec = runContraction(case)
             t, q = flowRate(case)
             mean, half, _ = settled(t, q, WINDOW) if rc == 0 else (np.nan, np.nan, np.nan)
+            T = latestTime(case)
+            U, nn = readField(case / T / "U"), readField(case / T / "nn")
             rows.append(dict(G=a.G, h=a.h, grading=g, n=n, rc=rc, seconds=round(sec, 1), mean=mean,
-                             halfRange=half, settledFrom=settledFrom(t, q, SETTLED), error=mean / exact - 1))
+                             halfRange=half, settledFrom=settledFrom(t, q, SETTLED), error=mean / exact - 1,
+                             # the flow across the channel, and nn_yy next to the axis (steady shear: 0.501)
+                             crossFlow=float(np.abs(U[:, 1]).max() / U[:, 0].max()), nnyyAxis=float(nn[0, 3])))
             print(rows[-1], flush=True)
     with open(OUT / f"column_{tag}_g{'_'.join(f'{g:g}' for g in a.grading)}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, list(rows[0]))

@@ -3,7 +3,7 @@
 
     contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200]
                          [--advection "limitedLinear 1"] [--startup 20] [--reuse] [--pictures]
-                         [--wall-gradient quadratic] [--grading 4]
+                         [--wall-gradient quadratic] [--grading 4] [--ends fixedMean]
 
 For each model (newtonian: nu 500, about the suspension's apparent viscosity;
 regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
@@ -19,7 +19,8 @@ deltaT 0.1 (the start-up jams at 0.25) and continues at --dt; --pictures renders
 model also where its diagnostic finds it ill-posed) to picture_<run>.png.
 --wall-gradient sets the model's wallGradient (default: the tutorial's, linear);
 --grading the stretch of the y grading (contraction.gradingRatio: wall cell over
-axis cell, one mapping on every mesh; default: the tutorial's).
+axis cell, one mapping on every mesh; default: the tutorial's); --ends fixedMean
+fixes only the mean pressure of inlet and outlet (contraction.contractionCase).
 Writes output/spatial/contraction/study_<models>_n<meshes>_dt<dt>.csv,
 series_....csv, flowrate_....png and prints the README's table.
 """
@@ -48,10 +49,11 @@ def illPosedCount(log):
     return n, t
 
 
-def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGradient=None, grading=None):
+def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGradient=None, grading=None, ends=None):
     scheme = "" if advection is None else "_" + "".join(c for c in advection if c.isalnum())
     scheme += "" if wallGradient is None else "_" + wallGradient
     scheme += "" if grading is None else f"_g{grading:g}"
+    scheme += "" if ends is None else "_" + ends
     case = OUT / (f"{model}_n{n}_dt{dt:g}{scheme}" + ("" if startup is None else f"_from{startup:g}"))
     if reuse and (case / "log.pimpleFoam").exists() and flowRateSeries(case)[0][-1] > end - 0.5 * dt:
         rc, log, sec = 0, (case / "log.pimpleFoam").read_text(), float("nan")   # finished earlier
@@ -62,7 +64,7 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
             extra["wallGradient"] = wallGradient
         t0 = time.perf_counter()
         case = contractionCase(case, n=n, model=model, deltaT=dt if startup is None else 0.1,
-                               endTime=end if startup is None else startup, advection=advection, grading=grading,
+                               endTime=end if startup is None else startup, advection=advection, grading=grading, ends=ends,
                                nu=NU_NEWTONIAN if model == "newtonian" else None, **extra)
         rc, log, sec = runContraction(case)
         if startup is not None and rc == 0:
@@ -105,6 +107,7 @@ def main():
     ap.add_argument("--reuse", action="store_true", help="read runs already finished to this end time or later")
     ap.add_argument("--wall-gradient", choices=["linear", "quadratic"], help="the model's wallGradient")
     ap.add_argument("--grading", type=float, help="y grading: wall cell over axis cell (contraction.gradingRatio)")
+    ap.add_argument("--ends", choices=["fixedMean"], help="inlet and outlet pressure: only its mean fixed")
     a = ap.parse_args()
     dts = a.dt * len(a.meshes) if len(a.dt) == 1 else a.dt
     if len(dts) != len(a.meshes):
@@ -114,7 +117,7 @@ def main():
     for model in a.models:
         for n, dt in zip(a.meshes, dts):
             row, t, q, case = runOne(model, n, dt, a.end, a.reuse, a.advection, a.startup, a.wall_gradient,
-                                     a.grading)
+                                     a.grading, a.ends)
             rows.append(row)
             if a.pictures and model != "newtonian":
                 picture(case, model, n, case.name)
@@ -129,6 +132,8 @@ def main():
         tag += "_" + a.wall_gradient
     if a.grading is not None:
         tag += f"_g{a.grading:g}"
+    if a.ends:
+        tag += "_" + a.ends
     with open(OUT / f"study_{tag}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, keys)
         w.writeheader()
