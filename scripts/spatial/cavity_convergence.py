@@ -3,20 +3,26 @@ of the regularised model's lid force, its time-step dependence, 2 ranks
 against serial, and the published model on the same meshes.
 
     .venv/bin/python scripts/spatial/cavity_convergence.py [pu] [mesh] [table] [steady] [dt] [parallel]
-                          [published] [render] [--n 20 40 80] [--end 20]
-                          [--schemes linearUpwind vanAlbada limitedLinear upwind] [--reuse]
+                          [published] [render] [--n 20 40 80] [--end 20] [--dt 0.5]
+                          [--schemes linearUpwind vanAlbada limitedLinear upwind quadraticWall] [--reuse]
 
 mesh       the tutorial at fixed ell and deltaT on n x n cells (default 20, 40, 80) to t = end
            (default 20), with nn and xi transported by each of the schemes (default: the
-           tutorial's linearUpwind, vanAlbada, limitedLinear 1, upwind); a finished run is kept, a
-           shorter one continued
+           tutorial's linearUpwind, vanAlbada, limitedLinear 1, upwind; by name only: quadraticWall,
+           linearUpwind with wallGradient quadratic); a finished run is kept, a shorter one continued
 pu         pressure-velocity settings on 40 x 40 (PISO with 4 to 80 correctors, the
            tutorial's PIMPLE): the Newtonian twin (nu = 450) to t = 10 and the
            regularised tutorial to t = 24 (when its lid force collapses); `twin`: the twin only
 table      the lid force Fx at t = end per scheme and mesh, its step-to-step chatter, the
            smallest eigenvalue of nn, the observed order and Richardson value; the series as a PNG
            (--end 10: the same runs at t = 10, output/spatial/cavity/mesh_t10.md)
-steady     the tutorial on each mesh (--n, e.g. 20 40) to t = 400: the approach to a steady lid force
+steady     the tutorial on each mesh (--n, e.g. 20 28 40 57 80; ratio about sqrt(2)) to t = 400 (--end),
+           at deltaT 0.5 (--dt: one for all meshes or one per mesh); a run cut short or shorter is
+           continued from its last write (every 20 time units), at that deltaT; then the table:
+           the lid force over the last 100 time units, its change over the last 50, Aitken's
+           steady value from the points 50 apart and the distance to it, the observed order of
+           each consecutive triplet of meshes and its Richardson value (steadytable: the table only,
+           of each run as far as it went unless --end)
 dt         20 x 20 at deltaT 1, 0.5 (the tutorial's), 0.25, 0.125: the lid force at t = end,
            and 40 x 40 at 0.25 against the mesh run (--reuse: finished runs kept)
 parallel   20 x 20 on 2 MPI ranks against serial to t = 10 (largest difference in Fx over time)
@@ -50,6 +56,9 @@ SCHEMES = {"linearUpwind": "Gauss linearUpwind grad({f})", "vanAlbada": "Gauss v
            "limitedLinear": "Gauss limitedLinear 1", "upwind": "Gauss upwind"}
 TUTORIAL = next(iter(SCHEMES))
 TUTORIAL_DT = 0.5
+# a variant by name only (--schemes quadraticWall): the tutorial's transport with the library's
+# second-order wall gradient (wallGradient quadratic), for the mesh study
+SCHEMES_MORE = {"quadraticWall": SCHEMES[TUTORIAL]}
 
 
 def runName(n, scheme=TUTORIAL):
@@ -62,10 +71,12 @@ def runReg(name, reuse=False, scheme=TUTORIAL, **kw):
     case = OUT / "runs" / name
     if reuse and planar.finished(case, kw.get("endTime", 40.0)):
         return case, 0, float("nan"), *planar.force(case)[:1], planar.force(case)[1][:, 0]
+    if scheme == "quadraticWall":
+        kw["coeffs"] = {**kw.get("coeffs", {}), "wallGradient": "quadratic"}
     case = planar.copy("cavityRegularised", case, **kw)
     for f in ("nn", "xi"):
-        setEntry(case / "system" / "fvSchemes", f"div(phi,{f})", SCHEMES[scheme].format(f=f))
-    rc, wall = planar.run(case, np_=kw.get("np_", 1))
+        setEntry(case / "system" / "fvSchemes", f"div(phi,{f})", {**SCHEMES, **SCHEMES_MORE}[scheme].format(f=f))
+    rc, wall = planar.run(case, np_=kw.get("np_", 1), timeout=36000)
     t, F = planar.force(case)
     return case, rc, wall, t, F[:, 0]
 
@@ -89,29 +100,86 @@ def mesh(ns, end, schemes):
                 runReg(runName(n, scheme), scheme=scheme, n=n, endTime=end)
 
 
-def steadyRuns(ns, end=400.0):
-    """The tutorial (deltaT 0.5) on each mesh to t = end: how close to a steady state the lid force gets."""
-    lines = ["| cells | " + " | ".join(f"Fx at t = {T:g}" for T in (100, 200, 300, 400)) +
-             " | change over the last 5 | steady estimate (Aitken, 100 apart) | outer iterations per step |",
-             "|---" * 8 + "|"]
+STEADY_END = 400.0
+WINDOW = 50.0   # time units between the points of the settling measures
+
+
+def steadyRuns(ns, end, dts):
+    """The tutorial on each mesh (deltaT per mesh, dts) from rest to t = end: a run cut short or
+    shorter is continued from its last written time (every 20 time units), at the given deltaT."""
+    for n, d in zip(ns, dts):
+        case = OUT / "runs" / f"steady{n}"
+        if not planar.finished(case, 1e-9):
+            runReg(f"steady{n}", n=n, deltaT=d, endTime=end, writeInterval=round(20 / d))
+        elif not planar.finished(case, end):
+            planar.resume(case, end, deltaT=d, timeout=36000)
+
+
+def settling(t, fx):
+    """How far a run is from its steady lid force: the change over the last WINDOW, Aitken's
+    steady value from the last three points WINDOW and 4 WINDOW apart (a monotone exponential
+    approach; where the two agree, the slowest mode dominates), and what is left from the last
+    value to the first (relative)."""
+    a, a4 = planar.aitken(t, fx, WINDOW), planar.aitken(t, fx, 4 * WINDOW)
+    return planar.steady(t, fx, WINDOW)[1], a, a4, abs(fx[-1] - a) / abs(a)
+
+
+def endOf(case, end):
+    """(t, Fx) of a run up to t = end."""
+    t, F = planar.force(case)
+    k = np.flatnonzero(t <= end * (1 + 1e-9))
+    return t[k], F[k, 0]
+
+
+def steadyTable(ns, end):
+    """Steady lid force per mesh (each run up to t = end, or as far as it went), how settled it is,
+    and the observed order of each consecutive triplet of meshes (any ratio of cells) with its
+    Richardson value."""
+    from shearthickening.contraction import observedOrder   # q = Q + C n^-p through three meshes
+    cols = [T for T in (400.0, 1000.0) if T < end - WINDOW]
+    lines = ["| cells | " + " | ".join(f"Fx at t = {T:g}" for T in cols) +
+             f" | run to t | Fx there | change over the last {WINDOW:g} | steady estimate (Aitken, {WINDOW:g} apart) | "
+             f"the same, {4 * WINDOW:g} apart | left to it | outer iterations per step, first 40 steps, "
+             f"last {WINDOW:g} | steps at the cap | pimpleFoam [CPU s] |", "|---" * (len(cols) + 10) + "|"]
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    q = []
     for n in ns:
         case = OUT / "runs" / f"steady{n}"
-        if not planar.finished(case, end):
-            runReg(f"steady{n}", n=n, endTime=end, writeInterval=200)
-        t, F = planar.force(case)
-        fx = F[:, 0]
-        at = [fx[np.flatnonzero(np.isclose(t, T))[0]] for T in (100, 200, 300, 400)]
-        outer = [int(k) for k in re.findall(r"PIMPLE: (?:converged in|not converged within) (\d+) iterations",
-                                            (case / "log.pimpleFoam").read_text())]
-        lines.append(f"| {n} x {n} | " + " | ".join(f"{x:.6g}" for x in at) +
-                     f" | {planar.steady(t, fx, 5.0)[1]:.1e} | {planar.aitken(t, fx, 100.0):.6g} | "
-                     f"{np.mean(outer):.0f} |")
+        t, fx = endOf(case, end)
+        drift, a, a4, left = settling(t, fx)
+        q.append(a)
+        to, outer = planar.outerIterations(case)
+        at = [fx[int(np.argmin(abs(t - T)))] for T in cols]
+        lines.append(f"| {n} x {n} | " + " | ".join(f"{x:.6g}" for x in at) + f" | {t[-1]:g} | {fx[-1]:.6g}" +
+                     f" | {drift:.1e} | {a:.6g} | {a4:.6g} | {left:.1e} | {np.mean(outer[:40]):.0f}, "
+                     f"{np.mean(outer[to > t[-1] - WINDOW]):.0f} | {int(np.sum(outer >= 300))} | "
+                     f"{planar.cpuSeconds(case):.0f} |")
+        ax[0].plot(t, fx, label=f"{n} x {n}")
+        ax[1].semilogy(t, np.abs(fx - a) / abs(a) + 1e-12, label=f"{n} x {n}")
+    lines += ["", "| meshes | differences of the steady estimates | observed order | Richardson value |",
+              "|---|---|---|---|"]
+    for i in range(len(ns) - 2):
+        p, rich = observedOrder(q[i:i + 3], n=ns[i:i + 3])
+        d = np.diff(q[i:i + 3])
+        lines.append(f"| {', '.join(map(str, ns[i:i + 3]))} | {d[0]:.4g}, {d[1]:.4g} | " +
+                     (f"{p:.2f} | {rich:.6g} |" if np.isfinite(p) else
+                      "none (the differences do not shrink monotonically) | |"))
     md("steady", lines)
+    ax[0].set(xlabel="t", ylabel="lid force Fx", title="regularised cavity, deltaT 0.5, from rest",
+              ylim=(1.02 * min(q), 0.98 * max(q)))   # Fx < 0: the approach, not the start-up
+    ax[1].set(xlabel="t", ylabel="|Fx - steady estimate| / |steady estimate|", ylim=(1e-8, 1))
+    ax[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(OUT / "steady.png", dpi=120)
 
 
 def minEigenNN(case, T):
-    """Smallest eigenvalue of nn over the cells at t = T (nn must stay positive semidefinite)."""
-    nn = readField(Path(case) / f"{T:g}" / "nn")
+    """Smallest eigenvalue of nn over the cells at t = T (nn must stay positive semidefinite);
+    nan where that time was not written."""
+    f = Path(case) / f"{T:g}" / "nn"
+    if not f.exists():
+        return float("nan")
+    nn = readField(f)
     A = nn[:, [0, 1, 2, 1, 3, 4, 2, 4, 5]].reshape(-1, 3, 3)   # xx xy xz yy yz zz
     return float(np.linalg.eigvalsh(A).min())
 
@@ -119,8 +187,11 @@ def minEigenNN(case, T):
 def table(ns, end, schemes):
     """Lid force at t = end on every mesh, per scheme: its step-to-step chatter (third
     differences in time, relative to Fx; a smooth transient's are of order dt^3 d3Fx/dt3, small), the
-    smallest eigenvalue of nn, the cost, and the observed order with the Richardson value."""
-    lines = ["| scheme (nn, xi) | cells | Fx at t = " + f"{end:g}" + " | error against the Richardson value | "
+    smallest eigenvalue of nn, the cost, and the observed order with the Richardson value of each
+    consecutive triplet of meshes (any ratios)."""
+    from shearthickening.contraction import observedOrder   # q = Q + C n^-p through three meshes
+    lines = ["| scheme (nn, xi) | cells | Fx at t = " + f"{end:g}" + " | error against the Richardson value of "
+             "the finest three (none there: difference from the finest mesh) | "
              "chatter: largest third difference over the last 5 | smallest eigenvalue of nn | "
              "pimpleFoam [CPU s per step] |", "|---|---|---|---|---|---|---|"]
     notes, series = [], {}
@@ -128,6 +199,8 @@ def table(ns, end, schemes):
         q, rows = [], []
         for n in ns:
             case = OUT / "runs" / runName(n, scheme)
+            if scheme == TUTORIAL and not case.exists():   # the steady run: the same run, longer
+                case = OUT / "runs" / f"steady{n}"
             t, F = planar.force(case)
             k = np.flatnonzero(t <= end * (1 + 1e-9))
             t, fx = t[k], F[k, 0]
@@ -135,22 +208,23 @@ def table(ns, end, schemes):
             q.append(fx[-1])
             last = t >= t[-1] - 5.0
             chatter = float(np.max(np.abs(np.diff(fx[last], 3))) / abs(fx[-1]))   # a smooth transient: ~0
-            rows.append((n, fx[-1], chatter, minEigenNN(case, t[-1]), planar.secondsPerStep(case)))
-        p, rich = planar.observedOrder(q) if len(q) >= 3 else (None, None)
+            rows.append((n, fx[-1], chatter, minEigenNN(case, t[-1]), planar.secondsPerStep(case, t[-1])))
+        orders = [(ns[i:i + 3], *observedOrder(q[i:i + 3], n=ns[i:i + 3])) for i in range(len(q) - 2)]
+        ref = orders[-1][2] if orders and np.isfinite(orders[-1][2]) else q[-1]
         for n, f, ch, ev, sec in rows:
-            err = f"{abs(f - rich) / abs(rich):.1e}" if p else ""
-            lines.append(f"| {scheme} | {n} x {n} | {f:.6g} | {err} | {ch:.1e} | {ev:.3g} | {sec:.2g} |")
-        d = np.diff(q)
-        notes.append(f"{scheme}: " + (f"observed order {p:.2f}, Richardson value {rich:.6g}" if p else
-                     "no observed order (the differences " + ", ".join(f"{x:.4g}" for x in d) + (
-                         " do not shrink monotonically)" if len(q) >= 3 else ": fewer than 3 meshes)")))
+            lines.append(f"| {scheme} | {n} x {n} | {f:.6g} | {abs(f - ref) / abs(ref):.1e} | {ch:.1e} | "
+                         f"{ev:.3g} | {sec:.2g} |")
+        notes.append(f"{scheme}: differences " + ", ".join(f"{x:.4g}" for x in np.diff(q)) + "; " + (
+            "; ".join(f"{'/'.join(map(str, m))}: " + (f"order {p:.2f}, Richardson value {r:.6g}" if np.isfinite(p)
+                                                     else "no order (not monotone)") for m, p, r in orders)
+            or "fewer than 3 meshes"))
     md("mesh" if end == 20.0 else f"mesh_t{end:g}", lines + [""] + notes)
     if end != 20.0:   # an earlier time of the same runs: the table only
         return
     fig, ax = plt.subplots(figsize=(6, 3.6))
     for (scheme, n), (t, fx) in series.items():   # colour: mesh; line: scheme
         ax.plot(t, fx, label=f"{scheme}, {n} x {n}", color=f"C{ns.index(n)}",
-                ls=("-", "--", ":", "-.")[list(SCHEMES).index(scheme) % 4])
+                ls=("-", "--", ":", "-.", (0, (5, 1)))[list({**SCHEMES, **SCHEMES_MORE}).index(scheme) % 5])
     ax.set(xlabel="t", ylabel="lid force Fx (kinematic)",
            title=f"regularised cavity, gammaXi 0.05, ell 0.1, deltaT {TUTORIAL_DT:g}")
     ax.legend(fontsize=7)
@@ -285,7 +359,7 @@ def render(ns, end):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    opt = {k: [] for k in ("--n", "--end", "--schemes")}
+    opt = {k: [] for k in ("--n", "--end", "--schemes", "--dt")}
     key, todo = None, []
     for a in args:
         if a in opt:
@@ -299,8 +373,12 @@ if __name__ == "__main__":
     ns = [int(x) for x in opt["--n"]] or [20, 40, 80]
     end = float(opt["--end"][0]) if opt["--end"] else 20.0
     schemes = opt["--schemes"] or list(SCHEMES)
+    steadyEnd = float(opt["--end"][0]) if opt["--end"] else STEADY_END
+    dts = [float(x) for x in opt["--dt"]] or [TUTORIAL_DT]
+    dts = dts * len(ns) if len(dts) == 1 else dts   # one deltaT per mesh, or one for all
     for job in todo or ["pu", "mesh", "table", "dt", "parallel", "published", "render"]:
         {"pu": pu, "twin": lambda: pu(False), "mesh": lambda: mesh(ns, end, schemes),
          "table": lambda: table(ns, end, schemes), "dt": lambda: dt(end), "parallel": parallel,
-         "steady": lambda: steadyRuns(ns),
+         "steady": lambda: (steadyRuns(ns, steadyEnd, dts), steadyTable(ns, steadyEnd)),
+         "steadytable": lambda: steadyTable(ns, steadyEnd if opt["--end"] else np.inf),   # all of each run
          "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()
