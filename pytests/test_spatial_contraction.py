@@ -53,14 +53,16 @@ def twoRankGap(serial, parallel, start="0"):
     return max(abs(q[1] - q[0]) / abs(q[0]))
 
 
-def test_contraction_two_ranks_equal_serial(tmp_path):
+@pytest.mark.parametrize("ends", [None, "fixedMean"])
+def test_contraction_two_ranks_equal_serial(tmp_path, ends):
     # the tutorial's linearUpwind for nn and xi, decomposed from t = 0 and
     # split along the flow (plain processor faces), 100 steps: the runs differ
     # only by the linear solvers (tolerances 1e-10 and 1e-12, preconditioned
-    # per rank); measured 2.4e-9
+    # per rank); measured 2.4e-9 (the tutorial's ends) and 4.3e-9 (fixedMean
+    # ends, whose mean is over the whole patch on every rank)
     cases = []
     for np_ in (1, 2):
-        case = contractionCase(tmp_path / f"np{np_}", n=4, deltaT=0.05, endTime=5, np_=np_)
+        case = contractionCase(tmp_path / f"np{np_}", n=4, deltaT=0.05, endTime=5, np_=np_, ends=ends)
         rc, log, _ = runContraction(case, np_=np_)
         assert rc == 0, log[-3000:]
         cases.append(case)
