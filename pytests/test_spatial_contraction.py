@@ -14,8 +14,8 @@ import shutil
 
 import pytest
 
-from shearthickening.contraction import (contractionCase, columnCase, columnExact, runContraction, flowRate, settled,
-                                         observedOrder)
+from shearthickening.contraction import (contractionCase, columnCase, columnExact, runContraction, flowRate, settled)
+from shearthickening.planar import observedOrder
 from shearthickening.foamcase import setEntries, runContinued
 
 

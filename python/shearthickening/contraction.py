@@ -192,24 +192,3 @@ def settledFrom(t, q, tol):
     inside = np.abs(q - q[-1]) <= tol * abs(q[-1])
     k = len(q) - np.argmin(inside[::-1]) if not inside.all() else 0
     return float(t[k]) if k < len(q) - 1 else math.nan
-
-
-def observedOrder(q, r=None, n=None):
-    """Order p and Richardson value from three values on meshes refined by r each,
-    or of n cells across (any ratios): q = Q + C n^-p through the three."""
-    n = np.asarray(n if n is not None else (1.0, r, r * r), float)
-    d1, d2 = q[0] - q[1], q[1] - q[2]
-    if d1 * d2 <= 0 or abs(d2) >= abs(d1):
-        return math.nan, math.nan   # not in the asymptotic range
-
-    def ratio(p):   # (q1 - q2) / (q2 - q3) of the model, rising with p
-        h = n ** -p
-        return (h[0] - h[1]) / (h[1] - h[2])
-    lo, hi = 1e-3, 50.0
-    if not ratio(lo) < d1 / d2 < ratio(hi):
-        return math.nan, math.nan
-    for _ in range(200):   # bisection: ratio is monotone in p
-        p = 0.5 * (lo + hi)
-        lo, hi = (p, hi) if ratio(p) < d1 / d2 else (lo, p)
-    h = n ** -p
-    return p, q[2] - d2 * h[2] / (h[1] - h[2])

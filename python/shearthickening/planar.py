@@ -156,17 +156,27 @@ def steady(t, q, window):
     return float(q[-1]), float(abs(q[-1] - q[i]) / max(abs(q[-1]), 1e-300))
 
 
-def observedOrder(q, ratio=2.0):
-    """Observed order and Richardson value from a quantity on three meshes (coarse to fine,
-    refined by ratio): p = log((q1 - q2)/(q2 - q3))/log(ratio), q3 + (q3 - q2)/(ratio^p - 1).
-    None where the differences do not shrink monotonically (not asymptotic)."""
-    q1, q2, q3 = (float(x) for x in q[-3:])
-    d1, d2 = q1 - q2, q2 - q3
-    if d1 == 0 or d2 == 0 or d1 * d2 < 0 or abs(d2) >= abs(d1):
-        return None, None
-    p = float(np.log(d1 / d2) / np.log(ratio))
-    return p, q3 - d2 / (ratio ** p - 1)
+def observedOrder(q, r=None, n=None):
+    """Order p and Richardson value from three values on meshes refined by r each,
+    or of n cells across (any ratios): q = Q + C n^-p through the three; (nan, nan)
+    where the differences do not shrink monotonically (not in the asymptotic range).
+    A time step halved each time is r = 2 (n = 1/deltaT)."""
+    n = np.asarray(n if n is not None else (1.0, r, r * r), float)
+    d1, d2 = q[0] - q[1], q[1] - q[2]
+    if d1 * d2 <= 0 or abs(d2) >= abs(d1):
+        return np.nan, np.nan   # not in the asymptotic range
 
+    def ratio(p):   # (q1 - q2) / (q2 - q3) of the model, rising with p
+        h = n ** -p
+        return (h[0] - h[1]) / (h[1] - h[2])
+    lo, hi = 1e-3, 50.0
+    if not ratio(lo) < d1 / d2 < ratio(hi):
+        return np.nan, np.nan
+    for _ in range(200):   # bisection: ratio is monotone in p
+        p = 0.5 * (lo + hi)
+        lo, hi = (p, hi) if ratio(p) < d1 / d2 else (lo, p)
+    h = n ** -p
+    return p, q[2] - d2 * h[2] / (h[1] - h[2])
 
 def aitken(t, q, dt):
     """Steady value of a monotone exponential approach from q at t_end - 2 dt, t_end - dt, t_end

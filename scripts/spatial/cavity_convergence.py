@@ -142,7 +142,6 @@ def steadyTable(ns, end):
     """Steady lid force per mesh (each run up to t = end, or as far as it went), how settled it is,
     and the observed order of each consecutive triplet of meshes (any ratio of cells) with its
     Richardson value."""
-    from shearthickening.contraction import observedOrder   # q = Q + C n^-p through three meshes
     cols = [T for T in (400.0, 1000.0) if T < end - WINDOW]
     lines = ["| cells | " + " | ".join(f"Fx at t = {T:g}" for T in cols) +
              f" | run to t | Fx there | change over the last {WINDOW:g} | steady estimate (Aitken, {WINDOW:g} apart) | "
@@ -166,7 +165,7 @@ def steadyTable(ns, end):
     lines += ["", "| meshes | differences of the steady estimates | observed order | Richardson value |",
               "|---|---|---|---|"]
     for i in range(len(ns) - 2):
-        p, rich = observedOrder(q[i:i + 3], n=ns[i:i + 3])
+        p, rich = planar.observedOrder(q[i:i + 3], n=ns[i:i + 3])
         d = np.diff(q[i:i + 3])
         lines.append(f"| {', '.join(map(str, ns[i:i + 3]))} | {d[0]:.4g}, {d[1]:.4g} | " +
                      (f"{p:.2f} | {rich:.6g} |" if np.isfinite(p) else
@@ -204,7 +203,6 @@ def table(ns, end, schemes):
     differences in time, relative to Fx; a smooth transient's are of order dt^3 d3Fx/dt3, small), the
     smallest eigenvalue of nn, the cost, and the observed order with the Richardson value of each
     consecutive triplet of meshes (any ratios)."""
-    from shearthickening.contraction import observedOrder   # q = Q + C n^-p through three meshes
     lines = ["| scheme (nn, xi) | cells | Fx at t = " + f"{end:g}" + " | error against the Richardson value of "
              "the finest three (none there: difference from the finest mesh) | "
              "chatter: largest third difference over the last 5 | smallest eigenvalue of nn | "
@@ -224,7 +222,7 @@ def table(ns, end, schemes):
             last = t >= t[-1] - 5.0
             chatter = float(np.max(np.abs(np.diff(fx[last], 3))) / abs(fx[-1]))   # a smooth transient: ~0
             rows.append((n, fx[-1], chatter, minEigenNN(case, t[-1]), planar.secondsPerStep(case, t[-1])))
-        orders = [(ns[i:i + 3], *observedOrder(q[i:i + 3], n=ns[i:i + 3])) for i in range(len(q) - 2)]
+        orders = [(ns[i:i + 3], *planar.observedOrder(q[i:i + 3], n=ns[i:i + 3])) for i in range(len(q) - 2)]
         ref = orders[-1][2] if orders and np.isfinite(orders[-1][2]) else q[-1]
         for n, f, ch, ev, sec in rows:
             lines.append(f"| {scheme} | {n} x {n} | {f:.6g} | {abs(f - ref) / abs(ref):.1e} | {ch:.1e} | "
@@ -261,9 +259,9 @@ def dt(end):
              "|---|---|---|---|"]
     lines += [f"| {d:g} | {stop or f'{q:.6g}'} | {'' if stop else f'{dr:.1e}'} | {w:.0f} |"
               for d, q, dr, w, stop in rows]
-    p, rich = planar.observedOrder([r[1] for r in rows[1:]])
+    p, rich = planar.observedOrder([r[1] for r in rows[1:]], r=2)   # deltaT halved each time
     lines.append(f"\norder in deltaT {p:.2f}, extrapolated {rich:.6g}; deltaT {TUTORIAL_DT:g} is "
-                 f"{abs(rows[1][1] - rich) / abs(rich):.1e} from it" if p else "\nno order in deltaT")
+                 f"{abs(rows[1][1] - rich) / abs(rich):.1e} from it" if np.isfinite(p) else "\nno order in deltaT")
     # the same pair of steps on 40 x 40 (Courant number twice as large): is the time error mesh-independent?
     half = runReg("dt_n40", reuse="--reuse" in sys.argv, n=40, deltaT=TUTORIAL_DT / 2, endTime=end)[4][-1]
     t, F = planar.force(OUT / "runs" / runName(40))

@@ -30,7 +30,8 @@ import csv
 import numpy as np
 
 from shearthickening.contraction import (columnCase, columnExact, runContraction, flowRate, settled, settledFrom,
-                                         observedOrder, axisGradient)
+                                         axisGradient)
+from shearthickening.planar import observedOrder
 from shearthickening.foamcase import ROOT, latestTime, readField
 
 OUT = ROOT / "output" / "spatial" / "contraction"

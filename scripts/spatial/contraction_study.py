@@ -31,7 +31,8 @@ import time
 import numpy as np
 
 from shearthickening.contraction import (contractionCase, runContraction, continueRun, flowRateSeries, settled,
-                                         settledFrom, observedOrder)
+                                         settledFrom)
+from shearthickening.planar import observedOrder
 from shearthickening.foamcase import ROOT
 
 OUT = ROOT / "output" / "spatial" / "contraction"
