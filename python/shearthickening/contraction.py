@@ -41,7 +41,8 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
     gradingRatio across the channel, the same in all three blocks (default the
     tutorial's); ends: "fixedMean" fixes only the mean pressure of inlet and
     outlet (the drop ramped alike), so that their profiles can carry the
-    suspension's normal stresses (default: the tutorial's uniform values); coeffs go to shearThickeningCoeffs (e.g. ell=0.05)."""
+    suspension's normal stresses (default: the tutorial's uniform values);
+    coeffs go to shearThickeningCoeffs (e.g. ell=0.05)."""
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, not {model!r}")
     dest = copyCase(CASES / "contraction", dest)
@@ -137,7 +138,6 @@ def axisGradient(case, time=None):
     (default the latest): the pressure gradient that drives the channel parts.
     blockMesh numbers each block's cells along x first, so the axis row is the
     first nUp, nCon and nDown cells of the three blocks."""
-    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
     from .foamcase import run, latestTime, readField
     t = time or latestTime(case)
     run(f"postProcess -func writeCellCentres -time {t}", case)

@@ -178,6 +178,7 @@ def observedOrder(q, r=None, n=None):
     h = n ** -p
     return p, q[2] - d2 * h[2] / (h[1] - h[2])
 
+
 def aitken(t, q, dt):
     """Steady value of a monotone exponential approach from q at t_end - 2 dt, t_end - dt, t_end
     (Aitken's delta-squared); the last value where the approach is not monotone."""

@@ -150,7 +150,7 @@ def steadyTable(ns, end):
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
     q = []
     for n in ns:
-        case = OUT / "runs" / f"steady{n}"
+        case = OUT / "runs" / steadyName(n)
         t, fx = endOf(case, end)
         drift, a, a4, left = settling(t, fx)
         q.append(a)
