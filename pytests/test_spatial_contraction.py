@@ -1,13 +1,17 @@
 """Planar 2:1 contraction (cases/contraction), pressure driven, thickened in
-the narrow part, on the coarse mesh of 4 cells across (144 cells).
+the narrow part, with the tutorial's fixedMean end pressures, on the coarse
+mesh of 4 cells across (144 cells).
 
-Measured by scripts/spatial/contraction_study.py on 8/12/18 cells across (README,
-Contraction): the Newtonian twin's flow rate converges at second order, the
-regularised model reaches a steady state on every mesh and the published one
-is ill-posed in about half the cells and never settles.  Here: the
-regularised run settles with the diagnostic silent, 2 ranks equal serial,
-the published model on the same case is flagged at its first step (and
-'illPosed stop' stops it naming the cell), and the Newtonian twin's order.
+Measured by scripts/spatial/contraction_study.py (README, Planar
+contraction): the regularised flow rate converges monotonically over 12 to
+27 cells across (observed order 5.6), the published model is ill-posed in
+about half the cells and never settles, the Newtonian twin converges at
+second order.  Here: the regularised run settles with the diagnostic silent
+and independent of deltaT, 2 ranks equal serial (also with the uniform end
+pressures the tutorial had before), the published model on the same case
+is flagged at its first step (and 'illPosed stop' stops it naming the
+cell), the Newtonian twin's order, and the channel part as a 1D column
+against the exact flow rate.
 """
 import math
 import shutil
@@ -21,17 +25,16 @@ from shearthickening.foamcase import setEntries, runContinued
 
 def test_contraction_regularised_settles_independent_of_time_step(tmp_path):
     # upwind for nn and xi: on meshes below 12 cells across the tutorial's
-    # linearUpwind keeps a pseudo-transient oscillation (half range 0.6 % of Q
-    # and growing at t = 300 on 4 cells, 1.4 and 1.7 % on 6 and 8, period about
-    # 15; steady to round-off from 12 cells across, README), and an
-    # oscillation's mean is not the point.
-    # Upwind settles here: half range 5e-5 of Q over t = 70..100 at deltaT 0.1.
-    # Balanced split: the local step carries the old transport (advection and
-    # the gradient term) as a source, so the steady state is that of the
-    # continuous-time problem: deltaT 0.1 and 0.05 measured 4.0e-6 apart, the
-    # plain split 0.18 apart (12 cells, linearUpwind, deltaT 0.1 and 0.25:
-    # 1.7e-9, README).  1e-4: the settling left after t = 100, far below the
-    # split error
+    # linearUpwind keeps a pseudo-transient oscillation (README, coarse
+    # meshes), and an oscillation's mean is not the point.
+    # Upwind settles here: half range 7.0e-5 of Q over t = 70..100 at deltaT
+    # 0.1 (4.7e-5 at 0.05), drift -6.6e-5 (-4.6e-5).  Balanced split: the
+    # local step carries the old transport (advection and the gradient term)
+    # as a source, so the steady state is that of the continuous-time
+    # problem: deltaT 0.1 and 0.05 measured 2.0e-5 apart, of the size of the
+    # settling left at t = 100 (uniform ends: 4.0e-6), the plain split 0.18
+    # apart (12 cells, linearUpwind, deltaT 0.05 and 0.1: 3.6e-8, README).
+    # 1e-4: above the settling left, far below the split error
     means = []
     for dt in (0.1, 0.05):
         case = contractionCase(tmp_path / f"dt{dt:g}", n=4, deltaT=dt, endTime=100, advection="upwind")
@@ -53,13 +56,13 @@ def twoRankGap(serial, parallel, start="0"):
     return max(abs(q[1] - q[0]) / abs(q[0]))
 
 
-@pytest.mark.parametrize("ends", [None, "fixedMean"])
+@pytest.mark.parametrize("ends", [None, "uniform"])
 def test_contraction_two_ranks_equal_serial(tmp_path, ends):
     # the tutorial's linearUpwind for nn and xi, decomposed from t = 0 and
     # split along the flow (plain processor faces), 100 steps: the runs differ
     # only by the linear solvers (tolerances 1e-10 and 1e-12, preconditioned
-    # per rank); measured 2.4e-9 (the tutorial's ends) and 4.3e-9 (fixedMean
-    # ends, whose mean is over the whole patch on every rank)
+    # per rank); measured 4.3e-9 (the tutorial's fixedMean ends, whose mean is
+    # over the whole patch on every rank) and 2.4e-9 (uniform ends)
     cases = []
     for np_ in (1, 2):
         case = contractionCase(tmp_path / f"np{np_}", n=4, deltaT=0.05, endTime=5, np_=np_, ends=ends)
@@ -78,7 +81,7 @@ def test_contraction_two_ranks_limited_scheme_from_a_serial_step(tmp_path):
     # decomposition changes (stock scalarTransportFoam does the same,
     # test_foam_parallel_limiter.py).  Continuing one serial step, from a
     # non-uniform state, the runs differ only by the linear solvers as above
-    # (measured 1.7e-9; 3e-13 with every tolerance 1e-14)
+    # (measured 2.4e-9; uniform ends 1.7e-9, 3e-13 with every tolerance 1e-14)
     start = contractionCase(tmp_path / "start", n=4, deltaT=0.05, endTime=0.05, np_=2, advection="limitedLinear 1")
     rc, log, _ = runContraction(start)
     assert rc == 0, log[-3000:]
@@ -106,7 +109,8 @@ def test_contraction_published_model_is_flagged(tmp_path):
 def test_contraction_newtonian_second_order(tmp_path):
     # Stokes flow of nu = 500 (the suspension's apparent viscosity); the
     # pseudo-transient SIMPLEC iteration has converged to 1e-9 by t = 100 on
-    # these meshes (it slows on finer ones: 18 cells across need t = 150)
+    # these meshes (it slows on finer ones: 18 cells across need t = 150);
+    # measured order 1.99 with the tutorial's fixedMean ends
     q = []
     for n in (4, 6, 9):
         case = contractionCase(tmp_path / f"n{n}", n=n, model="newtonian", nu=500.0, deltaT=0.05, endTime=100)
@@ -124,9 +128,9 @@ def test_contraction_column_converges_to_reference(tmp_path):
     # steady flow rate is the reference's (contraction.columnExact).  Measured
     # (scripts/spatial/contraction_column.py, README): periodic ends, error
     # +7.38e-4 on 18 cells and +1.99e-4 on 36 (order 1.9; settled to 1e-8 from
-    # t = 442 and 556); the tutorial's ends (uniform fixed pressures, which the
-    # suspension's normal stresses meet with a flow across the channel)
-    # -1.75e-2 on 18 cells.  The bounds leave about 30 % of each error
+    # t = 442 and 556); uniform fixed end pressures (the contraction tutorial's
+    # before, which the suspension's normal stresses meet with a flow across
+    # the channel) -1.75e-2 on 18 cells.  The bounds leave about 30 % of each error
     exact = columnExact(26.0)
     err = {}
     for n, periodic in ((18, True), (36, True), (18, False)):

@@ -20,6 +20,13 @@ from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 from .foamcase import CASES, copyCase, setEntries, runAllrun, runContinued
 
 MODELS = ("regularised", "published", "newtonian")
+RAMP = "table ((0 0) (10 1000))"   # the tutorial's pressure drop over time
+# inlet and outlet pressure: only the mean fixed (the tutorial's), or uniform
+# fixed values (the tutorial's before; no observed order, README)
+ENDS = {"fixedMean": ({"type": "fixedMean", "meanValue": RAMP, "value": "uniform 0"},
+                      {"type": "fixedMean", "meanValue": "0", "value": "uniform 0"}),
+        "uniform": ({"type": "uniformFixedValue", "uniformValue": RAMP, "value": "uniform 0"},
+                    {"type": "fixedValue", "value": "uniform 0"})}
 
 
 def gradingRatio(n, stretch):
@@ -39,9 +46,10 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
     the tutorial's nu); advection: the scheme of nn and xi after 'Gauss' (default
     the tutorial's, e.g. "upwind", "limitedLinear 1"); grading: the stretch of
     gradingRatio across the channel, the same in all three blocks (default the
-    tutorial's); ends: "fixedMean" fixes only the mean pressure of inlet and
-    outlet (the drop ramped alike), so that their profiles can carry the
-    suspension's normal stresses (default: the tutorial's uniform values);
+    tutorial's); ends: the inlet and outlet pressures (the drop ramped alike),
+    "fixedMean" (the tutorial's, default) fixes only their mean, so that their
+    profiles can carry the suspension's normal stresses, "uniform" fixes
+    uniform values (the tutorial's before, kept for comparison);
     coeffs go to shearThickeningCoeffs (e.g. ell=0.05)."""
     if model not in MODELS:
         raise ValueError(f"model must be one of {MODELS}, not {model!r}")
@@ -66,13 +74,12 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
         setEntries(props, {sub + k: v for k, v in coeffs.items()})
     if advection is not None:
         setEntries(dest / "system" / "fvSchemes", {f"divSchemes/div(phi,{f})": f"Gauss {advection}" for f in ("nn", "xi")})
-    if ends == "fixedMean":
+    if ends is not None:
+        if ends not in ENDS:
+            raise ValueError(f"ends must be one of {tuple(ENDS)} or None (the tutorial's, fixedMean), not {ends!r}")
         f = ParsedParameterFile(str(dest / "0.orig" / "p"))
-        f["boundaryField"]["inlet"] = {"type": "fixedMean", "meanValue": "table ((0 0) (10 1000))", "value": "uniform 0"}
-        f["boundaryField"]["outlet"] = {"type": "fixedMean", "meanValue": "0", "value": "uniform 0"}
+        f["boundaryField"]["inlet"], f["boundaryField"]["outlet"] = ENDS[ends]
         f.writeFile()
-    elif ends is not None:
-        raise ValueError(f"ends must be fixedMean or None (the tutorial's), not {ends!r}")
     setEntries(dest / "system" / "decomposeParDict", {"numberOfSubdomains": int(np_), "coeffs/n": f"({int(np_)} 1 1)"})
     return dest
 
@@ -98,12 +105,14 @@ def columnCase(dest, n=12, G=1.0, h=1.0, grading=1.0, periodic=False, **kw):
     """The contraction's developed channel (half-width h, pressure gradient G) as a
     1D column of n cells from the axis to the wall: the tutorial with one cell
     along the flow and the drop G L ramped like the tutorial's; kw as
-    contractionCase (model, deltaT, endTime, coeffs).  periodic: inlet and outlet
-    cyclic, the drop a jump of p across them (uniformJump), instead of the
-    tutorial's uniform fixed pressures, which a fluid with normal stresses
-    cannot meet without a flow across the channel.  Its outlet flow rate is the
-    half channel's per depth 0.1, like the contraction's."""
-    dest = contractionCase(dest, n=n, **kw)
+    contractionCase (model, deltaT, endTime, coeffs).  Inlet and outlet have
+    uniform fixed pressures (contractionCase's ends="uniform", which a fluid
+    with normal stresses cannot meet without a flow across the channel;
+    fixedMean at both ends of one cell is degenerate, both ends follow the
+    same cell, and jams), or, periodic, are cyclic with the drop a jump of p
+    across them (uniformJump).  Its outlet flow rate is the half channel's per
+    depth 0.1, like the contraction's."""
+    dest = contractionCase(dest, n=n, ends="uniform", **kw)
     L = 0.1
     ends = ("type patch;", "type patch;") if not periodic else \
         ("type cyclic; neighbourPatch outlet;", "type cyclic; neighbourPatch inlet;")

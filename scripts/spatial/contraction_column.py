@@ -13,9 +13,11 @@ solver settings, one cell along the flow) is driven by the pressure gradient
 G (the contraction's upstream channel: h 1, G about 26 away from inlet and
 contraction; downstream: h 0.5, G 280 to 400; --axis-of).  --grading: the
 stretch of contraction.gradingRatio (wall cell over axis cell; the same
-mapping on every mesh).  --periodic: cyclic ends and a body force G instead of
-the tutorial's inlet and outlet at uniform fixed pressures (which a fluid with
-normal stresses meets only with a flow across the channel).  Over the last 50 time units: mean Q and half its
+mapping on every mesh).  The ends are inlet and outlet at uniform fixed
+pressures (the contraction tutorial's before it took fixedMean ones, which a
+one-cell column cannot: both ends follow the same cell), which a fluid with
+normal stresses meets only with a flow across the channel; --periodic: cyclic
+ends with the drop G L as a jump of p instead.  Over the last 50 time units: mean Q and half its
 range, the time from which Q stays within 1e-8 of its last value, the
 largest |U_y| over the largest U_x and nn_yy of the cell at the axis; the error
 against the reference (contraction.columnExact) and the observed order of
@@ -49,7 +51,7 @@ def main():
     ap.add_argument("--end", type=float, default=2000.0)
     ap.add_argument("--wall-gradient", choices=["linear", "quadratic"], help="the model's wallGradient")
     ap.add_argument("--stencil", choices=["wide", "compact"], help="the model's stabilisationStencil")
-    ap.add_argument("--periodic", action="store_true", help="cyclic ends and a body force (no inlet and outlet)")
+    ap.add_argument("--periodic", action="store_true", help="cyclic ends, the drop a jump of p (no inlet and outlet)")
     ap.add_argument("--axis-of", metavar="CASE", help="print the axis pressure gradient and f of a contraction run")
     a = ap.parse_args()
     if a.axis_of:

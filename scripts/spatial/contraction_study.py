@@ -3,7 +3,7 @@
 
     contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200]
                          [--advection "limitedLinear 1"] [--startup 20] [--reuse] [--pictures]
-                         [--wall-gradient quadratic] [--grading 4] [--ends fixedMean]
+                         [--wall-gradient quadratic] [--grading 4] [--ends uniform]
 
 For each model (newtonian: nu 500, about the suspension's apparent viscosity;
 regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
@@ -19,8 +19,10 @@ deltaT 0.1 (the start-up jams at 0.25) and continues at --dt; --pictures renders
 model also where its diagnostic finds it ill-posed) to picture_<run>.png.
 --wall-gradient sets the model's wallGradient (default: the tutorial's, linear);
 --grading the stretch of the y grading (contraction.gradingRatio: wall cell over
-axis cell, one mapping on every mesh; default: the tutorial's); --ends fixedMean
-fixes only the mean pressure of inlet and outlet (contraction.contractionCase).
+axis cell, one mapping on every mesh; default: the tutorial's); --ends uniform
+fixes uniform inlet and outlet pressures instead of the tutorial's fixedMean
+(only their mean fixed; contraction.contractionCase): the tutorial before, no
+observed order.
 Writes output/spatial/contraction/study_<models>_n<meshes>_dt<dt>.csv,
 series_....csv, flowrate_....png and prints the README's table.
 """
@@ -108,7 +110,7 @@ def main():
     ap.add_argument("--reuse", action="store_true", help="read runs already finished to this end time or later")
     ap.add_argument("--wall-gradient", choices=["linear", "quadratic"], help="the model's wallGradient")
     ap.add_argument("--grading", type=float, help="y grading: wall cell over axis cell (contraction.gradingRatio)")
-    ap.add_argument("--ends", choices=["fixedMean"], help="inlet and outlet pressure: only its mean fixed")
+    ap.add_argument("--ends", choices=["uniform"], help="inlet and outlet pressure uniform (default: the tutorial's fixedMean)")
     a = ap.parse_args()
     dts = a.dt * len(a.meshes) if len(a.dt) == 1 else a.dt
     if len(dts) != len(a.meshes):
