@@ -56,3 +56,22 @@ def test_regularised_cavity_two_ranks_equal_serial(tmp_path):
     _, Fp = planar.force(p)
     assert Fs.shape == Fp.shape
     assert np.max(np.abs(Fs[:, 0] - Fp[:, 0])) < TOL * np.max(np.abs(Fs[:, 0]))
+
+
+def test_cavity_pressure_is_the_reference_root_in_every_cell(tmp_path):
+    """The written Pi of every cell is a root of the reference's pressure equation (pressure.py)
+    for that cell's nn, xi and the velocity gradient rebuilt from the written U and phi
+    (cavityfields.state: the library's flux-consistent Gauss gradient), and the only one.
+    Measured 9e-14 (20 x 20, t = 1000) and 1.4e-12 (67 x 67, t = 20): the Newton solve's and the
+    ascii write's round-off; 1e-9 keeps that margin and still fails for the plain Gauss gradient
+    (normal part interpolated instead of taken from phi: O(1) somewhere). One root per cell is
+    what the steady study found on every mesh (README, Lid-driven cavity, Steady state); a second
+    root would make the branch history matter."""
+    from shearthickening import cavityfields as cf
+    case = planar.copy("cavityRegularised", tmp_path / "c", endTime=5, writeInterval=10)
+    assert planar.run(case)[0] == 0
+    s = cf.state(case, "5")
+    roots, counts = cf.roots(s)
+    Pi = s["Pi"].ravel()
+    assert np.all(counts == 1), np.bincount(counts)
+    assert np.max(np.abs(roots[:, 0] - Pi) / np.abs(Pi)) < 1e-9

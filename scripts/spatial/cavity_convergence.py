@@ -46,6 +46,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from shearthickening import planar  # noqa: E402
 from shearthickening.foamcase import ROOT, CASES, setEntries, setEntry, readField  # noqa: E402
+from shearthickening.foamcase import run as foamcaseRun  # noqa: E402
 
 OUT = ROOT / "output" / "spatial" / "cavity"
 LID = 0.1
@@ -185,6 +186,66 @@ def steadyTable(ns, end):
     ax[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(OUT / "steady.png", dpi=120)
+
+
+def fields(ns, time=None):
+    """The steady fields of each mesh's steady run (its last write, or t = time), cell by cell:
+    roots of the pressure equation (the reference's scan; the written Pi must be one of them),
+    the response d ln Pi / d ln |Ec| at fixed nn and xi (large near a fold), and the largest jumps
+    between neighbouring cells, within 2 cells of a sign change of the shear rate E_xy (where the
+    fabric reverses) and elsewhere: a field resolved on the mesh has jumps that shrink like 1/n."""
+    from shearthickening import cavityfields as cf
+    lines = ["| cells | t | cells with 1 root (other) | written Pi against the nearest root | largest "
+             "d ln Pi / d ln abs(Ec) | cells near a sign change of E_xy | largest jump across a face, there / "
+             "elsewhere: f | nn_xy | E_xy | xi | faces with a jump of f > 0.3, there / elsewhere |",
+             "|---" * 11 + "|"]
+    for n in ns:
+        case = OUT / "runs" / steadyName(n)
+        T = f"{time:g}" if time else max((d.name for d in case.iterdir() if re.fullmatch(r"[0-9.]+", d.name)
+                                          and (d / "Pi").exists()), key=float)
+        s = cf.state(case, T)
+        p = cf.params(case)
+        r, counts = cf.roots(s, p)
+        Pi = s["Pi"].ravel()
+        near = np.nanmin(np.abs(r - Pi[:, None]), axis=1) / np.maximum(np.abs(Pi), 1e-300)
+        cells, faces = cf.nearReversal(s)
+        jump = [cf.faceJumps(s, q, faces) for q in (s["f"], s["A"][..., 0, 1], cf.shearRate(s), s["xi"])]
+        at, off = cf.faceJumps(s, s["f"], faces, above=0.3)
+        lines.append(f"| {n} x {n} | {T} | {int(np.sum(counts == 1))} ({int(np.sum(counts != 1))}) | "
+                     f"{np.nanmax(near):.1e} | {np.nanmax(cf.gain(s, p)):.3g} | {int(cells.sum())} | " +
+                     " | ".join(f"{a:.3g} / {b:.3g}" for a, b in jump) + f" | {at} / {off} |")
+    md("fields", lines)
+
+
+def mapped(pairs, end):
+    """Mesh b started from mesh a's steady state (mapFields -consistent from a's last write: U, p,
+    nn, xi and Pi, whose old value picks the branch; the last step's restart state Pi_0 and dnnds
+    dropped), run at the tutorial's deltaT to t = end (continued if shorter): does it settle
+    where b settles from rest? pairs: (a, b), ..."""
+    lines = ["| start | run to t | Fx at t = 20 | Fx there | change over the last 50 | steady estimate (Aitken, "
+             "50 apart) | the same, 200 apart | from rest (steady run of the mesh) | apart | pimpleFoam [CPU s] |",
+             "|---" * 10 + "|"]
+    for a, b in pairs:
+        case = OUT / "runs" / f"mapped{a}to{b}"
+        if not planar.finished(case, 1e-9):
+            src = OUT / "runs" / steadyName(a)
+            T = max((d.name for d in src.iterdir() if re.fullmatch(r"[0-9.]+", d.name)), key=float)
+            planar.copy("cavityRegularised", case, n=b, endTime=end, writeInterval=round(20 / TUTORIAL_DT))
+            foamcaseRun("blockMesh > log.blockMesh 2>&1", case)
+            foamcaseRun(f"mapFields {src} -consistent -sourceTime {T} > log.mapFields 2>&1", case)
+            for f in ("Pi_0", "dnnds"):
+                (case / "0" / f).unlink(missing_ok=True)
+            planar.run(case, timeout=36000)
+        elif not planar.finished(case, end):
+            planar.resume(case, end, timeout=36000)
+        t, fx = endOf(case, end)
+        drift, q, q4, _ = settling(t, fx)
+        rest = OUT / "runs" / steadyName(b)
+        ref = settling(*endOf(rest, np.inf))[1] if planar.finished(rest, 1e-9) else float("nan")
+        f20 = fx[int(np.argmin(abs(t - 20)))]
+        lines.append(f"| {a} x {a} -> {b} x {b} | {t[-1]:g} | {f20:.6g} | {fx[-1]:.6g} | {drift:.1e} | {q:.6g} | "
+                     f"{q4:.6g} | {ref:.6g} | {abs(q - ref) / abs(ref):.1e} | {planar.cpuSeconds(case):.0f} |")
+    md("mapped", lines)
 
 
 def minEigenNN(case, T):
@@ -372,7 +433,7 @@ def render(ns, end):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    opt = {k: [] for k in ("--n", "--end", "--schemes", "--dt")}
+    opt = {k: [] for k in ("--n", "--end", "--schemes", "--dt", "--map")}
     key, todo = None, []
     for a in args:
         if a in opt:
@@ -394,4 +455,6 @@ if __name__ == "__main__":
          "table": lambda: table(ns, end, schemes), "dt": lambda: dt(end), "parallel": parallel,
          "steady": lambda: (steadyRuns(ns, steadyEnd, dts), steadyTable(ns, steadyEnd)),
          "steadytable": lambda: steadyTable(ns, steadyEnd if opt["--end"] else np.inf),   # all of each run
+         "mapped": lambda: mapped([tuple(map(int, m.split(":"))) for m in opt["--map"]], steadyEnd),
+         "fields": lambda: fields(ns, float(opt["--end"][0]) if opt["--end"] else None),
          "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()

@@ -1,0 +1,168 @@
+"""The written fields of a lid-driven cavity run (cases/cavityRegularised, n x n cells of the
+unit square, one cell deep), cell by cell: the velocity gradient the model sees, how many roots
+the pressure equation has in every cell (the reference's root finder), how steep the pressure's
+response is, where f jumps between neighbours, and the stream function.
+
+    from shearthickening import cavityfields as cf
+    s = cf.state(case, "2500")
+    roots, counts = cf.roots(s)
+
+Cells of blockMesh's single block: c = i + n j (i along x, j along y); internal faces are
+numbered by owner cell, the x-neighbour before the y-neighbour (checked against phi's length).
+"""
+import re
+from pathlib import Path
+
+import numpy as np
+
+from .foamcase import readField
+from .local import splitE
+from .params import Parameters
+from .pressure import solvePiReduced
+from .tensors import ddot
+
+DEPTH = 0.1           # the cavity's blockMeshDict: one cell 0.1 deep
+LID = 0.1             # lid speed scale: u = 16 LID x^2 (1 - x)^2
+
+
+def params(case):
+    """The model's coefficients of a case (constant/turbulenceProperties, shearThickeningCoeffs;
+    nu and PiStar are 1 in the cavity, the reduced units the reference works in)."""
+    text = (Path(case) / "constant" / "turbulenceProperties").read_text()
+    num = {k: float(v) for k, v in re.findall(r"^\s*(\w+)\s+([-+0-9.eE]+);", text, flags=re.M)}
+    keys = ("phi", "alpha", "chi0", "beta", "xiJ1", "xiJ2", "PiStar", "gammaXi", "ell")
+    return Parameters(**{k: num[k] for k in keys})
+
+
+def _grid(a, n):
+    return a.reshape(n, n, *a.shape[1:])    # [j, i, ...]
+
+
+def state(case, time):
+    """Fields at a written time as [j, i] grids: U (n, n, 3), L = dU_i/dx_j (n, n, 3, 3) as the
+    library forms it (Gauss gradient of the face velocity: linear interpolation, its normal part
+    from phi; walls: the wall velocity), nn as A (n, n, 3, 3), xi, Pi, f, phi on x and y faces."""
+    d = Path(case) / str(time)
+    U = readField(d / "U")
+    N = U.shape[0]
+    n = int(round(np.sqrt(N)))
+    h = 1.0 / n
+    U = _grid(U, n)
+    phi = readField(d / "phi")
+    if phi.size != 2 * n * (n - 1):
+        raise ValueError(f"{case}: {phi.size} internal faces, not a single-block {n} x {n} mesh")
+    # internal faces by owner c = i + n j: (c, c+1) if i < n-1, then (c, c+n) if j < n-1
+    ii, jj = np.meshgrid(np.arange(n), np.arange(n))           # [j, i]
+    hasX, hasY = (ii < n - 1).ravel(), (jj < n - 1).ravel()
+    slots = hasX.astype(int) + hasY.astype(int)
+    start = np.concatenate([[0], np.cumsum(slots)[:-1]])
+    phiX = phi[start[hasX]].reshape(n, n - 1)                  # face (i+1/2, j)
+    phiY = phi[(start + hasX)[hasY]].reshape(n - 1, n)         # face (i, j+1/2)
+    # face velocities: interior linear (uniform mesh: the mean), normal part from phi
+    Ux = 0.5 * (U[:, 1:] + U[:, :-1])
+    Ux[..., 0] = phiX / (h * DEPTH)
+    Uy = 0.5 * (U[1:] + U[:-1])
+    Uy[..., 1] = phiY / (h * DEPTH)
+    x = (np.arange(n) + 0.5) * h
+    lid = np.zeros((n, 3))
+    lid[:, 0] = 16 * LID * x ** 2 * (1 - x) ** 2
+    zero = np.zeros((n, 1, 3))
+    east = np.concatenate([Ux, zero], axis=1)
+    west = np.concatenate([zero, Ux], axis=1)
+    north = np.concatenate([Uy, lid[None]], axis=0)
+    south = np.concatenate([zero.transpose(1, 0, 2), Uy], axis=0)
+    L = np.zeros((n, n, 3, 3))
+    L[..., :, 0] = (east - west) / h       # dU_i/dx
+    L[..., :, 1] = (north - south) / h     # dU_i/dy
+    nn = _grid(readField(d / "nn"), n)
+    A = nn[..., [0, 1, 2, 1, 3, 4, 2, 4, 5]].reshape(n, n, 3, 3)
+    return {"case": Path(case), "n": n, "h": h, "x": x, "U": U, "L": L, "A": A, "xi": _grid(readField(d / "xi"), n),
+            "Pi": _grid(readField(d / "Pi"), n), "f": _grid(readField(d / "f"), n),
+            "phiX": phiX, "phiY": phiY}
+
+
+def reduced(s, p):
+    """The pressure equation's coefficients per cell, u = Pi/PiStar = ul + bb chi(xi, xiJ(f(u)))
+    (pressure.solvePi with the state's xi): ul, bb, xi as flat arrays."""
+    E = 0.5 * (s["L"] + np.swapaxes(s["L"], -1, -2))
+    Ec, _ = splitE(E)
+    A = s["A"]
+    ul = -(p.etaS / 3.0) * p.alpha * ddot(A, E) / p.PiStar
+    bb = (p.etaS / 3.0) * (-ddot(A, Ec)) / p.PiStar
+    return ul.ravel(), bb.ravel(), s["xi"].ravel()
+
+
+def roots(s, p=None):
+    """Every root Pi of every cell's pressure equation (the reference's scan of the whole range):
+    (roots (N, K) ascending, NaN-padded; counts (N,)), cells c = i + n j."""
+    p = p or params(s["case"])
+    r, counts = solvePiReduced(*reduced(s, p), p)
+    return r * p.PiStar, counts
+
+
+def gain(s, p=None, rel=1e-4):
+    """d ln Pi / d ln |Ec| per cell at fixed nn and xi (the contact term scaled by 1 -+ rel, the
+    root nearest the written Pi followed): about 1 for a plain response, large near a fold of
+    the pressure equation, where a small change of the rate moves Pi (and f) by much."""
+    p = p or params(s["case"])
+    ul, bb, xi = reduced(s, p)
+    out = []
+    for k in (1 - rel, 1 + rel):
+        r, _ = solvePiReduced(ul, bb * k, xi, p)
+        d = np.abs(np.arcsinh(r) - np.arcsinh(s["Pi"].ravel()[:, None] / p.PiStar))
+        out.append(np.take_along_axis(r, np.argmin(np.where(np.isnan(d), np.inf, d), axis=1)[:, None], 1)[:, 0])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (np.log(np.abs(out[1])) - np.log(np.abs(out[0]))) / (np.log1p(rel) - np.log1p(-rel))
+
+
+def jumps(q):
+    """Jumps of a cell field (n, n) across the internal faces: (dx (n, n-1), dy (n-1, n))."""
+    return np.diff(q, axis=1), np.diff(q, axis=0)
+
+
+def shearRate(s):
+    """E_xy = (du/dy + dv/dx)/2 per cell: where it changes sign, the compressive axis of E turns
+    by 90 degrees (the interior is shear dominated), so the fabric there reverses."""
+    return 0.5 * (s["L"][..., 0, 1] + s["L"][..., 1, 0])
+
+
+def nearReversal(s, width=2):
+    """Cells within `width` cells of a face across which E_xy changes sign ((n, n) bool), and the
+    same for the faces (dx, dy): a face is there if one of its cells is."""
+    e = shearRate(s)
+    dx, dy = jumps(np.sign(e))
+    m = np.zeros(e.shape, bool)
+    m[:, 1:] |= dx != 0
+    m[:, :-1] |= dx != 0
+    m[1:] |= dy != 0
+    m[:-1] |= dy != 0
+    for _ in range(width - 1):
+        g = m.copy()
+        g[:, 1:] |= m[:, :-1]
+        g[:, :-1] |= m[:, 1:]
+        g[1:] |= m[:-1]
+        g[:-1] |= m[1:]
+        m = g
+    return m, (m[:, 1:] | m[:, :-1], m[1:] | m[:-1])
+
+
+def faceMasks(s, faces, wall=2):
+    """The faces marked (dx, dy masks) and the others away from the walls (both cells at least
+    `wall` cells from every wall: the lid's corners, where the lid meets the side walls, are not
+    the interior's resolution): ((there x, there y), (elsewhere x, elsewhere y))."""
+    k = np.arange(s["n"])
+    inner = (k >= wall) & (k < s["n"] - wall)
+    ix = inner[:, None] & inner[None, :-1] & inner[None, 1:]     # x faces: rows j, cells i, i+1
+    iy = inner[:-1, None] & inner[1:, None] & inner[None, :]
+    return faces, (~faces[0] & ix, ~faces[1] & iy)
+
+
+def faceJumps(s, q, faces, above=None):
+    """Largest |jump| of the cell field q across the faces marked and across the interior's
+    others (faceMasks), or with `above` how many jumps exceed it: (there, elsewhere)."""
+    d = [np.abs(x) for x in jumps(q)]
+    out = []
+    for m in faceMasks(s, faces):
+        v = np.concatenate([d[0][m[0]], d[1][m[1]]])
+        out.append(int(np.sum(v > above)) if above is not None else (v.max() if v.size else 0.0))
+    return tuple(out)
