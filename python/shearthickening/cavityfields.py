@@ -146,23 +146,60 @@ def nearReversal(s, width=2):
     return m, (m[:, 1:] | m[:, :-1], m[1:] | m[:-1])
 
 
-def faceMasks(s, faces, wall=2):
+def faceMasks(s, faces, region=None, wall=2):
     """The faces marked (dx, dy masks) and the others away from the walls (both cells at least
     `wall` cells from every wall: the lid's corners, where the lid meets the side walls, are not
-    the interior's resolution): ((there x, there y), (elsewhere x, elsewhere y))."""
+    the interior's resolution), both with their two cells in `region` (an (n, n) cell mask; None:
+    all): ((there x, there y), (elsewhere x, elsewhere y))."""
     k = np.arange(s["n"])
     inner = (k >= wall) & (k < s["n"] - wall)
-    ix = inner[:, None] & inner[None, :-1] & inner[None, 1:]     # x faces: rows j, cells i, i+1
-    iy = inner[:-1, None] & inner[1:, None] & inner[None, :]
-    return faces, (~faces[0] & ix, ~faces[1] & iy)
+    c = (inner[:, None] & inner[None, :]) & (True if region is None else region)
+    ix, iy = c[:, 1:] & c[:, :-1], c[1:] & c[:-1]
+    return (faces[0] & ix, faces[1] & iy), (~faces[0] & ix, ~faces[1] & iy)
 
 
-def faceJumps(s, q, faces, above=None):
-    """Largest |jump| of the cell field q across the faces marked and across the interior's
-    others (faceMasks), or with `above` how many jumps exceed it: (there, elsewhere)."""
+def faceJumps(s, q, faces, region=None):
+    """Largest |jump| of the cell field q across the faces marked and across the others
+    (faceMasks, in region): (there, elsewhere)."""
     d = [np.abs(x) for x in jumps(q)]
     out = []
-    for m in faceMasks(s, faces):
+    for m in faceMasks(s, faces, region):
         v = np.concatenate([d[0][m[0]], d[1][m[1]]])
-        out.append(int(np.sum(v > above)) if above is not None else (v.max() if v.size else 0.0))
+        out.append(v.max() if v.size else 0.0)
     return tuple(out)
+
+
+def strainZeros(s):
+    """Points where the strain rate vanishes (E_xx = E_xy = 0; in 2D incompressible flow E_yy =
+    -E_xx): there the principal axes of E, which the fabric follows, turn by 180 degrees around
+    the point, and f drops to 0 around it. Each square of four neighbouring cell centres where
+    both components change sign gets the zero of the plane fitted to them (least squares):
+    rows (x, y, distance to the nearest cell centre in cells): how the cells sample the
+    cone-shaped rate there (0: a cell centre on the zero, 0.71 at a cell corner)."""
+    E = 0.5 * (s["L"] + np.swapaxes(s["L"], -1, -2))
+    q = np.stack([E[..., 0, 0], E[..., 0, 1]], axis=-1)          # (n, n, 2)
+    h, x = s["h"], s["x"]
+    out = []
+    for j in range(s["n"] - 1):
+        for i in range(s["n"] - 1):
+            b = q[j:j + 2, i:i + 2].reshape(4, 2)
+            if np.all(b[:, 0] > 0) or np.all(b[:, 0] < 0) or np.all(b[:, 1] > 0) or np.all(b[:, 1] < 0):
+                continue
+            X = np.array([[1, 0, 0], [1, 1, 0], [1, 0, 1], [1, 1, 1]], float)   # (1, di, dj)
+            c = np.linalg.lstsq(X, b, rcond=None)[0]                             # (3, 2)
+            G = c[1:].T                                                           # d(Exx, Exy)/d(i, j)
+            if abs(np.linalg.det(G)) < 1e-300:
+                continue
+            d = np.linalg.solve(G, -c[0])
+            if not np.all((d >= -0.5) & (d <= 1.5)):   # the plane's zero within half a cell of the square
+                continue
+            jj, ii = j + int(round(d[1])), i + int(round(d[0]))
+            if 0 <= jj < s["n"] and 0 <= ii < s["n"]:
+                out.append((x[i] + d[0] * h, x[j] + d[1] * h, np.hypot(*(d - np.round(d))),
+                            np.abs(d - 0.5).max()))
+    out = sorted(out, key=lambda r: r[3])   # the most central square first; one zero per cell
+    keep = []
+    for r in out:
+        if all(np.hypot(r[0] - k[0], r[1] - k[1]) > 1.5 * h for k in keep):
+            keep.append(r)
+    return np.array([k[:3] for k in keep]).reshape(-1, 3)

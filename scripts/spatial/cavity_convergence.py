@@ -191,14 +191,17 @@ def steadyTable(ns, end):
 def fields(ns, time=None):
     """The steady fields of each mesh's steady run (its last write, or t = time), cell by cell:
     roots of the pressure equation (the reference's scan; the written Pi must be one of them),
-    the response d ln Pi / d ln |Ec| at fixed nn and xi (large near a fold), and the largest jumps
-    between neighbouring cells, within 2 cells of a sign change of the shear rate E_xy (where the
-    fabric reverses) and elsewhere: a field resolved on the mesh has jumps that shrink like 1/n."""
+    the response d ln Pi / d ln |Ec| at fixed nn and xi (large near a fold), the strain-free
+    point of the primary vortex (E = 0, where the axes of E and the fabric turn) with the
+    unthickened hole around it, and the largest jumps between neighbouring cells in the upper half
+    (the primary vortex), within 2 cells of a sign change of the shear rate E_xy and elsewhere (2
+    cells off the walls): a field resolved on the mesh has jumps that shrink like 1/n; in the lower
+    half, the edges of the corner eddies (the strain also vanishes where the wall shear changes sign)."""
     from shearthickening import cavityfields as cf
     lines = ["| cells | t | cells with 1 root (other) | written Pi against the nearest root | largest "
-             "d ln Pi / d ln abs(Ec) | cells near a sign change of E_xy | largest jump across a face, there / "
-             "elsewhere: f | nn_xy | E_xy | xi | faces with a jump of f > 0.3, there / elsewhere |",
-             "|---" * 11 + "|"]
+             "d ln Pi / d ln abs(Ec) | strain-free point (x, y), to the nearest cell centre [cells] | within 0.1 "
+             "of it: smallest f, area with f < 0.5 | upper half, largest jump across a face within 2 cells of "
+             "E_xy = 0 / elsewhere: f | nn_xy | E_xy | xi | lower half: largest jump of f |", "|---" * 11 + "|"]
     for n in ns:
         case = OUT / "runs" / steadyName(n)
         T = f"{time:g}" if time else max((d.name for d in case.iterdir() if re.fullmatch(r"[0-9.]+", d.name)
@@ -208,13 +211,74 @@ def fields(ns, time=None):
         r, counts = cf.roots(s, p)
         Pi = s["Pi"].ravel()
         near = np.nanmin(np.abs(r - Pi[:, None]), axis=1) / np.maximum(np.abs(Pi), 1e-300)
-        cells, faces = cf.nearReversal(s)
-        jump = [cf.faceJumps(s, q, faces) for q in (s["f"], s["A"][..., 0, 1], cf.shearRate(s), s["xi"])]
-        at, off = cf.faceJumps(s, s["f"], faces, above=0.3)
+        z = cf.strainZeros(s)
+        z = z[np.argmax(z[:, 1])] if z.size else np.full(3, np.nan)   # the primary vortex's: the highest
+        X, Y = np.meshgrid(s["x"], s["x"])
+        around = np.hypot(X - z[0], Y - z[1]) < 0.1
+        f = s["f"]
+        _, faces = cf.nearReversal(s)
+        upper = np.broadcast_to((s["x"] > 0.5)[:, None], f.shape)   # the primary vortex; below: corner eddies
+        jump = [cf.faceJumps(s, q, faces, upper) for q in (f, s["A"][..., 0, 1], cf.shearRate(s), s["xi"])]
+        low = max(np.abs(d)[m].max() for d, m in zip(cf.jumps(f), (upper[:, 1:] == 0, upper[1:] == 0)))
         lines.append(f"| {n} x {n} | {T} | {int(np.sum(counts == 1))} ({int(np.sum(counts != 1))}) | "
-                     f"{np.nanmax(near):.1e} | {np.nanmax(cf.gain(s, p)):.3g} | {int(cells.sum())} | " +
-                     " | ".join(f"{a:.3g} / {b:.3g}" for a, b in jump) + f" | {at} / {off} |")
+                     f"{np.nanmax(near):.1e} | {np.nanmax(cf.gain(s, p)):.3g} | ({z[0]:.4f}, {z[1]:.4f}), {z[2]:.2f} | "
+                     f"{f[around].min():.3g}, {np.sum(around & (f < 0.5)) * s['h'] ** 2:.2e} | " +
+                     " | ".join(f"{a:.3g} / {b:.3g}" for a, b in jump) + f" | {low:.3g} |")
     md("fields", lines)
+
+
+def sampling(ns, end):
+    """Steady lid force on consecutive meshes (e.g. 20 to 30 cells, each run from rest to t = end)
+    against what the cells make of the steady state's features: the unthickened area (f < 0.5:
+    the corner eddies below y = 0.5, the hole around the primary vortex's strain-free point
+    above), that point's distance to the nearest cell centre (cavityfields.strainZeros), and
+    the contact stiffness chi along the lid (its first row of cells, mean), which the lid force
+    follows; the residual of Fx from the least-squares fit Q + C n^-2 (the scheme's order) over
+    these meshes and its correlation with each; a figure."""
+    from shearthickening import cavityfields as cf
+    p = None
+    rows = []
+    for n in ns:
+        case = OUT / "runs" / steadyName(n)
+        t, fx = endOf(case, end)
+        s = cf.state(case, f"{t[-1]:g}")
+        p = p or cf.params(case)
+        z = cf.strainZeros(s)
+        z = z[np.argmax(z[:, 1])]
+        low = np.broadcast_to((s["x"] < 0.5)[:, None], s["f"].shape)
+        area = [np.sum((s["f"] < 0.5) & m) * s["h"] ** 2 for m in (low, ~low)]
+        xiJ = p.xiJ1 - s["f"][-1] * (p.xiJ1 - p.xiJ2)
+        chi = np.mean(p.chi0 / (1 - s["xi"][-1] / xiJ) ** 2)
+        rows.append((n, settling(t, fx)[1], settling(t, fx)[0], *area, z[2], chi))
+    r = np.array(rows)
+    n, q = r[:, 0], r[:, 1]
+    M = np.stack([np.ones_like(n), n ** -2.0], axis=1)
+    coef = np.linalg.lstsq(M, q, rcond=None)[0]
+    res = (q - M @ coef) / abs(coef[0])
+    lines = ["| cells | steady estimate of Fx (Aitken, 50 apart) | change over the last 50 | difference from the "
+             "previous mesh | residual from Q + C n^-2 (relative) | area with f < 0.5, lower half (corner eddies) | "
+             "upper half (hole) | strain-free point to the nearest cell centre [cells] | chi along the lid (mean "
+             "of the first row) |", "|---" * 9 + "|"]
+    for k, (m, a, drift, aLow, aUp, d, chi) in enumerate(rows):
+        lines.append(f"| {m:.0f} x {m:.0f} | {a:.6g} | {drift:.1e} | {'' if k == 0 else f'{a - rows[k - 1][1]:+.4g}'} | "
+                     f"{res[k]:+.1e} | {aLow:.4f} | {aUp:.4f} | {d:.2f} | {chi:.4g} |")
+    corr = {name: np.corrcoef(res, r[:, c])[0, 1] for name, c in
+            (("the lower half's unthickened area", 3), ("the hole's", 4), ("the distance", 5), ("chi along the lid", 6))}
+    lines.append(f"\nfit: Q = {coef[0]:.6g}, C = {coef[1]:.4g}; residuals {np.std(res):.1e} (rms, relative); "
+                 "correlation of the residual with " + ", ".join(f"{k} {v:+.2f}" for k, v in corr.items()))
+    md("sampling", lines)
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
+    ax[0].plot(n, q, "o-", label="steady lid force")
+    nf = np.linspace(n.min(), n.max(), 100)
+    ax[0].plot(nf, coef[0] + coef[1] * nf ** -2, "--", label="Q + C n^-2 (least squares)")
+    ax[0].set(xlabel="cells n", ylabel="Fx", title="regularised cavity, steady, deltaT 0.5")
+    ax[0].legend(fontsize=7)
+    ax[1].plot(r[:, 3], res, "o")
+    for m, x, y in zip(n, r[:, 3], res):
+        ax[1].annotate(f"{m:.0f}", (x, y), fontsize=7)
+    ax[1].set(xlabel="area with f < 0.5 in the lower half (corner eddies)", ylabel="residual of Fx (relative)")
+    fig.tight_layout()
+    fig.savefig(OUT / "sampling.png", dpi=120)
 
 
 def mapped(pairs, end):
@@ -456,5 +520,6 @@ if __name__ == "__main__":
          "steady": lambda: (steadyRuns(ns, steadyEnd, dts), steadyTable(ns, steadyEnd)),
          "steadytable": lambda: steadyTable(ns, steadyEnd if opt["--end"] else np.inf),   # all of each run
          "mapped": lambda: mapped([tuple(map(int, m.split(":"))) for m in opt["--map"]], steadyEnd),
+         "sampling": lambda: sampling(ns, steadyEnd),
          "fields": lambda: fields(ns, float(opt["--end"][0]) if opt["--end"] else None),
          "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()
