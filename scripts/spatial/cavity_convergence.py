@@ -3,7 +3,8 @@ of the regularised model's lid force, its time-step dependence, 2 ranks
 against serial, and the published model on the same meshes.
 
     .venv/bin/python scripts/spatial/cavity_convergence.py [pu] [mesh] [table] [steady] [dt] [parallel]
-                          [published] [render] [--n 20 40 80] [--end 20] [--dt 0.5]
+                          [published] [render] [fields] [sampling] [mapped] [--n 20 40 80] [--end 20] [--dt 0.5]
+                          [--map 20:24]
                           [--schemes linearUpwind vanAlbada limitedLinear upwind quadraticWall] [--reuse]
 
 mesh       the tutorial at fixed ell and deltaT on n x n cells (default 20, 40, 80) to t = end
@@ -32,6 +33,13 @@ published  the published model (cases/cavity with the regularised lid and the
            when the ill-posedness diagnostic fires, when |U| passes 10 lid speeds,
            how the run ends
 render     pictures of the finest regularised run at t = end and of the published one (pyvista)
+fields     the steady runs' last written fields (or t = --end) cell by cell: roots of the pressure
+           equation, the strain-free point of the primary vortex and the jumps of f, nn, E, xi between
+           neighbouring cells (python/shearthickening/cavityfields.py)
+sampling   the steady runs of consecutive meshes (--n 20 21 ... 30, to t = --end): the lid force's
+           residual from Q + C n^-2 against the unthickened areas and chi along the lid
+mapped     mesh b started from mesh a's steady state (--map a:b ..., mapFields), to t = --end (default
+           400), against b from rest
 Output: output/spatial/cavity/ (CSV, PNG, a markdown table per study).
 """
 import re
@@ -191,7 +199,8 @@ def steadyTable(ns, end):
 def fields(ns, time=None):
     """The steady fields of each mesh's steady run (its last write, or t = time), cell by cell:
     roots of the pressure equation (the reference's scan; the written Pi must be one of them),
-    the response d ln Pi / d ln |Ec| at fixed nn and xi (large near a fold), the strain-free
+    the response d ln Pi / d ln |Ec| at fixed nn and xi (large near a fold; where f > 0.01: where
+    f = 0, in the corner eddies, Pi can be near 0 and its log-derivative large), the strain-free
     point of the primary vortex (E = 0, where the axes of E and the fabric turn) with the
     unthickened hole around it, and the largest jumps between neighbouring cells in the upper half
     (the primary vortex), within 2 cells of a sign change of the shear rate E_xy and elsewhere (2
@@ -199,7 +208,7 @@ def fields(ns, time=None):
     half, the edges of the corner eddies (the strain also vanishes where the wall shear changes sign)."""
     from shearthickening import cavityfields as cf
     lines = ["| cells | t | cells with 1 root (other) | written Pi against the nearest root | largest "
-             "d ln Pi / d ln abs(Ec) | strain-free point (x, y), to the nearest cell centre [cells] | within 0.1 "
+             "d ln Pi / d ln abs(Ec) where f > 0.01 | strain-free point (x, y), to the nearest cell centre [cells] | within 0.1 "
              "of it: smallest f, area with f < 0.5 | upper half, largest jump across a face within 2 cells of "
              "E_xy = 0 / elsewhere: f | nn_xy | E_xy | xi | lower half: largest jump of f |", "|---" * 11 + "|"]
     for n in ns:
@@ -221,7 +230,7 @@ def fields(ns, time=None):
         jump = [cf.faceJumps(s, q, faces, upper) for q in (f, s["A"][..., 0, 1], cf.shearRate(s), s["xi"])]
         low = max(np.abs(d)[m].max() for d, m in zip(cf.jumps(f), (upper[:, 1:] == 0, upper[1:] == 0)))
         lines.append(f"| {n} x {n} | {T} | {int(np.sum(counts == 1))} ({int(np.sum(counts != 1))}) | "
-                     f"{np.nanmax(near):.1e} | {np.nanmax(cf.gain(s, p)):.3g} | ({z[0]:.4f}, {z[1]:.4f}), {z[2]:.2f} | "
+                     f"{np.nanmax(near):.1e} | {np.nanmax(cf.gain(s, p)[f.ravel() > 0.01]):.3g} | ({z[0]:.4f}, {z[1]:.4f}), {z[2]:.2f} | "
                      f"{f[around].min():.3g}, {np.sum(around & (f < 0.5)) * s['h'] ** 2:.2e} | " +
                      " | ".join(f"{a:.3g} / {b:.3g}" for a, b in jump) + f" | {low:.3g} |")
     md("fields", lines)
@@ -273,10 +282,11 @@ def sampling(ns, end):
     ax[0].plot(nf, coef[0] + coef[1] * nf ** -2, "--", label="Q + C n^-2 (least squares)")
     ax[0].set(xlabel="cells n", ylabel="Fx", title="regularised cavity, steady, deltaT 0.5")
     ax[0].legend(fontsize=7)
-    ax[1].plot(r[:, 3], res, "o")
-    for m, x, y in zip(n, r[:, 3], res):
+    ax[1].plot(r[:, 4], res, "o")
+    for m, x, y in zip(n, r[:, 4], res):
         ax[1].annotate(f"{m:.0f}", (x, y), fontsize=7)
-    ax[1].set(xlabel="area with f < 0.5 in the lower half (corner eddies)", ylabel="residual of Fx (relative)")
+    ax[1].set(xlabel="area with f < 0.5 in the upper half (the hole at the strain-free point)",
+              ylabel="residual of Fx (relative)")
     fig.tight_layout()
     fig.savefig(OUT / "sampling.png", dpi=120)
 
