@@ -18,6 +18,7 @@
 #include "wordRes.H"
 #include "gaussGrad.H"
 #include "coeffReader.H"
+#include "functionObject.H"
 
 #include "shearThickeningCoeffs.C"
 #include "shearThickeningInitial.C"
@@ -243,6 +244,15 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             Info<< "    shearThickening: wallGradient quadratic on "
                 << walls << endl;
         }
+    }
+
+    // A solver's -postProcess (OpenFOAM's postProcess.H) builds the model at
+    // each selected time and runs the function objects without calling
+    // validate(): evaluate the read state's stress here as validate() does,
+    // so that wallShearStress and forces see the particle stress of the run
+    if (functionObject::postProcess)
+    {
+        shearThickening<BasicTurbulenceModel>::validate();
     }
 }
 
