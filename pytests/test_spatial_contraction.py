@@ -3,8 +3,9 @@ the narrow part, with the tutorial's fixedMean end pressures, on the coarse
 mesh of 4 cells across (144 cells).
 
 Measured by scripts/spatial/contraction_study.py (README, Planar
-contraction): the regularised flow rate converges monotonically over 12 to
-27 cells across (observed order 5.6), the published model is ill-posed in
+contraction): the regularised flow rate rises monotonically over 12 to 27
+cells across (observed order 5.6; 36 cells 4e-4 lower: not yet
+asymptotic), the published model is ill-posed in
 about half the cells and never settles, the Newtonian twin converges at
 second order.  Here: the regularised run settles with the diagnostic silent
 and independent of deltaT, 2 ranks equal serial (also with the uniform end
