@@ -291,6 +291,67 @@ def sampling(ns, end):
     fig.savefig(OUT / "sampling.png", dpi=120)
 
 
+# the box around the primary vortex's strain-free point (0.44 to 0.48, 0.75 to 0.77 on 20 to 67 cells) and
+# the hole along E_xy = 0 next to it, refined by 2 per level in x and y (refineMesh: split hexes)
+HOLE_BOX = ((0.30, 0.66, -1.0), (0.62, 0.86, 1.0))
+REFINE_MESH_DICT = """FoamFile { version 2.0; format ascii; class dictionary; object refineMeshDict; }
+set hole;
+coordinateSystem global;
+globalCoeffs { tan1 (1 0 0); tan2 (0 1 0); }
+directions (tan1 tan2);
+useHexTopology yes;
+geometricCut no;
+writeMesh no;
+"""
+
+
+def refinedName(n, levels):
+    return f"refined{n}_l{levels}"
+
+
+def refined(ns, end, levels=2):
+    """The tutorial on n x n cells with the box around the strain-free point (HOLE_BOX) refined
+    `levels` times (cell size h / 2^levels there, hanging faces at its edge), from rest to t = end
+    (continued if shorter): if the lid force's irregular part is the hole's sampling, it shrinks
+    against the uniform meshes' (sampling); the same table and fit."""
+    for n in ns:
+        case = OUT / "runs" / refinedName(n, levels)
+        if not planar.finished(case, 1e-9):
+            planar.copy("cavityRegularised", case, n=n, endTime=end, writeInterval=round(20 / TUTORIAL_DT))
+            (case / "system" / "refineMeshDict").write_text(REFINE_MESH_DICT)
+            (lo, hi) = HOLE_BOX
+            foamcaseRun("blockMesh > log.blockMesh 2>&1", case)
+            for k in range(levels):
+                (case / "system" / "topoSetDict").write_text(
+                    "FoamFile { version 2.0; format ascii; class dictionary; object topoSetDict; }\n"
+                    f"actions ( {{ name hole; type cellSet; action new; source boxToCell; box "
+                    f"({lo[0]} {lo[1]} {lo[2]}) ({hi[0]} {hi[1]} {hi[2]}); }} );\n")
+                foamcaseRun(f"topoSet > log.topoSet{k} 2>&1 && refineMesh -overwrite > log.refineMesh{k} 2>&1", case)
+            foamcaseRun("nice -n 10 pimpleFoam > log.pimpleFoam 2>&1", case, check=False, timeout=36000)
+        elif not planar.finished(case, end):
+            planar.resume(case, end, timeout=36000)
+    lines = ["| cells | uniform mesh: steady lid force | refined around the hole | apart (relative) | cells of the refined mesh |",
+             "|---|---|---|---|---|"]
+    q, qu = [], []
+    for n in ns:
+        a = settling(*endOf(OUT / "runs" / refinedName(n, levels), end))[1]
+        u = OUT / "runs" / steadyName(n)
+        b = settling(*endOf(u, end))[1] if planar.finished(u, 1e-9) else float("nan")
+        q.append(a)
+        qu.append(b)
+        owner = (OUT / "runs" / refinedName(n, levels) / "constant" / "polyMesh" / "owner").read_text()
+        cells = int(re.search(r"nCells:\s*(\d+)", owner).group(1))
+        lines.append(f"| {n} x {n} | {b:.6g} | {a:.6g} | {(a - b) / abs(b):+.1e} | {cells} |")
+    nn = np.array(ns, float)
+    M = np.stack([np.ones_like(nn), nn ** -2.0], axis=1)
+    for name, v in (("uniform", np.array(qu)), (f"refined {levels} levels", np.array(q))):
+        if np.all(np.isfinite(v)) and len(v) > 2:
+            c = np.linalg.lstsq(M, v, rcond=None)[0]
+            lines.append(f"\n{name}: fit Q + C n^-2: Q = {c[0]:.6g}, C = {c[1]:.4g}, residuals "
+                         f"{np.std(v - M @ c) / abs(c[0]):.1e} rms (relative)")
+    md(f"refined_l{levels}", lines)
+
+
 def mapped(pairs, end):
     """Mesh b started from mesh a's steady state (mapFields -consistent from a's last write: U, p,
     nn, xi and Pi, whose old value picks the branch; the last step's restart state Pi_0 and dnnds
@@ -531,5 +592,6 @@ if __name__ == "__main__":
          "steadytable": lambda: steadyTable(ns, steadyEnd if opt["--end"] else np.inf),   # all of each run
          "mapped": lambda: mapped([tuple(map(int, m.split(":"))) for m in opt["--map"]], steadyEnd),
          "sampling": lambda: sampling(ns, steadyEnd),
+         "refined": lambda: refined(ns, steadyEnd),
          "fields": lambda: fields(ns, float(opt["--end"][0]) if opt["--end"] else None),
          "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()
