@@ -4,7 +4,7 @@ against serial, and the published model on the same meshes.
 
     .venv/bin/python scripts/spatial/cavity_convergence.py [pu] [mesh] [table] [steady] [dt] [parallel]
                           [published] [render] [fields] [sampling] [mapped] [--n 20 40 80] [--end 20] [--dt 0.5]
-                          [--map 20:24]
+                          [--map 20:24] [refined] [--levels 2 1]
                           [--schemes linearUpwind vanAlbada limitedLinear upwind quadraticWall] [--reuse]
 
 mesh       the tutorial at fixed ell and deltaT on n x n cells (default 20, 40, 80) to t = end
@@ -38,6 +38,9 @@ fields     the steady runs' last written fields (or t = --end) cell by cell: roo
            neighbouring cells (python/shearthickening/cavityfields.py)
 sampling   the steady runs of consecutive meshes (--n 20 21 ... 30, to t = --end): the lid force's
            residual from Q + C n^-2 against the unthickened areas and chi along the lid
+refined    the tutorial with the box around the strain-free point refined --levels times (default 2;
+           a second number: the bottom corners too, that many times), from rest to t = --end, against
+           the uniform mesh (--n 20 21 ... 30)
 mapped     mesh b started from mesh a's steady state (--map a:b ..., mapFields), to t = --end (default
            400), against b from rest
 Output: output/spatial/cavity/ (CSV, PNG, a markdown table per study).
@@ -294,6 +297,9 @@ def sampling(ns, end):
 # the box around the primary vortex's strain-free point (0.44 to 0.48, 0.75 to 0.77 on 20 to 67 cells) and
 # the hole along E_xy = 0 next to it, refined by 2 per level in x and y (refineMesh: split hexes)
 HOLE_BOX = ((0.30, 0.66, -1.0), (0.62, 0.86, 1.0))
+# the bottom corners: the fronts of f between the corner eddies and the primary vortex, from the
+# eddies' separation points on the bottom wall (x about 0.22 and 0.79) to the side walls (y about 0.25)
+CORNER_BOXES = (((0.0, 0.0, -1.0), (0.36, 0.36, 1.0)), ((0.64, 0.0, -1.0), (1.0, 0.36, 1.0)))
 REFINE_MESH_DICT = """FoamFile { version 2.0; format ascii; class dictionary; object refineMeshDict; }
 set hole;
 coordinateSystem global;
@@ -305,27 +311,29 @@ writeMesh no;
 """
 
 
-def refinedName(n, levels):
-    return f"refined{n}_l{levels}"
+def refinedName(n, levels, corners=0):
+    return f"refined{n}_l{levels}" + (f"_c{corners}" if corners else "")
 
 
-def refined(ns, end, levels=2):
+def refined(ns, end, levels=2, corners=0):
     """The tutorial on n x n cells with the box around the strain-free point (HOLE_BOX) refined
     `levels` times (cell size h / 2^levels there, hanging faces at its edge), from rest to t = end
     (continued if shorter): if the lid force's irregular part is the hole's sampling, it shrinks
-    against the uniform meshes' (sampling); the same table and fit."""
+    against the uniform meshes' (sampling); the same table and fit. corners: the bottom corners
+    (CORNER_BOXES) refined that many times as well."""
     for n in ns:
-        case = OUT / "runs" / refinedName(n, levels)
+        case = OUT / "runs" / refinedName(n, levels, corners)
         if not planar.finished(case, 1e-9):
             planar.copy("cavityRegularised", case, n=n, endTime=end, writeInterval=round(20 / TUTORIAL_DT))
             (case / "system" / "refineMeshDict").write_text(REFINE_MESH_DICT)
-            (lo, hi) = HOLE_BOX
             foamcaseRun("blockMesh > log.blockMesh 2>&1", case)
-            for k in range(levels):
+            for k in range(max(levels, corners)):
+                boxes = ([HOLE_BOX] if k < levels else []) + (list(CORNER_BOXES) if k < corners else [])
                 (case / "system" / "topoSetDict").write_text(
                     "FoamFile { version 2.0; format ascii; class dictionary; object topoSetDict; }\n"
-                    f"actions ( {{ name hole; type cellSet; action new; source boxToCell; box "
-                    f"({lo[0]} {lo[1]} {lo[2]}) ({hi[0]} {hi[1]} {hi[2]}); }} );\n")
+                    "actions ( { name hole; type cellSet; action new; source boxToCell; boxes ("
+                    + " ".join(f"({lo[0]} {lo[1]} {lo[2]}) ({hi[0]} {hi[1]} {hi[2]})" for lo, hi in boxes)
+                    + "); } );\n")
                 foamcaseRun(f"topoSet > log.topoSet{k} 2>&1 && refineMesh -overwrite > log.refineMesh{k} 2>&1", case)
             foamcaseRun("nice -n 10 pimpleFoam > log.pimpleFoam 2>&1", case, check=False, timeout=36000)
         elif not planar.finished(case, end):
@@ -334,12 +342,12 @@ def refined(ns, end, levels=2):
              "|---|---|---|---|---|"]
     q, qu = [], []
     for n in ns:
-        a = settling(*endOf(OUT / "runs" / refinedName(n, levels), end))[1]
+        a = settling(*endOf(OUT / "runs" / refinedName(n, levels, corners), end))[1]
         u = OUT / "runs" / steadyName(n)
         b = settling(*endOf(u, end))[1] if planar.finished(u, 1e-9) else float("nan")
         q.append(a)
         qu.append(b)
-        owner = (OUT / "runs" / refinedName(n, levels) / "constant" / "polyMesh" / "owner").read_text()
+        owner = (OUT / "runs" / refinedName(n, levels, corners) / "constant" / "polyMesh" / "owner").read_text()
         cells = int(re.search(r"nCells:\s*(\d+)", owner).group(1))
         lines.append(f"| {n} x {n} | {b:.6g} | {a:.6g} | {(a - b) / abs(b):+.1e} | {cells} |")
     nn = np.array(ns, float)
@@ -349,7 +357,12 @@ def refined(ns, end, levels=2):
             c = np.linalg.lstsq(M, v, rcond=None)[0]
             lines.append(f"\n{name}: fit Q + C n^-2: Q = {c[0]:.6g}, C = {c[1]:.4g}, residuals "
                          f"{np.std(v - M @ c) / abs(c[0]):.1e} rms (relative)")
-    md(f"refined_l{levels}", lines)
+    for i in range(len(ns) - 2):   # observed order of each consecutive triplet of the refined meshes
+        p, rich = planar.observedOrder(q[i:i + 3], n=ns[i:i + 3])
+        lines.append(f"\nrefined {', '.join(map(str, ns[i:i + 3]))}: differences "
+                     f"{q[i + 1] - q[i]:.4g}, {q[i + 2] - q[i + 1]:.4g}; " +
+                     (f"order {p:.2f}, Richardson value {rich:.6g}" if np.isfinite(p) else "no order (not monotone)"))
+    md(f"refined_l{levels}" + (f"_c{corners}" if corners else "") + "_" + "_".join(map(str, ns)), lines)
 
 
 def mapped(pairs, end):
@@ -568,7 +581,7 @@ def render(ns, end):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
-    opt = {k: [] for k in ("--n", "--end", "--schemes", "--dt", "--map")}
+    opt = {k: [] for k in ("--n", "--end", "--schemes", "--dt", "--map", "--levels")}
     key, todo = None, []
     for a in args:
         if a in opt:
@@ -592,6 +605,6 @@ if __name__ == "__main__":
          "steadytable": lambda: steadyTable(ns, steadyEnd if opt["--end"] else np.inf),   # all of each run
          "mapped": lambda: mapped([tuple(map(int, m.split(":"))) for m in opt["--map"]], steadyEnd),
          "sampling": lambda: sampling(ns, steadyEnd),
-         "refined": lambda: refined(ns, steadyEnd),
+         "refined": lambda: refined(ns, steadyEnd, *[int(x) for x in opt["--levels"]] or [2]),
          "fields": lambda: fields(ns, float(opt["--end"][0]) if opt["--end"] else None),
          "published": lambda: published(ns), "render": lambda: render(ns, end)}[job]()
