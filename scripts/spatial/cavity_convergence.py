@@ -352,7 +352,8 @@ def refined(ns, end, levels=2, corners=0):
         lines.append(f"| {n} x {n} | {b:.6g} | {a:.6g} | {(a - b) / abs(b):+.1e} | {cells} |")
     nn = np.array(ns, float)
     M = np.stack([np.ones_like(nn), nn ** -2.0], axis=1)
-    for name, v in (("uniform", np.array(qu)), (f"refined {levels} levels", np.array(q))):
+    for name, v in (("uniform", np.array(qu)),
+                    (f"refined {levels} levels" + (f", corners {corners}" if corners else ""), np.array(q))):
         if np.all(np.isfinite(v)) and len(v) > 2:
             c = np.linalg.lstsq(M, v, rcond=None)[0]
             lines.append(f"\n{name}: fit Q + C n^-2: Q = {c[0]:.6g}, C = {c[1]:.4g}, residuals "
