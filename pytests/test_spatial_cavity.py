@@ -75,3 +75,17 @@ def test_cavity_pressure_is_the_reference_root_in_every_cell(tmp_path):
     Pi = s["Pi"].ravel()
     assert np.all(counts == 1), np.bincount(counts)
     assert np.max(np.abs(roots[:, 0] - Pi) / np.abs(Pi)) < 1e-9
+
+
+def test_fitted_order_recovers_a_known_order():
+    """planar.fittedOrder (the least-squares order of the steady study): values exactly
+    Q + C n^-2 give p = 2 and Q to the fit's convergence (1e-6 relative is far looser than
+    it reaches, 1e-9); with an alternating error of 1e-3 on top (a zig-zag like the cavity's)
+    p and Q stay within their standard errors of the true 2 and -13.4: the errors the fit
+    reports cover what the zig-zag does to it."""
+    n = np.array([20, 28, 40, 57, 80.0])
+    q = -13.4 + 500.0 * n ** -2
+    (p, Q), (dp, dQ), rms = planar.fittedOrder(n, q)
+    assert abs(p - 2) < 1e-6 and abs(Q + 13.4) < 1e-6 * 13.4 and rms < 1e-9
+    (p, Q), (dp, dQ), rms = planar.fittedOrder(n, q + 1e-3 * np.array([1, -1, 1, -1, 1]))
+    assert abs(Q + 13.4) < dQ and abs(p - 2) < dp

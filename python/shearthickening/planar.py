@@ -179,6 +179,25 @@ def observedOrder(q, r=None, n=None):
     return p, q[2] - d2 * h[2] / (h[1] - h[2])
 
 
+def fittedOrder(n, q):
+    """Least-squares fit q = Q + C n^-p with the order p free, over any number of meshes of n cells
+    across (Eca & Hoekstra, J. Comput. Phys. 262, 2014: the estimate for values that scatter about
+    the asymptotic behaviour, where triplets give no order): (p, Q), their standard errors from the
+    fit's covariance, and the rms residual relative to |Q|; nan where the values do not fix an
+    order between 0.1 and 20 (the fit ends on a bound)."""
+    from scipy.optimize import curve_fit
+    n, q = np.asarray(n, float), np.asarray(q, float)
+    model = lambda m, Q, C, p: Q + C * m ** -p   # noqa: E731
+    lo, hi = 0.1, 20.0
+    x, cov = curve_fit(model, n, q, p0=(q[np.argmax(n)], (q[np.argmin(n)] - q[np.argmax(n)]) * n.min() ** 2, 2.0),
+                       bounds=([-np.inf, -np.inf, lo], [np.inf, np.inf, hi]))
+    if not lo * 1.001 < x[2] < hi * 0.999:
+        return (np.nan, np.nan), (np.nan, np.nan), np.nan
+    err = np.sqrt(np.diag(cov))
+    res = q - model(n, *x)
+    return (x[2], x[0]), (err[2], err[0]), float(np.sqrt(np.mean(res ** 2)) / abs(x[0]))
+
+
 def aitken(t, q, dt):
     """Steady value of a monotone exponential approach from q at t_end - 2 dt, t_end - dt, t_end
     (Aitken's delta-squared); the last value where the approach is not monotone."""

@@ -182,6 +182,7 @@ def steadyTable(ns, end):
         lines.append(f"| {', '.join(map(str, ns[i:i + 3]))} | {d[0]:.4g}, {d[1]:.4g} | " +
                      (f"{p:.2f} | {rich:.6g} |" if np.isfinite(p) else
                       "none (the differences do not shrink monotonically) | |"))
+    lines.append("\n" + fitLine(ns, q))
     for case in sorted((OUT / "runs").glob("steady*_dt*")):   # the same mesh at another deltaT
         n = int(case.name[6:].partition("_")[0])
         if n in ns:
@@ -239,6 +240,13 @@ def fields(ns, time=None):
     md("fields", lines)
 
 
+def fitLine(ns, q):
+    """The order and limit of the least-squares fit Q + C n^-p over all the meshes (planar.fittedOrder)."""
+    (p, Q), (dp, dQ), rms = planar.fittedOrder(ns, q)
+    return (f"least-squares fit Q + C n^-p over the {len(ns)} meshes (order free): p = {p:.2f} +- {dp:.2f}, "
+            f"Q = {Q:.6g} +- {dQ:.2g} (standard errors), rms residual {rms:.1e} (relative)")
+
+
 def sampling(ns, end):
     """Steady lid force on consecutive meshes (e.g. 20 to 30 cells, each run from rest to t = end)
     against what the cells make of the steady state's features: the unthickened area (f < 0.5:
@@ -278,6 +286,7 @@ def sampling(ns, end):
             (("the lower half's unthickened area", 3), ("the hole's", 4), ("the distance", 5), ("chi along the lid", 6))}
     lines.append(f"\nfit: Q = {coef[0]:.6g}, C = {coef[1]:.4g}; residuals {np.std(res):.1e} (rms, relative); "
                  "correlation of the residual with " + ", ".join(f"{k} {v:+.2f}" for k, v in corr.items()))
+    lines.append("\n" + fitLine(n, q))
     md("sampling", lines)
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
     ax[0].plot(n, q, "o-", label="steady lid force")
