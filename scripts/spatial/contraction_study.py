@@ -34,7 +34,7 @@ import numpy as np
 
 from shearthickening.contraction import (contractionCase, runContraction, continueRun, flowRateSeries, settled,
                                          settledFrom)
-from shearthickening.planar import observedOrder
+from shearthickening.planar import fittedOrder, observedOrder
 from shearthickening.foamcase import ROOT
 
 OUT = ROOT / "output" / "spatial" / "contraction"
@@ -165,6 +165,10 @@ def table(rows, models, meshes):
         for k in range(len(rs) - 2):
             p, rich = observedOrder(qs[k:k + 3], n=meshes[k:k + 3])
             print(f"{model}, n = {'/'.join(map(str, meshes[k:k + 3]))}: observed order {p:.2f}, Richardson {rich:.7e}")
+        if len(qs) > 3 and np.all(np.isfinite(qs)):   # the order free, over all the meshes
+            (p, Q), (dp, dQ), rms = fittedOrder(meshes, qs)
+            print(f"{model}, least squares Q + C n^-p over n = {'/'.join(map(str, meshes))}: order {p:.2f} +- "
+                  f"{dp:.2f}, Q {Q:.7e} +- {dQ:.1e} (standard errors), rms residual {rms:.1e} (relative)")
 
 
 def plot(series, tag):
