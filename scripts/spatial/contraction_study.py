@@ -58,7 +58,11 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
     scheme += "" if grading is None else f"_g{grading:g}"
     scheme += "" if ends is None else "_" + ends
     case = OUT / (f"{model}_n{n}_dt{dt:g}{scheme}" + ("" if startup is None else f"_from{startup:g}"))
-    if reuse and (case / "log.pimpleFoam").exists() and flowRateSeries(case)[0][-1] > end - 0.5 * dt:
+    if reuse and (case / "log.pimpleFoam").exists():
+        reached = flowRateSeries(case)[0][-1]
+        if reached < end - 0.5 * dt:   # rerunning would replace it from rest
+            raise SystemExit(f"{case} reached t = {reached:g}, short of --end {end:g}: with --reuse it is not run "
+                             "again from rest; give its --end, or move it away to rerun it")
         rc, log, sec = 0, (case / "log.pimpleFoam").read_text(), float("nan")   # finished earlier
     else:
         # the published model also writes where it is ill-posed (its diagnostic)
@@ -107,7 +111,7 @@ def main():
     ap.add_argument("--advection", help="scheme for nn and xi after 'Gauss' (default: the tutorial's)")
     ap.add_argument("--startup", type=float, help="run to this time at deltaT 0.1, then at --dt")
     ap.add_argument("--pictures", action="store_true", help="render each run's last written time")
-    ap.add_argument("--reuse", action="store_true", help="read runs already finished to this end time or later")
+    ap.add_argument("--reuse", action="store_true", help="read runs already finished to this end time or later (and stop at a shorter one rather than rerun it from rest)")
     ap.add_argument("--wall-gradient", choices=["linear", "quadratic"], help="the model's wallGradient")
     ap.add_argument("--grading", type=float, help="y grading: wall cell over axis cell (contraction.gradingRatio)")
     ap.add_argument("--ends", choices=["uniform"], help="inlet and outlet pressure uniform (default: the tutorial's fixedMean)")
