@@ -179,6 +179,15 @@ def observedOrder(q, r=None, n=None):
     return p, q[2] - d2 * h[2] / (h[1] - h[2])
 
 
+def fixedOrderFit(n, q, p=2.0):
+    """Least-squares fit q = Q + C n^-p at a given order p (the scheme's): Q, C and the residuals
+    relative to |Q|, one per mesh."""
+    n, q = np.asarray(n, float), np.asarray(q, float)
+    M = np.stack([np.ones_like(n), n ** -p], axis=1)
+    (Q, C), *_ = np.linalg.lstsq(M, q, rcond=None)
+    return Q, C, (q - M @ (Q, C)) / abs(Q)
+
+
 def fittedOrder(n, q):
     """Least-squares fit q = Q + C n^-p with the order p free, over any number of meshes of n cells
     across (Eca & Hoekstra, J. Comput. Phys. 262, 2014: the estimate for values that scatter about

@@ -269,12 +269,11 @@ def sampling(ns, end):
         area = [np.sum((s["f"] < 0.5) & m) * s["h"] ** 2 for m in (low, ~low)]
         xiJ = p.xiJ1 - s["f"][-1] * (p.xiJ1 - p.xiJ2)
         chi = np.mean(p.chi0 / (1 - s["xi"][-1] / xiJ) ** 2)
-        rows.append((n, settling(t, fx)[1], settling(t, fx)[0], *area, z[2], chi))
+        drift, steady = settling(t, fx)[:2]
+        rows.append((n, steady, drift, *area, z[2], chi))
     r = np.array(rows)
     n, q = r[:, 0], r[:, 1]
-    M = np.stack([np.ones_like(n), n ** -2.0], axis=1)
-    coef = np.linalg.lstsq(M, q, rcond=None)[0]
-    res = (q - M @ coef) / abs(coef[0])
+    Q, C, res = planar.fixedOrderFit(n, q)
     lines = ["| cells | steady estimate of Fx (Aitken, 50 apart) | change over the last 50 | difference from the "
              "previous mesh | residual from Q + C n^-2 (relative) | area with f < 0.5, lower half (corner eddies) | "
              "upper half (hole) | strain-free point to the nearest cell centre [cells] | chi along the lid (mean "
@@ -284,14 +283,14 @@ def sampling(ns, end):
                      f"{res[k]:+.1e} | {aLow:.4f} | {aUp:.4f} | {d:.2f} | {chi:.4g} |")
     corr = {name: np.corrcoef(res, r[:, c])[0, 1] for name, c in
             (("the lower half's unthickened area", 3), ("the hole's", 4), ("the distance", 5), ("chi along the lid", 6))}
-    lines.append(f"\nfit: Q = {coef[0]:.6g}, C = {coef[1]:.4g}; residuals {np.std(res):.1e} (rms, relative); "
+    lines.append(f"\nfit: Q = {Q:.6g}, C = {C:.4g}; residuals {np.std(res):.1e} (rms, relative); "
                  "correlation of the residual with " + ", ".join(f"{k} {v:+.2f}" for k, v in corr.items()))
     lines.append("\n" + fitLine(n, q))
     md("sampling", lines)
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
     ax[0].plot(n, q, "o-", label="steady lid force")
     nf = np.linspace(n.min(), n.max(), 100)
-    ax[0].plot(nf, coef[0] + coef[1] * nf ** -2, "--", label="Q + C n^-2 (least squares)")
+    ax[0].plot(nf, Q + C * nf ** -2, "--", label="Q + C n^-2 (least squares)")
     ax[0].set(xlabel="cells n", ylabel="Fx", title="regularised cavity, steady, deltaT 0.5")
     ax[0].legend(fontsize=7)
     ax[1].plot(r[:, 4], res, "o")
@@ -359,14 +358,12 @@ def refined(ns, end, levels=2, corners=0):
         owner = (OUT / "runs" / refinedName(n, levels, corners) / "constant" / "polyMesh" / "owner").read_text()
         cells = int(re.search(r"nCells:\s*(\d+)", owner).group(1))
         lines.append(f"| {n} x {n} | {b:.6g} | {a:.6g} | {(a - b) / abs(b):+.1e} | {cells} |")
-    nn = np.array(ns, float)
-    M = np.stack([np.ones_like(nn), nn ** -2.0], axis=1)
     for name, v in (("uniform", np.array(qu)),
                     (f"refined {levels} levels" + (f", corners {corners}" if corners else ""), np.array(q))):
         if np.all(np.isfinite(v)) and len(v) > 2:
-            c = np.linalg.lstsq(M, v, rcond=None)[0]
-            lines.append(f"\n{name}: fit Q + C n^-2: Q = {c[0]:.6g}, C = {c[1]:.4g}, residuals "
-                         f"{np.std(v - M @ c) / abs(c[0]):.1e} rms (relative)")
+            Q, C, res = planar.fixedOrderFit(ns, v)
+            lines.append(f"\n{name}: fit Q + C n^-2: Q = {Q:.6g}, C = {C:.4g}, residuals "
+                         f"{np.std(res):.1e} rms (relative)")
     for i in range(len(ns) - 2):   # observed order of each consecutive triplet of the refined meshes
         p, rich = planar.observedOrder(q[i:i + 3], n=ns[i:i + 3])
         lines.append(f"\nrefined {', '.join(map(str, ns[i:i + 3]))}: differences "
