@@ -206,3 +206,29 @@ def test_contraction_developed_inlet_fixes_the_inflowing_nn(tmp_path):
     written = ParsedParameterFile(str(case / "2" / "nn"))["boundaryField"]["inlet"]
     assert written["type"] == "fixedValue" and str(written["value"]) == str(nn["internalField"])
     assert math.isfinite(flowRate(case)[1][-1])
+
+
+def test_contraction_ell_reaches_the_model(tmp_path):
+    # contraction_study.py --ell L: the regularised model's gradient length
+    # (contractionCase's ell=, an entry of shearThickeningCoeffs).  20 steps of
+    # the start-up on 4 cells across: Q(t = 2) measured 5.54e-3 at the
+    # tutorial's ell 0.2 and 8.19e-3 at 0.4; 10 %: far above the solver
+    # tolerances, so a value that does not reach the model fails
+    import subprocess
+    import sys
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+    from shearthickening.foamcase import ROOT
+    q = {}
+    for ell in (None, 0.4):
+        case = contractionCase(tmp_path / f"ell{ell}", n=4, inlet="developed", deltaT=0.1, endTime=2,
+                               **({} if ell is None else {"ell": ell}))
+        coeffs = ParsedParameterFile(str(case / "constant" / "turbulenceProperties"))["laminar"]["shearThickeningCoeffs"]
+        assert float(coeffs["ell"]) == (0.2 if ell is None else ell)
+        rc, log, _ = runContraction(case)
+        assert rc == 0, log[-2000:]
+        q[ell] = flowRate(case)[1][-1]
+    assert q[0.4] / q[None] - 1 > 0.1, q
+    # out of the library's range: the study stops before any run, naming the option and the range
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "spatial" / "contraction_study.py"), "regularised",
+                        "--ell", "-1"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "--ell" in r.stderr and "0 <= ell <= 1e50" in r.stderr, r.stderr

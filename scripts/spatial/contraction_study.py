@@ -4,7 +4,7 @@
     contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200]
                          [--advection "limitedLinear 1"] [--startup 20] [--reuse] [--pictures]
                          [--wall-gradient quadratic] [--grading 4] [--ends uniform] [--wall polyLine 1000]
-                         [--along 36]
+                         [--along 36] [--inlet developed] [--ell 0.4]
 
 For each model (newtonian: nu 500, about the suspension's apparent viscosity;
 regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
@@ -30,7 +30,8 @@ meshes or one per mesh) gives each mesh the cells along the flow of M
 cells across (3 M, 2 M, 4 M in the three blocks; default its own n), or
 per block as UP:CON:DOWN (e.g. 27:36:27); --inlet developed fixes the
 inflowing nn to the steady nn of simple shear (the start's) instead of the
-tutorial's zero gradient.
+tutorial's zero gradient; --ell L sets the regularised model's gradient
+length ell (default: the tutorial's, 0.2; the other models have none).
 Writes output/spatial/contraction/study_<models>_n<meshes>_dt<dt>.csv,
 series_....csv, flowrate_....png and prints the README's table.
 """
@@ -62,7 +63,7 @@ def illPosedCount(log):
 
 
 def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGradient=None, grading=None, ends=None,
-           wall=None, along=None, inlet=None):
+           wall=None, along=None, inlet=None, ell=None):
     scheme = "" if advection is None else "_" + "".join(c for c in advection if c.isalnum())
     scheme += "" if wallGradient is None else "_" + wallGradient
     scheme += "" if grading is None else f"_g{grading:g}"
@@ -70,6 +71,8 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
     scheme += "" if wall is None else f"_{wall[0]}{wall[1]}"
     scheme += "" if along is None else f"_along{along.replace(':', '-')}"
     scheme += "" if inlet is None else "_inlet" + inlet
+    ell = ell if model == "regularised" else None   # only the regularised model has a gradient length
+    scheme += "" if ell is None else f"_ell{ell:g}"
     m = [n] * 3 if along is None else [int(a) for a in along.split(":")] * (3 if ":" not in along else 1)
     case = OUT / (f"{model}_n{n}_dt{dt:g}{scheme}" + ("" if startup is None else f"_from{startup:g}"))
     if reuse and (case / "log.pimpleFoam").exists():
@@ -83,6 +86,8 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
         extra = {"writeFields": "(xi f wellPosed)"} if model == "published" else {}
         if wallGradient is not None:
             extra["wallGradient"] = wallGradient
+        if ell is not None:
+            extra["ell"] = float(ell)
         t0 = time.perf_counter()
         case = contractionCase(case, n=n, model=model, deltaT=dt if startup is None else 0.1,
                                endTime=end if startup is None else startup, advection=advection, grading=grading,
@@ -138,9 +143,13 @@ def main():
                     "one, or one per mesh")
     ap.add_argument("--inlet", choices=["developed"], help="inflowing nn fixed to the steady nn of simple shear "
                     "(default: the tutorial's zero gradient)")
+    ap.add_argument("--ell", type=float, help="the regularised model's gradient length ell (default: the tutorial's, "
+                    "0.2); the other models have none")
     a = ap.parse_args()
     if a.wall is not None and not (a.wall[0] in ("spline", "polyLine") and a.wall[1].isdigit() and int(a.wall[1]) >= 2):
         ap.error(f"--wall: spline or polyLine and a number of segments >= 2, not {' '.join(a.wall)}")
+    if a.ell is not None and not 0 <= a.ell <= 1e50:   # the library's range (0: no gradient term)
+        ap.error(f"--ell: the gradient length must be in 0 <= ell <= 1e50, not {a.ell:g}")
     wall = None if a.wall is None else (a.wall[0], int(a.wall[1]))
     alongs = [None] * len(a.meshes) if a.along is None else a.along * len(a.meshes) if len(a.along) == 1 else a.along
     if len(alongs) != len(a.meshes):
@@ -156,7 +165,7 @@ def main():
     for model in a.models:
         for n, dt, along in zip(a.meshes, dts, alongs):
             row, t, q, case = runOne(model, n, dt, a.end, a.reuse, a.advection, a.startup, a.wall_gradient,
-                                     a.grading, a.ends, wall, along, a.inlet)
+                                     a.grading, a.ends, wall, along, a.inlet, a.ell)
             rows.append(row)
             if a.pictures and model != "newtonian":
                 picture(case, model, n, case.name)
@@ -177,6 +186,8 @@ def main():
         tag += f"_{wall[0]}{wall[1]}"
     if a.inlet:
         tag += "_inlet" + a.inlet
+    if a.ell is not None:
+        tag += f"_ell{a.ell:g}"
     if a.along:
         tag += "_along" + "_".join(a.along).replace(":", "-")
     with open(OUT / f"study_{tag}.csv", "w", newline="") as f:
