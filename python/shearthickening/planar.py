@@ -9,9 +9,9 @@ and the observed order of a quantity under refinement.
     planar.run(case)
     t, F = planar.force(case, "lidForce")
 
-Used by scripts/spatial/cavity_convergence.py and the cavity tests; any 2D
-tutorial whose blockMeshDict has an entry `n` (cells per unit length or side)
-and forces / fieldMinMax function objects works the same way.
+Used by the cavity study (cavity.py, scripts/spatial/cavity_convergence.py) and
+the cavity tests; any 2D tutorial whose blockMeshDict has an entry `n` (cells per
+unit length or side) and forces / fieldMinMax function objects works the same way.
 """
 import re
 import time
