@@ -1,0 +1,32 @@
+"""scripts/spatial/cavity_convergence.py reads its command line into jobs without running any: every
+job the README quotes after the script's name is one it knows, the options reach the jobs, and an
+unknown job stops before anything runs (a typo would otherwise stop a long study half way)."""
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
+import cavity_convergence as cc  # noqa: E402
+
+
+def test_readme_jobs_are_known():
+    quoted = re.findall(r"cavity_convergence\.py\s+([a-z]+)", (ROOT / "README.md").read_text())
+    assert quoted, "the README quotes no cavity_convergence.py job"
+    for job in quoted:
+        assert [j for j, _ in cc.jobs([job])] == [job]
+
+
+def test_options_and_defaults():
+    todo, opt = cc.parse("steady --n 20 21 --dt 0.25 --reuse mapped --map 20:24 --end 1000".split())
+    # after an option, the words are its values up to the next option or flag; after a flag, jobs again
+    assert todo == ["steady", "mapped"] and opt["--n"] == ["20", "21"] and opt["--dt"] == ["0.25"]
+    assert opt["--map"] == ["20:24"] and opt["--end"] == ["1000"]
+    assert cc.parse([])[0] == cc.DEFAULT_JOBS
+
+
+def test_unknown_job_stops_before_any_runs():
+    with pytest.raises(SystemExit, match="unknown job tabel"):
+        cc.jobs(["mesh", "tabel"])
