@@ -47,7 +47,7 @@ refined    the tutorial with the box around the strain-free point refined --leve
            the uniform mesh (--n 20 21 ... 30)
 mapped     mesh b started from mesh a's steady state (--map a:b ..., mapFields), to t = --end (default
            400), against b from rest
-Output: output/spatial/cavity/ (CSV, PNG, a markdown table per study). -h, --help: this text.
+Output: output/spatial/cavity/ (run directories, PNG figures, a markdown table per study). -h, --help: this text.
 The studies live in the package: python/shearthickening/cavity.py (the runs), cavitytransient.py
 (pu, mesh's table, dt, parallel, published, render), cavitysteady.py (steady, steadytable, irregular)
 and cavitysampling.py (fields, sampling, refined, mapped); this script only reads the command line.
