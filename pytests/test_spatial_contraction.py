@@ -232,3 +232,23 @@ def test_contraction_ell_reaches_the_model(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "spatial" / "contraction_study.py"), "regularised",
                         "--ell", "-1"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "--ell" in r.stderr and "0 <= ell <= 1e50" in r.stderr, r.stderr
+
+
+def test_contraction_wall_part_recovers_a_known_split():
+    # cellSizes: the first and last intervals of the mapping gradingRatio samples
+    from shearthickening.contraction import cellSizes, wallPart
+    for n, s in ((12, 4.0), (18, 0.25), (36, 1.0)):
+        y = [i / n if s == 1 else (s ** (i / n) - 1) / (s - 1) for i in range(n + 1)]
+        a, w = cellSizes(n, s)
+        assert abs(a - y[1]) < 1e-14 and abs(w - (1 - y[-2])) < 1e-14, (n, s, a, w)
+    # Q = F(axis cell) + c h_wall^p with c = 1e-3, p = 2 and an F flat near the reference's
+    # axis cells (0.0267 to 0.0278): F varies there by 1e-8, 1e-3 of the wall-part
+    # differences, so p, c and F come back to about that
+    meshes = [(12, 8.0), (18, 4.0), (36, 1.0), (27, 4.0), (18, 8.0), (27, 0.25), (48, 1.0)]
+    F = lambda a: 4.2e-3 - 0.02 * (a - 0.027) ** 2
+    q = [F(cellSizes(*m)[0]) + 1e-3 * cellSizes(*m)[1] ** 2 for m in meshes]
+    p, rich, c, split = wallPart(q, meshes, meshes[:3])
+    assert abs(p - 2) < 5e-3 and abs(c / 1e-3 - 1) < 1e-2 and abs(rich / F(0.027) - 1) < 1e-5, (p, c, rich)
+    assert max(abs(rest / F(a) - 1) for a, w, rest in split) < 1e-5, split
+    with pytest.raises(ValueError, match="no observed order"):   # wall parts that do not shrink
+        wallPart([1.0, 2.0, 1.5] + q[3:], meshes, meshes[:3])

@@ -40,6 +40,33 @@ def gradingRatio(n, stretch):
     return float(stretch) ** ((n - 1) / n)
 
 
+def cellSizes(n, stretch=1.0):
+    """(axis cell, wall cell) across the channel as fractions of the local
+    half-width, of the mapping gradingRatio samples (uniform: 1/n each)."""
+    n, s = int(n), float(stretch)
+    if s == 1.0:
+        return 1.0 / n, 1.0 / n
+    return (s ** (1.0 / n) - 1) / (s - 1), 1 - (s ** ((n - 1.0) / n) - 1) / (s - 1)
+
+
+def wallPart(q, meshes, reference):
+    """Split the mesh error of Q into a wall part c h_wall^p and the rest, a
+    function of the axis cell: q[k] on meshes[k] = (n, stretch); reference: three
+    of them with (about) the same axis cell and different wall cells, whose
+    observed order in the wall cell (planar.observedOrder with n = 1/h_wall)
+    gives p and c.  Returns p, the reference's Richardson value, c and, per
+    mesh, (axis cell, wall cell, q - c h_wall^p)."""
+    from .planar import observedOrder
+    sizes = [cellSizes(*m) for m in meshes]
+    k = [list(meshes).index(tuple(r)) for r in reference]
+    hw = np.array([sizes[i][1] for i in k])
+    p, rich = observedOrder([q[i] for i in k], n=1 / hw)
+    if not np.isfinite(p):
+        raise ValueError(f"the reference meshes {reference} have no observed order in the wall cell")
+    c = (q[k[-1]] - rich) / hw[-1] ** p
+    return p, rich, c, [(a, w, qi - c * w ** p) for (a, w), qi in zip(sizes, q)]
+
+
 def wallEdges(kind="spline", segments=20):
     """blockMesh's two curved wall edges (z = 0 and 0.1), y = 0.75 + 0.25 cos(pi x)
     for x from 0 to 1 through segments + 1 points (ends included, equally spaced

@@ -1,0 +1,44 @@
+#!/usr/bin/env python3
+"""The contraction's mesh error split into a wall part and an axis part.
+
+    contraction_axis_wall.py N:S:Q ... [--reference 12:8 18:4 36:1]
+
+Each N:S:Q is a mesh of N cells across with grading stretch S (contraction_study.py
+--grading, 1: uniform) and its steady Q (the study's extrapolated line).  The three
+reference meshes have about the same axis cell and different wall cells: their
+observed order in the wall cell gives the wall part c h_wall^p
+(contraction.wallPart); the script prints it, checks it on every other pair of
+meshes with about the same axis cell, and prints Q less the wall part against
+the axis cell for all meshes (README, Planar contraction).
+"""
+import argparse
+
+from shearthickening.contraction import wallPart
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("meshes", nargs="+", help="N:S:Q (cells across, grading stretch, steady Q)")
+    ap.add_argument("--reference", nargs=3, default=["12:8", "18:4", "36:1"], help="three N:S with one axis cell")
+    a = ap.parse_args()
+    try:
+        rows = [(int(n), float(s), float(q)) for n, s, q in (m.split(":") for m in a.meshes)]
+        ref = [(int(n), float(s)) for n, s in (r.split(":") for r in a.reference)]
+    except ValueError:
+        ap.error("meshes are N:S:Q and references N:S (cells across, grading stretch, Q), e.g. 36:1:4.2385600e-3")
+    meshes, q = [(n, s) for n, s, _ in rows], [x for *_, x in rows]
+    p, rich, c, split = wallPart(q, meshes, ref)
+    print(f"wall part: order {p:.2f} in the wall cell, c {c:.4e}; the reference's Q with the wall resolved {rich:.7e}")
+    for i in range(len(rows)):   # pairs of meshes with the same axis cell (within 2 %) outside the reference
+        for j in range(i + 1, len(rows)):
+            (ai, wi, _), (aj, wj, _) = split[i], split[j]
+            if abs(ai / aj - 1) < 0.02 and not {meshes[i], meshes[j]} <= set(ref):
+                print(f"check {meshes[i]} -> {meshes[j]}: predicted {c * (wj ** p - wi ** p) / q[i]:+.3e}, "
+                      f"measured {(q[j] - q[i]) / q[i]:+.3e}")
+    print("\n| n | grading | axis cell | wall cell | Q | wall part / Q | Q - wall part |\n|---|---|---|---|---|---|---|")
+    for (n, s, qi), (ax, w, rest) in sorted(zip(rows, split), key=lambda r: -r[1][0]):
+        print(f"| {n} | {s:g} | {ax:.4f} | {w:.4f} | {qi:.7e} | {c * w ** p / qi:.1e} | {rest:.5e} |")
+
+
+if __name__ == "__main__":
+    main()
