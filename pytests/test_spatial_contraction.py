@@ -232,3 +232,23 @@ def test_contraction_ell_reaches_the_model(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "spatial" / "contraction_study.py"), "regularised",
                         "--ell", "-1"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "--ell" in r.stderr and "0 <= ell <= 1e50" in r.stderr, r.stderr
+
+
+def test_contraction_study_coeffs_reach_the_model(tmp_path):
+    # contraction_study.py --coeffs KEY=VALUE: entries of shearThickeningCoeffs
+    # (here the stabilisation stencil, which moves Q by 3 % on 27 cells, README).
+    # The library echoes the stencil it runs with; a value it does not allow
+    # stops the run with its message naming the entry, which the study reports
+    import importlib.util
+    from shearthickening.foamcase import ROOT
+    spec = importlib.util.spec_from_file_location("contraction_study", ROOT / "scripts" / "spatial" / "contraction_study.py")
+    study = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(study)
+    study.OUT = tmp_path
+    row, t, q, case = study.runOne("regularised", 4, 0.1, 0.3, coeffs={"stabilisationStencil": "compact"})
+    assert row["rc"] == 0 and case.name.endswith("_stabilisationStencilcompact"), row
+    assert "stabilisationStencil compact" in (case / "log.pimpleFoam").read_text()
+    row, *_ = study.runOne("regularised", 4, 0.1, 0.3, coeffs={"stabilisationStencil": "bogus"})
+    assert row["rc"] != 0 and "FATAL" in row["failure"] and "stabilisationStencil bogus" in row["failure"], row
+    log = (tmp_path / "regularised_n4_dt0.1_stabilisationStencilbogus" / "log.pimpleFoam").read_text()
+    assert "stabilisationStencil" in log and "bogus" in log and "compact" in log, log[-1500:]

@@ -224,8 +224,12 @@ def continueRun(case, deltaT, endTime, timeout=1800):
 
 
 def flowRateSeries(case):
-    """(t, Q) of every step of a run and its continuations, in time order."""
-    starts = sorted((d.name for d in (Path(case) / "postProcessing" / "flowRate").iterdir()), key=float)
+    """(t, Q) of every step of a run and its continuations, in time order; empty
+    for a run that stopped before its first step (bad input)."""
+    out = Path(case) / "postProcessing" / "flowRate"
+    starts = sorted((d.name for d in out.iterdir()), key=float) if out.is_dir() else []
+    if not starts:
+        return np.array([]), np.array([])
     t, q = zip(*(flowRate(case, s) for s in starts))
     return np.concatenate(t), np.concatenate(q)
 

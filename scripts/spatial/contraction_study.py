@@ -5,6 +5,7 @@
                          [--advection "limitedLinear 1"] [--startup 20] [--reuse] [--pictures]
                          [--wall-gradient quadratic] [--grading 4] [--ends uniform] [--wall polyLine 1000]
                          [--along 36] [--inlet developed] [--ell 0.4]
+                         [--coeffs stabilisationStencil=compact stabilisation=0.5]
 
 For each model (newtonian: nu 500, about the suspension's apparent viscosity;
 regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
@@ -31,7 +32,9 @@ cells across (3 M, 2 M, 4 M in the three blocks; default its own n), or
 per block as UP:CON:DOWN (e.g. 27:36:27); --inlet developed fixes the
 inflowing nn to the steady nn of simple shear (the start's) instead of the
 tutorial's zero gradient; --ell L sets the regularised model's gradient
-length ell (default: the tutorial's, 0.2; the other models have none).
+length ell (default: the tutorial's, 0.2; the other models have none);
+--coeffs KEY=VALUE ... sets further entries of shearThickeningCoeffs (the
+library checks their values when the run starts).
 Writes output/spatial/contraction/study_<models>_n<meshes>_dt<dt>.csv,
 series_....csv, flowrate_....png and prints the README's table.
 """
@@ -63,7 +66,7 @@ def illPosedCount(log):
 
 
 def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGradient=None, grading=None, ends=None,
-           wall=None, along=None, inlet=None, ell=None):
+           wall=None, along=None, inlet=None, ell=None, coeffs=None):
     scheme = "" if advection is None else "_" + "".join(c for c in advection if c.isalnum())
     scheme += "" if wallGradient is None else "_" + wallGradient
     scheme += "" if grading is None else f"_g{grading:g}"
@@ -73,10 +76,12 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
     scheme += "" if inlet is None else "_inlet" + inlet
     ell = ell if model == "regularised" else None   # only the regularised model has a gradient length
     scheme += "" if ell is None else f"_ell{ell:g}"
+    scheme += "".join(f"_{k}{v}" for k, v in (coeffs or {}).items())
     m = [n] * 3 if along is None else [int(a) for a in along.split(":")] * (3 if ":" not in along else 1)
     case = OUT / (f"{model}_n{n}_dt{dt:g}{scheme}" + ("" if startup is None else f"_from{startup:g}"))
     if reuse and (case / "log.pimpleFoam").exists():
-        reached = flowRateSeries(case)[0][-1]
+        t = flowRateSeries(case)[0]
+        reached = t[-1] if len(t) else 0.0
         if reached < end - 0.5 * dt:   # rerunning would replace it from rest
             raise SystemExit(f"{case} reached t = {reached:g}, short of --end {end:g}: with --reuse it is not run "
                              "again from rest; give its --end, or move it away to rerun it")
@@ -88,6 +93,7 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
             extra["wallGradient"] = wallGradient
         if ell is not None:
             extra["ell"] = float(ell)
+        extra.update(coeffs or {})
         t0 = time.perf_counter()
         case = contractionCase(case, n=n, model=model, deltaT=dt if startup is None else 0.1,
                                endTime=end if startup is None else startup, advection=advection, grading=grading,
@@ -99,10 +105,12 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
         sec = time.perf_counter() - t0
     row = dict(model=model, n=n, cells=n * (3 * m[0] + 2 * m[1] + 4 * m[2]), dt=dt, rc=rc, seconds=round(sec, 1))
     if rc != 0:
-        row["failure"] = next((l.strip() for l in log.splitlines() if "FATAL" in l or "jammed" in l.lower()
-                               or "diverging" in l.lower()), "exit %d" % rc)
+        lines = [l.strip() for l in log.splitlines() if l.strip()]
+        i = next((i for i, l in enumerate(lines) if "FATAL" in l or "jammed" in l.lower() or "diverging" in l.lower()),
+                 None)   # OpenFOAM's header line, then its message
+        row["failure"] = "exit %d" % rc if i is None else " ".join(lines[i:i + 2])
     t, q = flowRateSeries(case)
-    row["tEnd"] = float(t[-1])
+    row["tEnd"] = float(t[-1]) if len(t) else 0.0
     if rc == 0:
         row["mean"], row["amplitude"], row["drift"] = settled(t, q, WINDOW)
         row["last"], row["settledFrom"] = float(q[-1]), settledFrom(t, q, SETTLED)
@@ -145,7 +153,12 @@ def main():
                     "(default: the tutorial's zero gradient)")
     ap.add_argument("--ell", type=float, help="the regularised model's gradient length ell (default: the tutorial's, "
                     "0.2); the other models have none")
+    ap.add_argument("--coeffs", nargs="+", default=[], metavar="KEY=VALUE",
+                    help="further entries of shearThickeningCoeffs, e.g. stabilisationStencil=compact")
     a = ap.parse_args()
+    if not all(len(c.split("=")) == 2 and c.split("=")[0].isalnum() and c.split("=")[1] for c in a.coeffs):
+        ap.error(f"--coeffs: entries KEY=VALUE (KEY a shearThickeningCoeffs keyword), not {' '.join(a.coeffs)}")
+    coeffs = dict(c.split("=") for c in a.coeffs)
     if a.wall is not None and not (a.wall[0] in ("spline", "polyLine") and a.wall[1].isdigit() and int(a.wall[1]) >= 2):
         ap.error(f"--wall: spline or polyLine and a number of segments >= 2, not {' '.join(a.wall)}")
     if a.ell is not None and not 0 <= a.ell <= 1e50:   # the library's range (0: no gradient term)
@@ -165,11 +178,12 @@ def main():
     for model in a.models:
         for n, dt, along in zip(a.meshes, dts, alongs):
             row, t, q, case = runOne(model, n, dt, a.end, a.reuse, a.advection, a.startup, a.wall_gradient,
-                                     a.grading, a.ends, wall, along, a.inlet, a.ell)
+                                     a.grading, a.ends, wall, along, a.inlet, a.ell, coeffs)
             rows.append(row)
             if a.pictures and model != "newtonian":
                 picture(case, model, n, case.name)
-            series[f"{model}_n{n}"] = (t, q)
+            if len(t):   # a run stopped by bad input has no step
+                series[f"{model}_n{n}"] = (t, q)
     keys = sorted({k for r in rows for k in r})
     tag = f"{'_'.join(a.models)}_n{'_'.join(map(str, a.meshes))}_dt{'_'.join(f'{d:g}' for d in set(dts))}"
     if a.advection:
@@ -188,6 +202,7 @@ def main():
         tag += "_inlet" + a.inlet
     if a.ell is not None:
         tag += f"_ell{a.ell:g}"
+    tag += "".join(f"_{k}{v}" for k, v in coeffs.items())
     if a.along:
         tag += "_along" + "_".join(a.along).replace(":", "-")
     with open(OUT / f"study_{tag}.csv", "w", newline="") as f:
@@ -199,7 +214,8 @@ def main():
         for k, (t, q) in series.items():
             f.writelines(f"{k},{ti!r},{qi!r}\n" for ti, qi in zip(t, q))
     table(rows, a.models, a.meshes)
-    plot(series, tag)
+    if series:
+        plot(series, tag)
 
 
 def table(rows, models, meshes):
