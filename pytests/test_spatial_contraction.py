@@ -232,3 +232,43 @@ def test_contraction_ell_reaches_the_model(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "spatial" / "contraction_study.py"), "regularised",
                         "--ell", "-1"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "--ell" in r.stderr and "0 <= ell <= 1e50" in r.stderr, r.stderr
+
+
+def test_contraction_wall_part_recovers_a_known_split():
+    # cellSizes: the first and last intervals of the mapping gradingRatio samples
+    from shearthickening.contraction import cellSizes, wallPart
+    for n, s in ((12, 4.0), (18, 0.25), (36, 1.0)):
+        y = [i / n if s == 1 else (s ** (i / n) - 1) / (s - 1) for i in range(n + 1)]
+        a, w = cellSizes(n, s)
+        assert abs(a - y[1]) < 1e-14 and abs(w - (1 - y[-2])) < 1e-14, (n, s, a, w)
+    # Q = F(axis cell) + c h_wall^p with c = 1e-3, p = 2 and an F flat near the reference's
+    # axis cells (0.0267 to 0.0278): F varies there by 1e-8, 1e-3 of the wall-part
+    # differences, so p, c and F come back to about that
+    meshes = [(12, 8.0), (18, 4.0), (36, 1.0), (27, 4.0), (18, 8.0), (27, 0.25), (48, 1.0)]
+    F = lambda a: 4.2e-3 - 0.02 * (a - 0.027) ** 2
+    q = [F(cellSizes(*m)[0]) + 1e-3 * cellSizes(*m)[1] ** 2 for m in meshes]
+    p, rich, c, split = wallPart(q, meshes, meshes[:3])
+    assert abs(p - 2) < 5e-3 and abs(c / 1e-3 - 1) < 1e-2 and abs(rich / F(0.027) - 1) < 1e-5, (p, c, rich)
+    assert max(abs(rest / F(a) - 1) for a, w, rest in split) < 1e-5, split
+    with pytest.raises(ValueError, match="no observed order"):   # wall parts that do not shrink
+        wallPart([1.0, 2.0, 1.5] + q[3:], meshes, meshes[:3])
+
+
+def test_contraction_study_coeffs_reach_the_model(tmp_path):
+    # contraction_study.py --coeffs KEY=VALUE: entries of shearThickeningCoeffs
+    # (here the stabilisation stencil, which moves Q by 3 % on 27 cells, README).
+    # The library echoes the stencil it runs with; a value it does not allow
+    # stops the run with its message naming the entry, which the study reports
+    import importlib.util
+    from shearthickening.foamcase import ROOT
+    spec = importlib.util.spec_from_file_location("contraction_study", ROOT / "scripts" / "spatial" / "contraction_study.py")
+    study = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(study)
+    study.OUT = tmp_path
+    row, t, q, case = study.runOne("regularised", 4, 0.1, 0.3, coeffs={"stabilisationStencil": "compact"})
+    assert row["rc"] == 0 and case.name.endswith("_stabilisationStencilcompact"), row
+    assert "stabilisationStencil compact" in (case / "log.pimpleFoam").read_text()
+    row, *_ = study.runOne("regularised", 4, 0.1, 0.3, coeffs={"stabilisationStencil": "bogus"})
+    assert row["rc"] != 0 and "FATAL" in row["failure"] and "stabilisationStencil bogus" in row["failure"], row
+    log = (tmp_path / "regularised_n4_dt0.1_stabilisationStencilbogus" / "log.pimpleFoam").read_text()
+    assert "stabilisationStencil" in log and "bogus" in log and "compact" in log, log[-1500:]
