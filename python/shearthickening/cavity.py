@@ -25,9 +25,12 @@ SCHEMES = {"linearUpwind": "Gauss linearUpwind grad({f})", "vanAlbada": "Gauss v
            "limitedLinear": "Gauss limitedLinear 1", "upwind": "Gauss upwind"}
 TUTORIAL = next(iter(SCHEMES))
 TUTORIAL_DT = 0.5
-# a variant by name only (--schemes quadraticWall): the tutorial's transport with the library's
-# second-order wall gradient (wallGradient quadratic), for the mesh study
-SCHEMES_MORE = {"quadraticWall": SCHEMES[TUTORIAL]}
+# variants by name only (--schemes quadraticWall compactStencil): the tutorial's transport with
+# entries of the model changed, for the mesh study: the second-order wall gradient, and the
+# stabilisation pair's explicit side from the face gradient (cancels the implicit side exactly)
+VARIANTS = {"quadraticWall": {"wallGradient": "quadratic"},
+            "compactStencil": {"stabilisationStencil": "compact"}}
+SCHEMES_MORE = {k: SCHEMES[TUTORIAL] for k in VARIANTS}
 
 STEADY_END = 400.0
 WINDOW = 50.0   # time units between the points of the settling measures
@@ -51,8 +54,8 @@ def runReg(name, reuse=False, scheme=TUTORIAL, **kw):
     case = OUT / "runs" / name
     if reuse and planar.finished(case, kw.get("endTime", 40.0)):
         return case, 0, float("nan"), *planar.force(case)[:1], planar.force(case)[1][:, 0]
-    if scheme == "quadraticWall":
-        kw["coeffs"] = {**kw.get("coeffs", {}), "wallGradient": "quadratic"}
+    if scheme in VARIANTS:
+        kw["coeffs"] = {**kw.get("coeffs", {}), **VARIANTS[scheme]}
     case = planar.copy("cavityRegularised", case, **kw)
     for f in ("nn", "xi"):
         setEntry(case / "system" / "fvSchemes", f"div(phi,{f})", {**SCHEMES, **SCHEMES_MORE}[scheme].format(f=f))

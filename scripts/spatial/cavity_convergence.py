@@ -5,12 +5,13 @@ against serial, and the published model on the same meshes.
     .venv/bin/python scripts/spatial/cavity_convergence.py [pu] [mesh] [table] [steady] [dt] [parallel]
                           [published] [render] [fields] [sampling] [irregular] [mapped] [--n 20 40 80] [--end 20] [--dt 0.5]
                           [--map 20:24] [refined] [--levels 2 1] [--families 14:20:28]
-                          [--schemes linearUpwind vanAlbada limitedLinear upwind quadraticWall] [--reuse]
+                          [--schemes linearUpwind vanAlbada limitedLinear upwind quadraticWall compactStencil] [--reuse]
 
 mesh       the tutorial at fixed ell and deltaT on n x n cells (default 20, 40, 80) to t = end
            (default 20), with nn and xi transported by each of the schemes (default: the
            tutorial's linearUpwind, vanAlbada, limitedLinear 1, upwind; by name only: quadraticWall,
-           linearUpwind with wallGradient quadratic); a finished run is kept, a shorter one continued
+           linearUpwind with wallGradient quadratic, and compactStencil, with stabilisationStencil
+           compact); a finished run is kept, a shorter one continued
 pu         pressure-velocity settings on 40 x 40 (PISO with 4 to 80 correctors, the
            tutorial's PIMPLE): the Newtonian twin (nu = 450) to t = 10 and the
            regularised tutorial to t = 24 (when its lid force collapses); `twin`: the twin only
