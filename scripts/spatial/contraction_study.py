@@ -54,6 +54,7 @@ NU_NEWTONIAN = 500.0
 WINDOW = 50.0
 AITKEN = 20.0   # spacing of the three values of the steady-state extrapolation
 SETTLED = 1e-8   # relative: well above round-off, far below the mesh differences
+RUN_TIMEOUT = 36000   # seconds: fine meshes take over an hour to t = 250 on a shared core (the library default is 1800)
 
 
 def illPosedCount(log):
@@ -99,9 +100,9 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
                                endTime=end if startup is None else startup, advection=advection, grading=grading,
                                ends=ends, wall=wall, along=None if along is None else m, inlet=inlet,
                                nu=NU_NEWTONIAN if model == "newtonian" else None, **extra)
-        rc, log, sec = runContraction(case)
+        rc, log, sec = runContraction(case, timeout=RUN_TIMEOUT)
         if startup is not None and rc == 0:
-            rc, log = continueRun(case, dt, end)
+            rc, log = continueRun(case, dt, end, timeout=RUN_TIMEOUT)
         sec = time.perf_counter() - t0
     row = dict(model=model, n=n, cells=n * (3 * m[0] + 2 * m[1] + 4 * m[2]), dt=dt, rc=rc, seconds=round(sec, 1))
     if rc != 0:
