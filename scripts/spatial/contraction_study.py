@@ -66,20 +66,22 @@ def illPosedCount(log):
     return n, t
 
 
+def suffix(advection=None, wallGradient=None, grading=None, ends=None, wall=None, along=None, inlet=None, ell=None,
+           coeffs=None, startup=None):
+    """What a run's (or a study's) name adds for each option that differs from the tutorial."""
+    parts = [None if advection is None else "".join(c for c in advection if c.isalnum()), wallGradient,
+             None if grading is None else f"g{grading:g}", ends, None if wall is None else f"{wall[0]}{wall[1]}",
+             None if along is None else "along" + along.replace(":", "-"), None if inlet is None else "inlet" + inlet,
+             None if ell is None else f"ell{ell:g}", *(f"{k}{v}" for k, v in (coeffs or {}).items()),
+             None if startup is None else f"from{startup:g}"]
+    return "".join("_" + x for x in parts if x)
+
+
 def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGradient=None, grading=None, ends=None,
            wall=None, along=None, inlet=None, ell=None, coeffs=None):
-    scheme = "" if advection is None else "_" + "".join(c for c in advection if c.isalnum())
-    scheme += "" if wallGradient is None else "_" + wallGradient
-    scheme += "" if grading is None else f"_g{grading:g}"
-    scheme += "" if ends is None else "_" + ends
-    scheme += "" if wall is None else f"_{wall[0]}{wall[1]}"
-    scheme += "" if along is None else f"_along{along.replace(':', '-')}"
-    scheme += "" if inlet is None else "_inlet" + inlet
     ell = ell if model == "regularised" else None   # only the regularised model has a gradient length
-    scheme += "" if ell is None else f"_ell{ell:g}"
-    scheme += "".join(f"_{k}{v}" for k, v in (coeffs or {}).items())
     m = [n] * 3 if along is None else [int(a) for a in along.split(":")] * (3 if ":" not in along else 1)
-    case = OUT / (f"{model}_n{n}_dt{dt:g}{scheme}" + ("" if startup is None else f"_from{startup:g}"))
+    case = OUT / f"{model}_n{n}_dt{dt:g}{suffix(advection, wallGradient, grading, ends, wall, along, inlet, ell, coeffs, startup)}"
     if reuse and (case / "log.pimpleFoam").exists():
         t = flowRateSeries(case)[0]
         reached = t[-1] if len(t) else 0.0
@@ -187,25 +189,8 @@ def main():
                 series[f"{model}_n{n}"] = (t, q)
     keys = sorted({k for r in rows for k in r})
     tag = f"{'_'.join(a.models)}_n{'_'.join(map(str, a.meshes))}_dt{'_'.join(f'{d:g}' for d in set(dts))}"
-    if a.advection:
-        tag += "_" + "".join(c for c in a.advection if c.isalnum())
-    if a.startup is not None:
-        tag += f"_from{a.startup:g}"
-    if a.wall_gradient:
-        tag += "_" + a.wall_gradient
-    if a.grading is not None:
-        tag += f"_g{a.grading:g}"
-    if a.ends:
-        tag += "_" + a.ends
-    if wall:
-        tag += f"_{wall[0]}{wall[1]}"
-    if a.inlet:
-        tag += "_inlet" + a.inlet
-    if a.ell is not None:
-        tag += f"_ell{a.ell:g}"
-    tag += "".join(f"_{k}{v}" for k, v in coeffs.items())
-    if a.along:
-        tag += "_along" + "_".join(a.along).replace(":", "-")
+    tag += suffix(a.advection, a.wall_gradient, a.grading, a.ends, wall, None if a.along is None else "_".join(a.along),
+                  a.inlet, a.ell, coeffs, a.startup)
     with open(OUT / f"study_{tag}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, keys)
         w.writeheader()
