@@ -234,6 +234,39 @@ def test_contraction_ell_reaches_the_model(tmp_path):
     assert r.returncode == 2 and "--ell" in r.stderr and "0 <= ell <= 1e50" in r.stderr, r.stderr
 
 
+def test_contraction_two_sided_grading_samples_one_mapping(tmp_path):
+    # twoSided(axis, wall): two geometric regions, from the axis and towards the wall,
+    # whose lengths add up to the half-width and whose cell size is continuous where
+    # they meet; blockMesh's multi-grading (yGrading) puts the points on that mapping
+    # on every even n, to round-off
+    from shearthickening.contraction import twoSided, yGrading, cellSizes
+    from shearthickening.foamcase import run
+    r = twoSided(0.12, 0.5)
+    (L1, N1, s1), (L2, N2, s2) = r
+    assert abs(L1 + L2 - 1) < 1e-12 and N1 == N2 == 0.5, r
+    # continuous: the density of the axis region where it ends is that of the wall region where it starts
+    assert abs(L1 * math.log(s1) * s1 / (N1 * (s1 - 1)) - L2 * math.log(s2) / (N2 * (s2 - 1))) < 1e-9, r
+    for n in (12, 18):
+        case = contractionCase(tmp_path / f"n{n}", n=n, grading=r)
+        run("blockMesh", case)
+        pts = (case / "constant" / "polyMesh" / "points").read_text()
+        y = sorted({round(float(l.split()[1]), 12) for l in pts.splitlines()
+                    if l.startswith("(") and len(l.split()) == 3 and abs(float(l[1:].split()[0]) + 1.5) < 1e-9})
+        m = n // 2
+        expected = [L1 * (s1 ** (i / m) - 1) / (s1 - 1) for i in range(m)] + \
+                   [L1 + L2 * (s2 ** (i / m) - 1) / (s2 - 1) for i in range(m + 1)]
+        assert len(y) == n + 1 and max(abs(a - b) for a, b in zip(y, expected)) < 1e-9, (n, y[:3], expected[:3])
+        a, w = cellSizes(n, r)
+        assert abs(a - y[1]) < 1e-11 and abs(w - (1 - y[-2])) < 1e-11, (n, a, w)
+    # the cells at the ends tend to axis / n and wall / n (first order in 1/n)
+    a, w = cellSizes(2000, r)
+    assert abs(a * 2000 / 0.12 - 1) < 2e-3 and abs(w * 2000 / 0.5 - 1) < 2e-3, (a * 2000, w * 2000)
+    with pytest.raises(ValueError, match="whole numbers"):   # half of 27 cells
+        yGrading(27, r)
+    with pytest.raises(ValueError, match="finer than the uniform ones"):
+        twoSided(0.9, 1.5)
+
+
 def test_contraction_wall_part_recovers_a_known_split():
     # cellSizes: the first and last intervals of the mapping gradingRatio samples
     from shearthickening.contraction import cellSizes, wallPart

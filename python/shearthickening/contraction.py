@@ -40,13 +40,52 @@ def gradingRatio(n, stretch):
     return float(stretch) ** ((n - 1) / n)
 
 
+def twoSided(axis, wall, split=0.5):
+    """Regions (see yGrading) of a mapping fine at both ends: the cells at the
+    axis and at the wall are `axis` and `wall` times those of a uniform mesh of
+    as many cells (finer on average: e.g. both at most 1); the first `split` of the cells grow
+    geometrically from the axis, the rest shrink towards the wall, and the cell
+    size is continuous where they meet (the peak size, found here, is what makes
+    the two lengths add up to the half-width)."""
+    from scipy.optimize import brentq
+    # a geometric region whose cells go from density a to b (cell size times n) over
+    # the fraction N of the cells is N (b - a) / ln(b / a) long
+    length = lambda N, a, b: N * (b - a) / math.log(b / a) if b != a else N * a
+    excess = lambda g: length(split, axis, g) + length(1 - split, g, wall) - 1
+    if not (axis > 0 and wall > 0 and 0 < split < 1 and excess(max(axis, wall)) < 0):
+        raise ValueError(f"two-sided grading: axis and wall cells > 0, finer than the uniform ones on average "
+                         f"(e.g. both <= 1), and split in (0, 1), not {axis!r}, {wall!r}, {split!r}")
+    peak = brentq(excess, max(axis, wall), 1e3)
+    L = length(split, axis, peak)
+    return ((L, split, peak / axis), (1 - L, 1 - split, wall / peak))
+
+
+def yGrading(n, grading):
+    """blockMesh's y grading of n cells: grading a stretch s (gradingRatio) or
+    regions ((length fraction, cell fraction, stretch), ...) from the axis to the
+    wall, blockMesh's multi-grading with gradingRatio in each region, so that
+    every n samples one mapping; each region's cells must be a whole number."""
+    if np.ndim(grading) == 0:
+        return gradingRatio(n, grading)
+    regions = [tuple(float(x) for x in r) for r in grading]
+    cells = [N * n for _, N, _ in regions]
+    if (any(len(r) != 3 or min(r) <= 0 for r in regions) or abs(sum(r[0] for r in regions) - 1) > 1e-9
+            or abs(sum(r[1] for r in regions) - 1) > 1e-9):
+        raise ValueError(f"grading regions: (length, cells, stretch) > 0, fractions summing to 1, not {grading!r}")
+    if any(abs(c - round(c)) > 1e-9 or round(c) < 1 for c in cells):
+        raise ValueError(f"grading regions: their cell fractions of n = {n} must be whole numbers, not {cells}")
+    return "(" + " ".join(f"({L!r} {N!r} {gradingRatio(round(N * n), s)!r})" for L, N, s in regions) + ")"
+
+
 def cellSizes(n, stretch=1.0):
     """(axis cell, wall cell) across the channel as fractions of the local
-    half-width, of the mapping gradingRatio samples (uniform: 1/n each)."""
-    n, s = int(n), float(stretch)
-    if s == 1.0:
-        return 1.0 / n, 1.0 / n
-    return (s ** (1.0 / n) - 1) / (s - 1), 1 - (s ** ((n - 1.0) / n) - 1) / (s - 1)
+    half-width, of the mapping yGrading samples: stretch a number (gradingRatio;
+    uniform: 1/n each) or regions."""
+    n = int(n)
+    regions = ((1.0, 1.0, stretch),) if np.ndim(stretch) == 0 else stretch
+    (L0, N0, s0), (L1, N1, s1) = regions[0], regions[-1]
+    first = lambda L, m, s: L / m if s == 1.0 else L * (s ** (1.0 / m) - 1) / (s - 1)   # of m cells
+    return first(L0, round(N0 * n), s0), first(L1, round(N1 * n), 1.0 / s1)
 
 
 def wallPart(q, meshes, reference):
@@ -96,9 +135,9 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
     """Copy cases/contraction to dest.  model: regularised (as shipped), published
     (regularisation entries removed) or newtonian (laminar Stokes model, nu, default
     the tutorial's nu); advection: the scheme of nn and xi after 'Gauss' (default
-    the tutorial's, e.g. "upwind", "limitedLinear 1"); grading: the stretch of
-    gradingRatio across the channel, the same in all three blocks (default the
-    tutorial's); ends: the inlet and outlet pressures (the drop ramped alike),
+    the tutorial's, e.g. "upwind", "limitedLinear 1"); grading: the y grading of
+    yGrading (a stretch, or regions, e.g. twoSided(0.12, 0.5)), the same in all
+    three blocks (default the tutorial's, uniform); ends: the inlet and outlet pressures (the drop ramped alike),
     "fixedMean" (the tutorial's, default) fixes only their mean, so that their
     profiles can carry the suspension's normal stresses, "uniform" fixes
     uniform values (the tutorial's before, kept for comparison); wall:
@@ -119,7 +158,7 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
         raise ValueError(f"along: one count or three (upstream, contraction, downstream), not {along!r}")
     mesh = {"n": n, "nUp": 3 * m[0], "nCon": 2 * m[1], "nDown": 4 * m[2]}
     if grading is not None:
-        mesh["gy"] = gradingRatio(n, grading)
+        mesh["gy"] = yGrading(n, grading)
     setEntries(dest / "system" / "blockMeshDict", mesh)
     if wall is not None:   # (kind, segments) of wallEdges
         setWall(dest / "system" / "blockMeshDict", *wall)

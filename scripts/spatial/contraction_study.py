@@ -3,7 +3,8 @@
 
     contraction_study.py [models ...] [--meshes 8 12 18] [--dt 0.05] [--end 200]
                          [--advection "limitedLinear 1"] [--startup 20] [--reuse] [--pictures]
-                         [--wall-gradient quadratic] [--grading 4] [--ends uniform] [--wall polyLine 1000]
+                         [--wall-gradient quadratic] [--grading 4 | --two-sided 0.12 0.5] [--ends uniform]
+                         [--wall polyLine 1000]
                          [--along 36] [--inlet developed] [--ell 0.4]
                          [--coeffs stabilisationStencil=compact stabilisation=0.5]
 
@@ -21,7 +22,10 @@ deltaT 0.1 (the start-up jams at 0.25) and continues at --dt; --pictures renders
 model also where its diagnostic finds it ill-posed) to picture_<run>.png.
 --wall-gradient sets the model's wallGradient (default: the tutorial's, linear);
 --grading the stretch of the y grading (contraction.gradingRatio: wall cell over
-axis cell, one mapping on every mesh; default: the tutorial's); --ends uniform
+axis cell, one mapping on every mesh; default: the tutorial's); --two-sided A W
+grades fine at both ends instead, axis and wall cells A and W times the
+uniform ones (contraction.twoSided, half the cells on each side: even
+meshes only); --ends uniform
 fixes uniform inlet and outlet pressures instead of the tutorial's fixedMean
 (only their mean fixed; contraction.contractionCase): the tutorial before, no
 observed order; --wall KIND SEGMENTS draws the curved wall as blockMesh's
@@ -44,6 +48,7 @@ import time
 
 import numpy as np
 
+from shearthickening import contraction
 from shearthickening.contraction import (contractionCase, runContraction, continueRun, flowRateSeries, settled,
                                          settledFrom)
 from shearthickening.planar import aitken, fittedOrder, observedOrder
@@ -67,10 +72,11 @@ def illPosedCount(log):
 
 
 def suffix(advection=None, wallGradient=None, grading=None, ends=None, wall=None, along=None, inlet=None, ell=None,
-           coeffs=None, startup=None):
+           coeffs=None, startup=None, twoSided=None):
     """What a run's (or a study's) name adds for each option that differs from the tutorial."""
     parts = [None if advection is None else "".join(c for c in advection if c.isalnum()), wallGradient,
-             None if grading is None else f"g{grading:g}", ends, None if wall is None else f"{wall[0]}{wall[1]}",
+             None if grading is None else f"g{grading:g}", None if twoSided is None else "ts%g-%g" % tuple(twoSided),
+             ends, None if wall is None else f"{wall[0]}{wall[1]}",
              None if along is None else "along" + along.replace(":", "-"), None if inlet is None else "inlet" + inlet,
              None if ell is None else f"ell{ell:g}", *(f"{k}{v}" for k, v in (coeffs or {}).items()),
              None if startup is None else f"from{startup:g}"]
@@ -78,10 +84,11 @@ def suffix(advection=None, wallGradient=None, grading=None, ends=None, wall=None
 
 
 def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGradient=None, grading=None, ends=None,
-           wall=None, along=None, inlet=None, ell=None, coeffs=None):
+           wall=None, along=None, inlet=None, ell=None, coeffs=None, twoSided=None):
     ell = ell if model == "regularised" else None   # only the regularised model has a gradient length
     m = [n] * 3 if along is None else [int(a) for a in along.split(":")] * (3 if ":" not in along else 1)
-    case = OUT / f"{model}_n{n}_dt{dt:g}{suffix(advection, wallGradient, grading, ends, wall, along, inlet, ell, coeffs, startup)}"
+    name = suffix(advection, wallGradient, grading, ends, wall, along, inlet, ell, coeffs, startup, twoSided)
+    case = OUT / f"{model}_n{n}_dt{dt:g}{name}"
     if reuse and (case / "log.pimpleFoam").exists():
         t = flowRateSeries(case)[0]
         reached = t[-1] if len(t) else 0.0
@@ -99,7 +106,8 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
         extra.update(coeffs or {})
         t0 = time.perf_counter()
         case = contractionCase(case, n=n, model=model, deltaT=dt if startup is None else 0.1,
-                               endTime=end if startup is None else startup, advection=advection, grading=grading,
+                               endTime=end if startup is None else startup, advection=advection,
+                               grading=grading if twoSided is None else contraction.twoSided(*twoSided),
                                ends=ends, wall=wall, along=None if along is None else m, inlet=inlet,
                                nu=NU_NEWTONIAN if model == "newtonian" else None, **extra)
         rc, log, sec = runContraction(case, timeout=RUN_TIMEOUT)
@@ -147,6 +155,9 @@ def main():
     ap.add_argument("--reuse", action="store_true", help="read runs already finished to this end time or later (and stop at a shorter one rather than rerun it from rest)")
     ap.add_argument("--wall-gradient", choices=["linear", "quadratic"], help="the model's wallGradient")
     ap.add_argument("--grading", type=float, help="y grading: wall cell over axis cell (contraction.gradingRatio)")
+    ap.add_argument("--two-sided", nargs=2, type=float, metavar=("AXIS", "WALL"),
+                    help="y grading fine at both ends: axis and wall cells AXIS and WALL times the uniform ones "
+                    "(contraction.twoSided; even meshes)")
     ap.add_argument("--ends", choices=["uniform"], help="inlet and outlet pressure uniform (default: the tutorial's fixedMean)")
     ap.add_argument("--wall", nargs=2, metavar=("KIND", "SEGMENTS"),
                     help="curved wall as spline or polyLine through SEGMENTS + 1 points (default: the tutorial's)")
@@ -164,6 +175,13 @@ def main():
     coeffs = dict(c.split("=") for c in a.coeffs)
     if a.wall is not None and not (a.wall[0] in ("spline", "polyLine") and a.wall[1].isdigit() and int(a.wall[1]) >= 2):
         ap.error(f"--wall: spline or polyLine and a number of segments >= 2, not {' '.join(a.wall)}")
+    if a.two_sided is not None:
+        if a.grading is not None:
+            ap.error("--grading and --two-sided: one y grading or the other")
+        try:   # the range and the meshes, before any run
+            [contraction.yGrading(n, contraction.twoSided(*a.two_sided)) for n in a.meshes]
+        except ValueError as e:
+            ap.error(f"--two-sided: {e}")
     if a.ell is not None and not 0 <= a.ell <= 1e50:   # the library's range (0: no gradient term)
         ap.error(f"--ell: the gradient length must be in 0 <= ell <= 1e50, not {a.ell:g}")
     wall = None if a.wall is None else (a.wall[0], int(a.wall[1]))
@@ -181,7 +199,7 @@ def main():
     for model in a.models:
         for n, dt, along in zip(a.meshes, dts, alongs):
             row, t, q, case = runOne(model, n, dt, a.end, a.reuse, a.advection, a.startup, a.wall_gradient,
-                                     a.grading, a.ends, wall, along, a.inlet, a.ell, coeffs)
+                                     a.grading, a.ends, wall, along, a.inlet, a.ell, coeffs, a.two_sided)
             rows.append(row)
             if a.pictures and model != "newtonian":
                 picture(case, model, n, case.name)
@@ -190,7 +208,7 @@ def main():
     keys = sorted({k for r in rows for k in r})
     tag = f"{'_'.join(a.models)}_n{'_'.join(map(str, a.meshes))}_dt{'_'.join(f'{d:g}' for d in set(dts))}"
     tag += suffix(a.advection, a.wall_gradient, a.grading, a.ends, wall, None if a.along is None else "_".join(a.along),
-                  a.inlet, a.ell, coeffs, a.startup)
+                  a.inlet, a.ell, coeffs, a.startup, a.two_sided)
     with open(OUT / f"study_{tag}.csv", "w", newline="") as f:
         w = csv.DictWriter(f, keys)
         w.writeheader()
