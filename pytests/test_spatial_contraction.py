@@ -287,6 +287,31 @@ def test_contraction_wall_part_recovers_a_known_split():
         wallPart([1.0, 2.0, 1.5] + q[3:], meshes, meshes[:3])
 
 
+def test_contraction_axis_wall_takes_two_sided_meshes():
+    # contraction_axis_wall.py N:tsA-W:Q: a two-sided mesh (contraction_study.py --two-sided A W, named
+    # as in the run names) enters the split with the axis and wall cells of contraction.twoSided(A, W);
+    # on the synthetic split of the test above its Q less the wall part is F(axis cell) to the
+    # reference's 1e-5, and a mesh label that is neither a number nor tsA-W stops with the usage
+    import subprocess
+    import sys
+    from shearthickening.contraction import cellSizes, twoSided
+    from shearthickening.foamcase import ROOT
+    F = lambda a: 4.2e-3 - 0.02 * (a - 0.027) ** 2
+    meshes = [(12, "8"), (18, "4"), (36, "1"), (24, "ts0.12-1"), (36, "ts0.25-0.5")]
+    grading = lambda g: twoSided(*map(float, g[2:].split("-"))) if g.startswith("ts") else float(g)
+    sizes = [cellSizes(n, grading(g)) for n, g in meshes]
+    args = [f"{n}:{g}:{F(a) + 1e-3 * w ** 2!r}" for (n, g), (a, w) in zip(meshes, sizes)]
+    script = str(ROOT / "scripts" / "spatial" / "contraction_axis_wall.py")
+    r = subprocess.run([sys.executable, script, *args], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    for (n, g), (a, w) in zip(meshes[3:], sizes[3:]):
+        row = next(l for l in r.stdout.splitlines() if l.startswith(f"| {n} | {g} |")).split("|")
+        assert abs(float(row[3]) - a) < 1e-4 and abs(float(row[4]) - w) < 1e-4, (row, a, w)
+        assert abs(float(row[7]) / F(a) - 1) < 1e-5, (row, F(a))
+    r = subprocess.run([sys.executable, script, *args[:3], "24:two:4.2e-3"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "tsA-W" in r.stderr, r.stderr
+
+
 def test_contraction_study_coeffs_reach_the_model(tmp_path):
     # contraction_study.py --coeffs KEY=VALUE: entries of shearThickeningCoeffs
     # (here the stabilisation stencil, which moves Q by 3 % on 27 cells, README).

@@ -4,7 +4,8 @@
     contraction_axis_wall.py N:S:Q ... [--reference 12:8 18:4 36:1]
 
 Each N:S:Q is a mesh of N cells across with grading stretch S (contraction_study.py
---grading, 1: uniform) and its steady Q (the study's extrapolated line).  The three
+--grading, 1: uniform; or tsA-W, its --two-sided A W, as in the run names) and its
+steady Q (the study's extrapolated line).  The three
 reference meshes have about the same axis cell and different wall cells: their
 observed order in the wall cell gives the wall part c h_wall^p
 (contraction.wallPart); the script prints it, checks it on every other pair of
@@ -13,7 +14,15 @@ the axis cell for all meshes (README, Planar contraction).
 """
 import argparse
 
-from shearthickening.contraction import wallPart
+from shearthickening.contraction import twoSided, wallPart
+
+
+def stretch(s):
+    """A grading stretch (a number) or tsA-W: the regions of contraction.twoSided(A, W)."""
+    if s.startswith("ts"):
+        a, w = s[2:].split("-")
+        return twoSided(float(a), float(w))
+    return float(s)
 
 
 def main():
@@ -22,10 +31,12 @@ def main():
     ap.add_argument("--reference", nargs=3, default=["12:8", "18:4", "36:1"], help="three N:S with one axis cell")
     a = ap.parse_args()
     try:
-        rows = [(int(n), float(s), float(q)) for n, s, q in (m.split(":") for m in a.meshes)]
-        ref = [(int(n), float(s)) for n, s in (r.split(":") for r in a.reference)]
+        rows = [(int(n), stretch(s), float(q)) for n, s, q in (m.split(":") for m in a.meshes)]
+        ref = [(int(n), stretch(s)) for n, s in (r.split(":") for r in a.reference)]
+        labels = [m.split(":")[1] for m in a.meshes]
     except ValueError:
-        ap.error("meshes are N:S:Q and references N:S (cells across, grading stretch, Q), e.g. 36:1:4.2385600e-3")
+        ap.error("meshes are N:S:Q and references N:S (cells across, grading stretch or tsA-W, Q), "
+                 "e.g. 36:1:4.2385600e-3 or 24:ts0.12-1:4.23e-3")
     meshes, q = [(n, s) for n, s, _ in rows], [x for *_, x in rows]
     p, rich, c, split = wallPart(q, meshes, ref)
     print(f"wall part: order {p:.2f} in the wall cell, c {c:.4e}; the reference's Q with the wall resolved {rich:.7e}")
@@ -36,8 +47,8 @@ def main():
                 print(f"check {meshes[i]} -> {meshes[j]}: predicted {c * (wj ** p - wi ** p) / q[i]:+.3e}, "
                       f"measured {(q[j] - q[i]) / q[i]:+.3e}")
     print("\n| n | grading | axis cell | wall cell | Q | wall part / Q | Q - wall part |\n|---|---|---|---|---|---|---|")
-    for (n, s, qi), (ax, w, rest) in sorted(zip(rows, split), key=lambda r: -r[1][0]):
-        print(f"| {n} | {s:g} | {ax:.4f} | {w:.4f} | {qi:.7e} | {c * w ** p / qi:.1e} | {rest:.5e} |")
+    for (n, _, qi), g, (ax, w, rest) in sorted(zip(rows, labels, split), key=lambda r: -r[2][0]):
+        print(f"| {n} | {g} | {ax:.4f} | {w:.4f} | {qi:.7e} | {c * w ** p / qi:.1e} | {rest:.5e} |")
 
 
 if __name__ == "__main__":
