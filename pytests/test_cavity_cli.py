@@ -25,6 +25,9 @@ def test_options_and_defaults():
     assert todo == ["steady", "mapped"] and opt["--n"] == ["20", "21"] and opt["--dt"] == ["0.25"]
     assert opt["--map"] == ["20:24"] and opt["--end"] == ["1000"]
     assert cc.parse([])[0] == cc.DEFAULT_JOBS
+    # a job right after an option's values is a job, not a value
+    todo, opt = cc.parse("mesh --n 20 28 table --schemes compactStencil steady".split())
+    assert todo == ["mesh", "table", "steady"] and opt["--n"] == ["20", "28"] and opt["--schemes"] == ["compactStencil"]
 
 
 def test_unknown_job_stops_before_any_runs():

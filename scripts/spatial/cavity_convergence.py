@@ -60,11 +60,14 @@ import numpy as np
 from shearthickening import cavity, cavitysampling, cavitysteady, cavitytransient
 
 OPTIONS = ("--n", "--end", "--schemes", "--dt", "--map", "--levels", "--families")
+JOBS = ("pu", "twin", "mesh", "table", "dt", "parallel", "steady", "steadytable", "mapped", "sampling", "irregular",
+        "refined", "fields", "published", "render")
 DEFAULT_JOBS = ["pu", "mesh", "table", "dt", "parallel", "published", "render"]
 
 
 def parse(args):
-    """The jobs in order and each option's values (words after it up to the next option or flag)."""
+    """The jobs in order and each option's values (words after it up to the next option, flag or job
+    name: no option takes a job's name as a value)."""
     opt = {k: [] for k in OPTIONS}
     key, todo = None, []
     for a in args:
@@ -72,9 +75,10 @@ def parse(args):
             key = a
         elif a.startswith("--"):   # a flag (--reuse)
             key = None
-        elif key:
+        elif key and a not in JOBS:
             opt[key].append(a)
         else:
+            key = None
             todo.append(a)
     return todo or DEFAULT_JOBS, opt
 
@@ -101,6 +105,7 @@ def jobs(args):
            "refined": lambda: sa.refined(ns, steadyEnd, *[int(x) for x in opt["--levels"]] or [2]),
            "fields": lambda: sa.fields(ns, float(opt["--end"][0]) if opt["--end"] else None),
            "published": lambda: tr.published(ns), "render": lambda: tr.render(ns, end)}
+    assert tuple(run) == JOBS   # parse knows them all
     unknown = [j for j in todo if j not in run]
     if unknown:   # before any job runs: a typo would otherwise stop a long study half way
         sys.exit(f"cavity_convergence.py: unknown job {', '.join(unknown)}; the jobs: {', '.join(run)}")
