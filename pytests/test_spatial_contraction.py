@@ -287,6 +287,33 @@ def test_contraction_wall_part_recovers_a_known_split():
         wallPart([1.0, 2.0, 1.5] + q[3:], meshes, meshes[:3])
 
 
+def test_contraction_continuation_writes_its_end_and_steps_once(tmp_path):
+    # continueRun: its last write is at endTime whatever time it starts from (runTime writes
+    # count from the start time: endTime / 4 from t = 1 would write 1.55 and 2.1, not 2.2);
+    # continuing again from an earlier written time repeats steps, which flowRateSeries keeps
+    # once, and the restart reproduces them to round-off (not bit for bit here: the inlet's
+    # pressure ramp, to t = 10, is evaluated at the written time 1.6 against the summed
+    # 1.6000000000000003, which moves Q by 3e-13 relative)
+    import numpy as np
+    from shearthickening.contraction import continueRun, flowRateSeries
+    from shearthickening.foamcase import latestTime
+    case = contractionCase(tmp_path / "c", n=8, deltaT=0.1, endTime=1.0)
+    rc, log, _ = runContraction(case)
+    assert rc == 0, log[-2000:]
+    rc, log = continueRun(case, 0.1, 2.2)
+    assert rc == 0 and abs(float(latestTime(case)) - 2.2) < 1e-9, (rc, latestTime(case), log[-2000:])
+    t1, q1 = flowRateSeries(case)
+    for d in ("2.2", "1.9"):   # back to t = 1.6, then on to 2.2 again
+        shutil.rmtree(case / d)
+    rc, log = continueRun(case, 0.1, 2.2)
+    assert rc == 0 and abs(float(latestTime(case)) - 2.2) < 1e-9, (rc, latestTime(case), log[-2000:])
+    t2, q2 = flowRateSeries(case)
+    assert len(t2) == len(t1) == 22 and np.all(np.diff(t2) > 0) and np.abs(t2 - t1).max() < 1e-9, (t1, t2)
+    assert np.array_equal(q2[t2 < 1.65], q1[t1 < 1.65]) and np.abs(q2 / q1 - 1).max() < 1e-11, np.abs(q2 / q1 - 1).max()
+    with pytest.raises(ValueError, match="after the last written time"):
+        continueRun(case, 0.1, 2.0)
+
+
 def test_contraction_axis_wall_takes_two_sided_meshes():
     # contraction_axis_wall.py N:tsA-W:Q: a two-sided mesh (contraction_study.py --two-sided A W, named
     # as in the run names) enters the split with the axis and wall cells of contraction.twoSided(A, W);

@@ -283,21 +283,31 @@ def flowRate(case, start="0"):
 def continueRun(case, deltaT, endTime, timeout=1800):
     """Continue a finished serial run from its last written time at another
     deltaT (the start-up needs deltaT 0.1; the steady state does not depend on
-    it); returns (returncode, text of log.pimpleFoam.2)."""
+    it); returns (returncode, text of log.pimpleFoam.2).  Four writes, the last
+    at endTime: runTime writes count from the start time (endTime / 4 from
+    t = 40 left t = 250 unwritten, and a further continuation repeated steps)."""
+    from .foamcase import latestTime
+    start = float(latestTime(case))
+    if not float(endTime) > start:
+        raise ValueError(f"continueRun: endTime must be after the last written time {start:g}, not {endTime!r}")
     setEntries(Path(case) / "system" / "controlDict",
-               {"deltaT": float(deltaT), "endTime": float(endTime), "writeInterval": float(endTime) / 4})
+               {"deltaT": float(deltaT), "endTime": float(endTime), "writeInterval": (float(endTime) - start) / 4})
     return runContinued(case, timeout=timeout)
 
 
 def flowRateSeries(case):
     """(t, Q) of every step of a run and its continuations, in time order; empty
-    for a run that stopped before its first step (bad input)."""
+    for a run that stopped before its first step (bad input).  A continuation
+    from an earlier written time than the last step repeats steps: the later
+    run's are kept."""
     out = Path(case) / "postProcessing" / "flowRate"
     starts = sorted((d.name for d in out.iterdir()), key=float) if out.is_dir() else []
     if not starts:
         return np.array([]), np.array([])
     t, q = zip(*(flowRate(case, s) for s in starts))
-    return np.concatenate(t), np.concatenate(q)
+    ends = [float(s) for s in starts[1:]] + [math.inf]
+    keep = [ti <= e + 1e-9 * max(1.0, abs(e)) for ti, e in zip(t, ends)]   # steps up to the next run's start
+    return np.concatenate([ti[k] for ti, k in zip(t, keep)]), np.concatenate([qi[k] for qi, k in zip(q, keep)])
 
 
 def settled(t, q, window):
