@@ -330,3 +330,32 @@ def test_contraction_study_coeffs_reach_the_model(tmp_path):
     assert row["rc"] != 0 and "FATAL" in row["failure"] and "stabilisationStencil bogus" in row["failure"], row
     log = (tmp_path / "regularised_n4_dt0.1_stabilisationStencilbogus" / "log.pimpleFoam").read_text()
     assert "stabilisationStencil" in log and "bogus" in log and "compact" in log, log[-1500:]
+
+
+def test_damped_limit_recovers_an_oscillating_approach():
+    # planar.dampedLimit (contraction_study.py's "damped fit"): the two-sided meshes approach their
+    # steady Q with a damped oscillation (periods 30 to 150, decay 0.2 to 0.45 per 20), where Aitken's
+    # three values return Q(t) itself, 1e-6 to 1e-5 off. On exact data of the model the fit returns
+    # L, the decay and the period to the optimiser's tolerance (1e-10 relative in L, well below the
+    # 1e-8 the study quotes); with noise of rms 1e-9 (relative, about the solver's scatter) over 700
+    # points L comes back to a few 1e-11 (noise / sqrt(points)), asserted to 1e-9, the decay and the
+    # period to 1 % (the oscillation is 1e-6 of Q by then, 1e3 times the noise)
+    import numpy as np
+    from shearthickening.planar import aitken, dampedLimit
+    t = np.arange(0, 250.0001, 0.1)
+    rng = np.random.default_rng(1)
+    for period, decay, noise in ((65.0, 0.35, 0.0), (150.0, 0.45, 0.0), (31.0, 0.19, 0.0), (90.0, 0.39, 1e-9), (np.inf, 0.3, 0.0)):
+        a, w = -np.log(decay) / 20, (0 if period == np.inf else 2 * np.pi / period)
+        q = 4.2e-3 * (1 + 1e-3 * np.exp(-a * t) * np.cos(w * t + 0.7) + noise * rng.standard_normal(t.size))
+        L, rate, P, rms = dampedLimit(t, q, 180, 250)
+        assert abs(L / 4.2e-3 - 1) < (1e-10 if noise == 0 else 1e-9), (period, L)
+        tol = 1e-3 if noise == 0 else 1e-2
+        assert abs(np.exp(-20 * rate) - decay) < tol and rms < 1e-10 + 2 * noise, (period, rate, rms)
+        assert abs(P / period - 1) < tol if np.isfinite(period) else P > 100 * 70, (period, P)
+    assert abs(aitken(t, q, 20) / 4.2e-3 - 1) < 1e-9   # monotone: Aitken agrees
+    # oscillating (a start-up swing of 1 % decaying by 0.5 per 20, period 150: 9e-7 of Q left at t = 250):
+    # Aitken returns Q(t), the fit the limit
+    q = 4.2e-3 * (1 + 1e-2 * np.exp(-np.log(2) / 20 * t) * np.cos(2 * np.pi / 150 * t))
+    assert abs(aitken(t, q, 20) / 4.2e-3 - 1) > 5e-7 and abs(dampedLimit(t, q, 180, 250)[0] / 4.2e-3 - 1) < 1e-10
+    with pytest.raises(ValueError, match="at least 8"):
+        dampedLimit(t, q, 249.5, 250)

@@ -272,6 +272,41 @@ def aitken(t, q, dt):
     return c - d2 * d2 / (d2 - d1)
 
 
+def dampedLimit(t, q, t0, t1):
+    """Steady value of an approach that may oscillate: least squares q = L + e^{-a (t - t1)} (B cos w t
+    + C sin w t) over t0 <= t <= t1 (w = 0: a monotone exponential, where aitken works too).  The model
+    is linear in L, B, C, so those are solved for exactly on a grid of (a, w) and the best pair refined
+    (variable projection: no starting guess for the amplitudes).  Returns (L, a, period, rms residual
+    relative to |L|); period inf for a monotone approach, a may come out <= 0 (not decaying: then L
+    means nothing)."""
+    from scipy.optimize import minimize
+    s = (t >= t0) & (t <= t1)
+    tt, qq = np.asarray(t, float)[s], np.asarray(q, float)[s]
+    if tt.size < 8:
+        raise ValueError(f"dampedLimit: {tt.size} values in [{t0:g}, {t1:g}], need at least 8")
+    scale, x = qq[-1], tt - t1
+
+    def solve(a, w):   # the amplitudes (L, B, C) and the residual at fixed decay rate and frequency
+        e = np.exp(-a * x)
+        A = np.column_stack([np.ones_like(x), e * np.cos(w * tt), e * np.sin(w * tt)] if w > 0 else [np.ones_like(x), e])
+        c, *_ = np.linalg.lstsq(A, qq / scale, rcond=None)
+        return c, float(np.sqrt(np.mean((A @ c - qq / scale) ** 2)))
+    span = tt[-1] - tt[0]
+    rates = np.log([1.05, 1.3, 2, 4, 10, 30]) / 20   # decay per 20 time units 0.95 .. 0.03
+    freqs = [0.0] + list(2 * np.pi / np.geomspace(2 * span / tt.size * 4, 4 * span, 24))
+    best = min(((a, w) for a in rates for w in freqs), key=lambda p: solve(*p)[1])
+    if best[1] == 0:
+        r = minimize(lambda p: solve(p[0], 0.0)[1], [best[0]], method="Nelder-Mead",
+                     options=dict(xatol=1e-10, fatol=1e-16, maxiter=2000))
+        a, w = float(r.x[0]), 0.0
+    else:
+        r = minimize(lambda p: solve(*p)[1], list(best), method="Nelder-Mead",
+                     options=dict(xatol=1e-10, fatol=1e-16, maxiter=4000))
+        a, w = float(r.x[0]), abs(float(r.x[1]))
+    c, rms = solve(a, w)
+    return float(c[0] * scale), a, (2 * np.pi / w if w > 0 else np.inf), float(rms * abs(scale / (c[0] * scale)))
+
+
 def finished(case, end):
     """Whether a run in case has reached t = end (its lid force file says so)."""
     try:

@@ -14,8 +14,11 @@ regularised: the tutorial, gammaXi 0.005, ell 0.2; published) and each mesh
 t = end at the fixed pressure drop; the outlet flow rate Q of every step is
 kept.  Over the last 50 time units: the mean, half the peak-to-peak range
 (fluctuation amplitude) and the drift, and the time from which Q stays within
-1e-8 of its last value (settled; nan if it never does); over the meshes, the
-observed order of the mean and its Richardson value.  --advection replaces the
+1e-8 of its last value (settled; nan if it never does); the steady value from
+Q at t - 40, t - 20, t (Aitken: a monotone approach) and from a damped-cosine
+fit over the last 70 (planar.dampedLimit: an oscillating approach, as on
+graded meshes), with its change from the fit 20 earlier; over the meshes, the
+observed order of the mean (and of the fits) and its Richardson value.  --advection replaces the
 tutorial's scheme for nn and xi; --startup T runs to T at the tutorial's
 deltaT 0.1 (the start-up jams at 0.25) and continues at --dt; --pictures renders each run's last time
 (nn ellipses, f, velocity with streamlines from the inlet; the published
@@ -44,6 +47,7 @@ series_....csv, flowrate_....png and prints the README's table.
 """
 import argparse
 import csv
+import math
 import time
 
 import numpy as np
@@ -51,13 +55,14 @@ import numpy as np
 from shearthickening import contraction
 from shearthickening.contraction import (contractionCase, runContraction, continueRun, flowRateSeries, settled,
                                          settledFrom)
-from shearthickening.planar import aitken, fittedOrder, observedOrder
+from shearthickening.planar import aitken, dampedLimit, fittedOrder, observedOrder
 from shearthickening.foamcase import ROOT
 
 OUT = ROOT / "output" / "spatial" / "contraction"
 NU_NEWTONIAN = 500.0
 WINDOW = 50.0
 AITKEN = 20.0   # spacing of the three values of the steady-state extrapolation
+FIT = 70.0   # window of the damped fit (graded meshes approach with periods of 30 to 200 time units)
 SETTLED = 1e-8   # relative: well above round-off, far below the mesh differences
 RUN_TIMEOUT = 36000   # seconds: fine meshes take over an hour to t = 250 on a shared core (the library default is 1800)
 
@@ -127,6 +132,12 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
         row["last"], row["settledFrom"] = float(q[-1]), settledFrom(t, q, SETTLED)
         # fine meshes settle slowly: the limit of their exponential approach, from Q at t - 40, t - 20, t
         row["limit"] = aitken(t, q, AITKEN)
+        # an oscillating approach (Aitken returns Q(t) there): the damped fit over the last FIT, and over the
+        # window AITKEN earlier, whose difference says how well either is settled
+        if t[-1] - t[0] >= FIT + AITKEN:
+            row["damped"], a, row["period"], row["fitRms"] = dampedLimit(t, q, t[-1] - FIT, t[-1])
+            row["dampedEarlier"] = dampedLimit(t, q, t[-1] - FIT - AITKEN, t[-1] - AITKEN)[0]
+            row["decay"] = math.exp(-AITKEN * a)   # of the distance to the limit per AITKEN time units
     row["illPosed"], row["illPosedFrom"] = illPosedCount(log)
     print(row, flush=True)
     return row, t, q, case
@@ -224,7 +235,8 @@ def main():
 
 def table(rows, models, meshes):
     """The README's table: per model the mean Q, its fluctuation and settling on
-    every mesh, and the observed order of every three consecutive meshes."""
+    every mesh, and the observed order of every three consecutive meshes (of the
+    means, and of the damped fits where every run has one)."""
     size = {x["n"]: x["cells"] for x in rows}   # 9 n^2 unless --along
     print(f"\n| model | n = {' | '.join(f'{m} ({size[m]} cells)' for m in meshes)} |")
     print("|---" * (len(meshes) + 1) + "|")
@@ -234,6 +246,11 @@ def table(rows, models, meshes):
         fmt = {"mean Q": lambda x: f"{x['mean']:.7e}", "half range / mean": lambda x: f"{x['amplitude'] / x['mean']:.1e}",
                "settled to 1e-8 from t": lambda x: f"{x['settledFrom']:g}",
                f"steady Q (Aitken, t - {2 * AITKEN:g}, t - {AITKEN:g}, t)": lambda x: f"{x['limit']:.7e}",
+               f"steady Q (damped fit over t - {FIT:g} .. t)": lambda x: f"{x['damped']:.7e}" if "damped" in x else "-",
+               f"its change from the fit over t - {FIT + AITKEN:g} .. t - {AITKEN:g} (relative)":
+                   lambda x: f"{x['damped'] / x['dampedEarlier'] - 1:.1e}" if "damped" in x else "-",
+               f"fit: decay per {AITKEN:g}, period, rms residual (relative)":
+                   lambda x: f"{x['decay']:.2f}, {x['period']:.3g}, {x['fitRms']:.1e}" if "damped" in x else "-",
                "ill-posed cells": lambda x: x["illPosed"]}
         for name, f in fmt.items():
             cells = " | ".join(f(x) if "mean" in x else f"failed at t = {x['tEnd']:g}" for x in rs)
@@ -241,10 +258,17 @@ def table(rows, models, meshes):
         for k in range(len(rs) - 2):
             p, rich = observedOrder(qs[k:k + 3], n=meshes[k:k + 3])
             print(f"{model}, n = {'/'.join(map(str, meshes[k:k + 3]))}: observed order {p:.2f}, Richardson {rich:.7e}")
-        if len(qs) > 3 and np.all(np.isfinite(qs)):   # the order free, over all the meshes
-            (p, Q), (dp, dQ), rms = fittedOrder(meshes, qs)
-            print(f"{model}, least squares Q + C n^-p over n = {'/'.join(map(str, meshes))}: order {p:.2f} +- "
-                  f"{dp:.2f}, Q {Q:.7e} +- {dQ:.1e} (standard errors), rms residual {rms:.1e} (relative)")
+        fits = [x.get("damped", np.nan) for x in rs]
+        for k in range(len(rs) - 2 if np.all(np.isfinite(fits)) else 0):   # the same on the steady values
+            p, rich = observedOrder(fits[k:k + 3], n=meshes[k:k + 3])
+            print(f"{model}, n = {'/'.join(map(str, meshes[k:k + 3]))}, damped fits: observed order {p:.2f}, "
+                  f"Richardson {rich:.7e}")
+        for label, v in (("", qs), (", damped fits", fits)):
+            if len(v) > 3 and np.all(np.isfinite(v)):   # the order free, over all the meshes
+                (p, Q), (dp, dQ), rms = fittedOrder(meshes, v)
+                print(f"{model}{label}, least squares Q + C n^-p over n = {'/'.join(map(str, meshes))}: order "
+                      f"{p:.2f} +- {dp:.2f}, Q {Q:.7e} +- {dQ:.1e} (standard errors), rms residual {rms:.1e} "
+                      "(relative)")
 
 
 def plot(series, tag):
