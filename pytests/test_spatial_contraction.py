@@ -297,7 +297,7 @@ def test_contraction_axis_wall_takes_two_sided_meshes():
     from shearthickening.contraction import cellSizes, twoSided
     from shearthickening.foamcase import ROOT
     F = lambda a: 4.2e-3 - 0.02 * (a - 0.027) ** 2
-    meshes = [(12, "8"), (18, "4"), (36, "1"), (24, "ts0.12-1"), (36, "ts0.25-0.5")]
+    meshes = [(12, "8"), (18, "4"), (36, "1"), (24, "ts0.12-1"), (36, "ts0.25-0.5"), (27, "8"), (24, "ts0.25-1")]
     grading = lambda g: twoSided(*map(float, g[2:].split("-"))) if g.startswith("ts") else float(g)
     sizes = [cellSizes(n, grading(g)) for n, g in meshes]
     args = [f"{n}:{g}:{F(a) + 1e-3 * w ** 2!r}" for (n, g), (a, w) in zip(meshes, sizes)]
@@ -308,6 +308,8 @@ def test_contraction_axis_wall_takes_two_sided_meshes():
         row = next(l for l in r.stdout.splitlines() if l.startswith(f"| {n} | {g} |")).split("|")
         assert abs(float(row[3]) - a) < 1e-4 and abs(float(row[4]) - w) < 1e-4, (row, a, w)
         assert abs(float(row[7]) / F(a) - 1) < 1e-5, (row, F(a))
+    # the last two share an axis cell (0.0114, 0.0113): the check of that pair names them by their labels
+    assert "check 27:8 -> 24:ts0.25-1: predicted" in r.stdout, r.stdout
     r = subprocess.run([sys.executable, script, *args[:3], "24:two:4.2e-3"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "tsA-W" in r.stderr, r.stderr
 
