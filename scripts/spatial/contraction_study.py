@@ -134,7 +134,7 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
         row["limit"] = aitken(t, q, AITKEN)
         # an oscillating approach (Aitken returns Q(t) there): the damped fit over the last FIT, and over the
         # window AITKEN earlier, whose difference says how well either is settled
-        if t[-1] - t[0] >= FIT + AITKEN:
+        if t[-1] - t[0] >= FIT + AITKEN and np.count_nonzero(t >= t[-1] - FIT) >= 8:   # its least (dampedLimit)
             row["damped"], a, row["period"], row["fitRms"] = dampedLimit(t, q, t[-1] - FIT, t[-1])
             row["dampedEarlier"] = dampedLimit(t, q, t[-1] - FIT - AITKEN, t[-1] - AITKEN)[0]
             row["decay"] = math.exp(-AITKEN * a)   # of the distance to the limit per AITKEN time units
