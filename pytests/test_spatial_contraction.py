@@ -361,3 +361,17 @@ def test_damped_limit_recovers_an_oscillating_approach():
     assert abs(aitken(t, q, 20) / 4.2e-3 - 1) > 5e-7 and abs(dampedLimit(t, q, 180, 250)[0] / 4.2e-3 - 1) < 1e-10
     with pytest.raises(ValueError, match="at least 8"):
         dampedLimit(t, q, 249.5, 250)
+
+
+def test_observed_order_on_unequal_refinement_ratios():
+    # planar.observedOrder with n cells across: the families 12/18/24/36/48 refine by 1.5 and 4/3 in turn,
+    # and at an order below 1 the change 24 -> 36 exceeds 18 -> 24 (ln 1.5 > ln 4/3); the order still
+    # exists and comes back (exact data: to the bisection's 1e-9), while growing changes on equal
+    # ratios, or a sign change, stay no order
+    import numpy as np
+    for ns, p in (((18, 24, 36), 0.5), ((18, 24, 36), 0.9), ((24, 36, 48), 2.0), ((12, 18, 27), 1.3)):
+        q = [4.2e-3 * (1 + 0.1 * n ** -p) for n in ns]
+        got, rich = observedOrder(q, n=ns)
+        assert abs(got - p) < 1e-9 and abs(rich / 4.2e-3 - 1) < 1e-12, (ns, p, got, rich)
+    assert np.isnan(observedOrder([1.0, 0.9, 0.75], n=(12, 18, 27))[0])   # equal ratios, changes growing
+    assert np.isnan(observedOrder([1.0, 0.9, 0.95], n=(18, 24, 36))[0])   # a turn

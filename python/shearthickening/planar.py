@@ -159,11 +159,14 @@ def steady(t, q, window):
 def observedOrder(q, r=None, n=None):
     """Order p and Richardson value from three values on meshes refined by r each,
     or of n cells across (any ratios): q = Q + C n^-p through the three; (nan, nan)
-    where the differences do not shrink monotonically (not in the asymptotic range).
+    where the differences change sign or their ratio fits no order in (0.001, 50) (not
+    in the asymptotic range).  With unequal refinement ratios the second difference may
+    be the larger at a positive order (18/24/36 at p < 1: ln(4/3) < ln(3/2)), so the
+    ratio of the differences, not their sizes, decides.
     A time step halved each time is r = 2 (n = 1/deltaT)."""
     n = np.asarray(n if n is not None else (1.0, r, r * r), float)
     d1, d2 = q[0] - q[1], q[1] - q[2]
-    if d1 * d2 <= 0 or abs(d2) >= abs(d1):
+    if d1 * d2 <= 0:
         return np.nan, np.nan   # not in the asymptotic range
 
     def ratio(p):   # (q1 - q2) / (q2 - q3) of the model, rising with p
