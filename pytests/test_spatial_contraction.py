@@ -324,7 +324,7 @@ def test_contraction_axis_wall_takes_two_sided_meshes():
     from shearthickening.contraction import cellSizes, twoSided
     from shearthickening.foamcase import ROOT
     F = lambda a: 4.2e-3 - 0.02 * (a - 0.027) ** 2
-    meshes = [(12, "8"), (18, "4"), (36, "1"), (24, "ts0.12-1"), (36, "ts0.25-0.5")]
+    meshes = [(12, "8"), (18, "4"), (36, "1"), (24, "ts0.12-1"), (36, "ts0.25-0.5"), (27, "8"), (24, "ts0.25-1")]
     grading = lambda g: twoSided(*map(float, g[2:].split("-"))) if g.startswith("ts") else float(g)
     sizes = [cellSizes(n, grading(g)) for n, g in meshes]
     args = [f"{n}:{g}:{F(a) + 1e-3 * w ** 2!r}" for (n, g), (a, w) in zip(meshes, sizes)]
@@ -335,6 +335,8 @@ def test_contraction_axis_wall_takes_two_sided_meshes():
         row = next(l for l in r.stdout.splitlines() if l.startswith(f"| {n} | {g} |")).split("|")
         assert abs(float(row[3]) - a) < 1e-4 and abs(float(row[4]) - w) < 1e-4, (row, a, w)
         assert abs(float(row[7]) / F(a) - 1) < 1e-5, (row, F(a))
+    # the last two share an axis cell (0.0114, 0.0113): the check of that pair names them by their labels
+    assert "check 27:8 -> 24:ts0.25-1: predicted" in r.stdout, r.stdout
     r = subprocess.run([sys.executable, script, *args[:3], "24:two:4.2e-3"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "tsA-W" in r.stderr, r.stderr
 
@@ -357,3 +359,46 @@ def test_contraction_study_coeffs_reach_the_model(tmp_path):
     assert row["rc"] != 0 and "FATAL" in row["failure"] and "stabilisationStencil bogus" in row["failure"], row
     log = (tmp_path / "regularised_n4_dt0.1_stabilisationStencilbogus" / "log.pimpleFoam").read_text()
     assert "stabilisationStencil" in log and "bogus" in log and "compact" in log, log[-1500:]
+
+
+def test_damped_limit_recovers_an_oscillating_approach():
+    # planar.dampedLimit (contraction_study.py's "damped fit"): the two-sided meshes approach their
+    # steady Q with a damped oscillation (periods 30 to 150, decay 0.2 to 0.45 per 20), where Aitken's
+    # three values return Q(t) itself, 1e-6 to 1e-5 off. On exact data of the model the fit returns
+    # L, the decay and the period to the optimiser's tolerance (1e-10 relative in L, well below the
+    # 1e-8 the study quotes); with noise of rms 1e-9 (relative, about the solver's scatter) over 700
+    # points L comes back to a few 1e-11 (noise / sqrt(points)), asserted to 1e-9, the decay and the
+    # period to 1 % (the oscillation is 1e-6 of Q by then, 1e3 times the noise)
+    import numpy as np
+    from shearthickening.planar import aitken, dampedLimit
+    t = np.arange(0, 250.0001, 0.1)
+    rng = np.random.default_rng(1)
+    for period, decay, noise in ((65.0, 0.35, 0.0), (150.0, 0.45, 0.0), (31.0, 0.19, 0.0), (90.0, 0.39, 1e-9), (np.inf, 0.3, 0.0)):
+        a, w = -np.log(decay) / 20, (0 if period == np.inf else 2 * np.pi / period)
+        q = 4.2e-3 * (1 + 1e-3 * np.exp(-a * t) * np.cos(w * t + 0.7) + noise * rng.standard_normal(t.size))
+        L, rate, P, rms = dampedLimit(t, q, 180, 250)
+        assert abs(L / 4.2e-3 - 1) < (1e-10 if noise == 0 else 1e-9), (period, L)
+        tol = 1e-3 if noise == 0 else 1e-2
+        assert abs(np.exp(-20 * rate) - decay) < tol and rms < 1e-10 + 2 * noise, (period, rate, rms)
+        assert abs(P / period - 1) < tol if np.isfinite(period) else P > 100 * 70, (period, P)
+    assert abs(aitken(t, q, 20) / 4.2e-3 - 1) < 1e-9   # monotone: Aitken agrees
+    # oscillating (a start-up swing of 1 % decaying by 0.5 per 20, period 150: 9e-7 of Q left at t = 250):
+    # Aitken returns Q(t), the fit the limit
+    q = 4.2e-3 * (1 + 1e-2 * np.exp(-np.log(2) / 20 * t) * np.cos(2 * np.pi / 150 * t))
+    assert abs(aitken(t, q, 20) / 4.2e-3 - 1) > 5e-7 and abs(dampedLimit(t, q, 180, 250)[0] / 4.2e-3 - 1) < 1e-10
+    with pytest.raises(ValueError, match="at least 8"):
+        dampedLimit(t, q, 249.5, 250)
+
+
+def test_observed_order_on_unequal_refinement_ratios():
+    # planar.observedOrder with n cells across: the families 12/18/24/36/48 refine by 1.5 and 4/3 in turn,
+    # and at an order below 1 the change 24 -> 36 exceeds 18 -> 24 (ln 1.5 > ln 4/3); the order still
+    # exists and comes back (exact data: to the bisection's 1e-9), while growing changes on equal
+    # ratios, or a sign change, stay no order
+    import numpy as np
+    for ns, p in (((18, 24, 36), 0.5), ((18, 24, 36), 0.9), ((24, 36, 48), 2.0), ((12, 18, 27), 1.3)):
+        q = [4.2e-3 * (1 + 0.1 * n ** -p) for n in ns]
+        got, rich = observedOrder(q, n=ns)
+        assert abs(got - p) < 1e-9 and abs(rich / 4.2e-3 - 1) < 1e-12, (ns, p, got, rich)
+    assert np.isnan(observedOrder([1.0, 0.9, 0.75], n=(12, 18, 27))[0])   # equal ratios, changes growing
+    assert np.isnan(observedOrder([1.0, 0.9, 0.95], n=(18, 24, 36))[0])   # a turn
