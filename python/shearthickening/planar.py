@@ -291,7 +291,8 @@ def dampedLimit(t, q, t0, t1):
 
     def solve(a, w):   # the amplitudes (L, B, C) and the residual at fixed decay rate and frequency
         e = np.exp(-a * x)
-        A = np.column_stack([np.ones_like(x), e * np.cos(w * tt), e * np.sin(w * tt)] if w > 0 else [np.ones_like(x), e])
+        A = np.column_stack([np.ones_like(x), e * np.cos(w * tt), e * np.sin(w * tt)] if w > 0
+                            else [np.ones_like(x), e])
         c, *_ = np.linalg.lstsq(A, qq / scale, rcond=None)
         return c, float(np.sqrt(np.mean((A @ c - qq / scale) ** 2)))
     span = tt[-1] - tt[0]

@@ -44,8 +44,8 @@ def main():
         for j in range(i + 1, len(rows)):
             (ai, wi, _), (aj, wj, _) = split[i], split[j]
             if abs(ai / aj - 1) < 0.02 and not {meshes[i], meshes[j]} <= set(ref):
-                print(f"check {rows[i][0]}:{labels[i]} -> {rows[j][0]}:{labels[j]}: predicted {c * (wj ** p - wi ** p) / q[i]:+.3e}, "
-                      f"measured {(q[j] - q[i]) / q[i]:+.3e}")
+                print(f"check {rows[i][0]}:{labels[i]} -> {rows[j][0]}:{labels[j]}: "
+                      f"predicted {c * (wj ** p - wi ** p) / q[i]:+.3e}, measured {(q[j] - q[i]) / q[i]:+.3e}")
     print("\n| n | grading | axis cell | wall cell | Q | wall part / Q | Q - wall part |\n|---|---|---|---|---|---|---|")
     for (n, _, qi), g, (ax, w, rest) in sorted(zip(rows, labels, split), key=lambda r: -r[2][0]):
         print(f"| {n} | {g} | {ax:.4f} | {w:.4f} | {qi:.7e} | {c * w ** p / qi:.1e} | {rest:.5e} |")
