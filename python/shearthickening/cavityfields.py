@@ -160,12 +160,13 @@ def faceMasks(s, faces, region=None, wall=2):
 
 def faceJumps(s, q, faces, region=None):
     """Largest |jump| of the cell field q across the faces marked and across the others
-    (faceMasks, in region): (there, elsewhere)."""
+    (faceMasks, in region): (there, elsewhere); NaN where there are no such faces (a coarse mesh:
+    every face of the region within 2 cells of E_xy = 0, or none 2 cells off the walls)."""
     d = [np.abs(x) for x in jumps(q)]
     out = []
     for m in faceMasks(s, faces, region):
         v = np.concatenate([d[0][m[0]], d[1][m[1]]])
-        out.append(v.max() if v.size else 0.0)
+        out.append(v.max() if v.size else np.nan)
     return tuple(out)
 
 
@@ -203,3 +204,18 @@ def strainZeros(s):
         if all(np.hypot(r[0] - k[0], r[1] - k[1]) > 1.5 * h for k in keep):
             keep.append(r)
     return np.array([k[:3] for k in keep]).reshape(-1, 3)
+
+
+def primaryZero(s):
+    """The primary vortex's strain-free point (the highest of strainZeros): (x, y, distance to the
+    nearest cell centre in cells), or None where the mesh has none (8 x 8: no square of four cell
+    centres brackets the zero of both E_xx and E_xy, the vortex's centre is not resolved)."""
+    z = strainZeros(s)
+    return z[np.argmax(z[:, 1])] if z.size else None
+
+
+def noZero(s):
+    """The line that says a mesh has no strain-free point (primaryZero None), and why."""
+    return (f"{s['n']} x {s['n']} ({s['case'].name}): no strain-free point found (no square of four neighbouring "
+            "cell centres where E_xx and E_xy both change sign around the zero of their plane): the mesh does "
+            "not resolve the primary vortex's centre")

@@ -23,11 +23,13 @@ def fields(ns, time=None):
     unthickened hole around it, and the largest jumps between neighbouring cells in the upper half
     (the primary vortex), within 2 cells of a sign change of the shear rate E_xy and elsewhere (2
     cells off the walls): a field resolved on the mesh has jumps that shrink like 1/n; in the lower
-    half, the edges of the corner eddies (the strain also vanishes where the wall shear changes sign)."""
+    half, the edges of the corner eddies (the strain also vanishes where the wall shear changes sign).
+    none: a mesh without such cells or faces (8 x 8 has no strain-free point; a line under the table says so)."""
     lines = ["| cells | t | cells with 1 root (other) | written Pi against the nearest root | largest "
              "d ln Pi / d ln abs(Ec) where f > 0.01 | strain-free point (x, y), to the nearest cell centre [cells] | within 0.1 "
              "of it: smallest f, area with f < 0.5 | upper half, largest jump across a face within 2 cells of "
              "E_xy = 0 / elsewhere: f | nn_xy | E_xy | xi | lower half: largest jump of f |", "|---" * 11 + "|"]
+    notes = []
     for n in ns:
         case = OUT / "runs" / steadyName(n)
         T = f"{time:g}" if time else lastWrite(case, "Pi")
@@ -36,20 +38,40 @@ def fields(ns, time=None):
         r, counts = cf.roots(s, p)
         Pi = s["Pi"].ravel()
         near = np.nanmin(np.abs(r - Pi[:, None]), axis=1) / np.maximum(np.abs(Pi), 1e-300)
-        z = cf.strainZeros(s)
-        z = z[np.argmax(z[:, 1])] if z.size else np.full(3, np.nan)   # the primary vortex's: the highest
-        X, Y = np.meshgrid(s["x"], s["x"])
-        around = np.hypot(X - z[0], Y - z[1]) < 0.1
         f = s["f"]
+        z = cf.primaryZero(s)
+        if z is None:
+            notes.append(cf.noZero(s))
+            zero = "none | none | "
+        else:
+            X, Y = np.meshgrid(s["x"], s["x"])
+            dist = np.hypot(X - z[0], Y - z[1])
+            around = (dist < 0.1) | (dist == dist.min())   # with the nearest cell: below 7 x 7 it may be further
+            zero = (f"({z[0]:.4f}, {z[1]:.4f}), {z[2]:.2f} | "
+                    f"{f[around].min():.3g}, {np.sum(around & (f < 0.5)) * s['h'] ** 2:.2e} | ")
         _, faces = cf.nearReversal(s)
         upper = np.broadcast_to((s["x"] > 0.5)[:, None], f.shape)   # the primary vortex; below: corner eddies
         jump = [cf.faceJumps(s, q, faces, upper) for q in (f, s["A"][..., 0, 1], cf.shearRate(s), s["xi"])]
         low = max(np.abs(d)[m].max() for d, m in zip(cf.jumps(f), (upper[:, 1:] == 0, upper[1:] == 0)))
+        thick = cf.gain(s, p)[f.ravel() > 0.01]
         lines.append(f"| {n} x {n} | {T} | {int(np.sum(counts == 1))} ({int(np.sum(counts != 1))}) | "
-                     f"{np.nanmax(near):.1e} | {np.nanmax(cf.gain(s, p)[f.ravel() > 0.01]):.3g} | ({z[0]:.4f}, {z[1]:.4f}), {z[2]:.2f} | "
-                     f"{f[around].min():.3g}, {np.sum(around & (f < 0.5)) * s['h'] ** 2:.2e} | " +
-                     " | ".join(f"{a:.3g} / {b:.3g}" for a, b in jump) + f" | {low:.3g} |")
-    md("fields", lines)
+                     f"{np.nanmax(near):.1e} | {_g(np.nanmax(thick) if thick.size else np.nan)} | {zero}" +
+                     " | ".join(f"{_g(a)} / {_g(b)}" for a, b in jump) + f" | {low:.3g} |")
+    md("fields", lines + ([""] + notes if notes else []))
+
+
+def _corr(a, b):
+    """Correlation over the meshes where both are known (the distance: on those with a strain-free
+    point), or what is missing."""
+    k = np.isfinite(a) & np.isfinite(b)
+    if k.sum() < 3:
+        return "none (fewer than 3 meshes with it)"
+    return f"{np.corrcoef(a[k], b[k])[0, 1]:+.2f}" + ("" if k.all() else f" ({k.sum()} meshes)")
+
+
+def _g(v):
+    """A table entry: none where the mesh has no such cells or faces (NaN)."""
+    return "none" if np.isnan(v) else f"{v:.3g}"
 
 
 def sampling(ns, end):
@@ -61,14 +83,16 @@ def sampling(ns, end):
     follows; the residual of Fx from the least-squares fit Q + C n^-2 (the scheme's order) over
     these meshes and its correlation with each; a figure."""
     p = None
-    rows = []
+    rows, notes = [], []
     for n in ns:
         case = OUT / "runs" / steadyName(n)
         t, fx = endOf(case, end)
         s = cf.state(case, f"{t[-1]:g}")
         p = p or cf.params(case)
-        z = cf.strainZeros(s)
-        z = z[np.argmax(z[:, 1])]
+        z = cf.primaryZero(s)
+        if z is None:
+            notes.append(cf.noZero(s))
+            z = np.full(3, np.nan)
         low = np.broadcast_to((s["x"] < 0.5)[:, None], s["f"].shape)
         area = [np.sum((s["f"] < 0.5) & m) * s["h"] ** 2 for m in (low, ~low)]
         xiJ = p.xiJ1 - s["f"][-1] * (p.xiJ1 - p.xiJ2)
@@ -77,24 +101,33 @@ def sampling(ns, end):
         rows.append((n, steady, drift, *area, z[2], chi))
     r = np.array(rows)
     n, q = r[:, 0], r[:, 1]
-    Q, C, res = planar.fixedOrderFit(n, q)
+    if len(ns) < 3:   # two meshes fit Q + C n^-2 exactly: no residual to correlate
+        Q, C, res = np.nan, np.nan, np.full(len(ns), np.nan)
+    else:
+        Q, C, res = planar.fixedOrderFit(n, q)
     lines = ["| cells | steady estimate of Fx (Aitken, 50 apart) | change over the last 50 | difference from the "
              "previous mesh | residual from Q + C n^-2 (relative) | area with f < 0.5, lower half (corner eddies) | "
              "upper half (hole) | strain-free point to the nearest cell centre [cells] | chi along the lid (mean "
              "of the first row) |", "|---" * 9 + "|"]
     for k, (m, a, drift, aLow, aUp, d, chi) in enumerate(rows):
         lines.append(f"| {m:.0f} x {m:.0f} | {a:.6g} | {drift:.1e} | {'' if k == 0 else f'{a - rows[k - 1][1]:+.4g}'} | "
-                     f"{res[k]:+.1e} | {aLow:.4f} | {aUp:.4f} | {d:.2f} | {chi:.4g} |")
-    corr = {name: np.corrcoef(res, r[:, c])[0, 1] for name, c in
-            (("the lower half's unthickened area", 3), ("the hole's", 4), ("the distance", 5), ("chi along the lid", 6))}
-    lines.append(f"\nfit: Q = {Q:.6g}, C = {C:.4g}; residuals {np.std(res):.1e} (rms, relative); "
-                 "correlation of the residual with " + ", ".join(f"{k} {v:+.2f}" for k, v in corr.items()))
-    lines.append("\n" + fitLine(n, q))
+                     f"{'' if np.isnan(res[k]) else f'{res[k]:+.1e}'} | {aLow:.4f} | {aUp:.4f} | "
+                     f"{'none' if np.isnan(d) else f'{d:.2f}'} | {chi:.4g} |")
+    lines += ([""] + notes) if notes else []
+    if len(ns) < 3:
+        lines.append(f"\n{len(ns)} mesh{'es' if len(ns) > 1 else ''}: no fit (Q + C n^-2 needs 3 meshes or more)")
+    else:
+        corr = {name: _corr(res, r[:, c]) for name, c in (("the lower half's unthickened area", 3), ("the hole's", 4),
+                                                          ("the distance", 5), ("chi along the lid", 6))}
+        lines.append(f"\nfit: Q = {Q:.6g}, C = {C:.4g}; residuals {np.std(res):.1e} (rms, relative); "
+                     "correlation of the residual with " + ", ".join(f"{k} {v}" for k, v in corr.items()))
+        lines.append("\n" + fitLine(n, q))
     md("sampling", lines)
     fig, ax = pyplot().subplots(1, 2, figsize=(10, 3.6))
     ax[0].plot(n, q, "o-", label="steady lid force")
     nf = np.linspace(n.min(), n.max(), 100)
-    ax[0].plot(nf, Q + C * nf ** -2, "--", label="Q + C n^-2 (least squares)")
+    if np.isfinite(Q):
+        ax[0].plot(nf, Q + C * nf ** -2, "--", label="Q + C n^-2 (least squares)")
     ax[0].set(xlabel="cells n", ylabel="Fx", title="regularised cavity, steady, deltaT 0.5")
     ax[0].legend(fontsize=7)
     ax[1].plot(r[:, 4], res, "o")

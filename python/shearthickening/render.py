@@ -7,8 +7,9 @@ microstructure nn as ellipses, the friction fraction f and the velocity.
 Reads the case directly with VTK's OpenFOAM reader (no foamToVTK; symmetric
 tensors come in VTK's order xx yy zz xy yz xz), at the latest written time or
 the one given.  Works on any planar mesh (empty direction z): the ellipses sit
-at the cells nearest a regular grid of `glyphs` points along the longer side,
-so a contraction or a cylinder mesh is drawn as well as the square cavity.
+in the cells holding a regular grid of `glyphs` points along the longer side (one
+per cell on a coarser mesh), so a contraction or a cylinder mesh is drawn as well
+as the square cavity.
 f must have been written (`writeFields (f ...)` in shearThickeningCoeffs).
 Offscreen rendering uses EGL (Debian: libegl1, libegl-mesa0, libgl1-mesa-dri).
 """
@@ -74,14 +75,16 @@ def ellipses(centres, T, scale, resolution=24):
 
 
 def gridCells(g, n):
-    """Indices of the cells nearest a regular grid of n points along the longer side."""
-    from scipy.spatial import cKDTree
+    """Indices of the cells holding a regular grid of n points along the longer side, or one point
+    per cell where the cells are coarser than that (the median cell's in-plane size: a grid finer
+    than the cells would put no point near a centre, e.g. 20 points on 10 x 10 cells), and the spacing."""
     b = g.bounds
-    c = g.cell_centers().points
-    sp = max(b[1] - b[0], b[3] - b[2]) / n
+    depth = b[5] - b[4]
+    cell = float(np.median(np.sqrt(g.compute_cell_sizes().cell_data["Volume"] / depth)))
+    sp = max(max(b[1] - b[0], b[3] - b[2]) / n, cell)
     X, Y = np.meshgrid(np.arange(b[0] + 0.501 * sp, b[1], sp), np.arange(b[2] + 0.501 * sp, b[3], sp))
-    d, k = cKDTree(c[:, :2]).query(np.c_[X.ravel(), Y.ravel()])
-    return np.unique(k[d < 0.5 * sp]), sp
+    k = g.find_containing_cell(np.c_[X.ravel(), Y.ravel(), np.full(X.size, 0.5 * (b[4] + b[5]))])
+    return np.unique(k[k >= 0]), sp   # -1: a point outside the mesh (a contraction's corner)
 
 
 def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), logU=False, seeds=None, extra=None):
