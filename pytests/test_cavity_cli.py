@@ -1,6 +1,7 @@
 """scripts/spatial/cavity_convergence.py reads its command line into jobs without running any: every
-job the README quotes after the script's name is one it knows, the options reach the jobs, and an
-unknown job stops before anything runs (a typo would otherwise stop a long study half way)."""
+job the README and the cavity's study record (docs/cavity.md) quote after the script's name is one
+it knows, the options reach the jobs, and an unknown job stops before anything runs (a typo would
+otherwise stop a long study half way)."""
 import re
 import sys
 from pathlib import Path
@@ -13,10 +14,11 @@ import cavity_convergence as cc  # noqa: E402
 
 
 def test_readme_jobs_are_known():
-    quoted = re.findall(r"cavity_convergence\.py\s+([a-z]+)", (ROOT / "README.md").read_text())
-    assert quoted, "the README quotes no cavity_convergence.py job"
-    for job in quoted:
-        assert [j for j, _ in cc.jobs([job])] == [job]
+    for page in ("README.md", "docs/cavity.md"):
+        quoted = re.findall(r"cavity_convergence\.py\s+([a-z]+)", (ROOT / page).read_text())
+        assert quoted, f"{page} quotes no cavity_convergence.py job"
+        for job in quoted:
+            assert [j for j, _ in cc.jobs([job])] == [job], f"{page}: {job}"
 
 
 def test_options_and_defaults():

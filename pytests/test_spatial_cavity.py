@@ -1,7 +1,7 @@
 """The regularised lid-driven cavity (cases/cavityRegularised): a thickened 2D
 flow that runs and converges under refinement, and the same case in parallel.
 
-Before (README, Lid-driven cavity) the 40 x 40 cavity diverged with
+Before (docs/cavity.md, What diverged) the 40 x 40 cavity diverged with
 PISO and 4 correctors, and on 40 x 40 even 30 correctors let a step-to-step
 oscillation grow until the thickened interior collapsed (t = 13 to 25):
 the coupling was left unconverged within the step. The tutorial iterates
@@ -65,7 +65,7 @@ def test_cavity_pressure_is_the_reference_root_in_every_cell(tmp_path):
     Measured 9e-14 (20 x 20, t = 1000) and 1.4e-12 (67 x 67, t = 20): the Newton solve's and the
     ascii write's round-off; 1e-9 keeps that margin and still fails for the plain Gauss gradient
     (normal part interpolated instead of taken from phi: O(1) somewhere). One root per cell is
-    what the steady study found on every mesh (README, Lid-driven cavity, Steady state); a second
+    what the steady study found on every mesh (docs/cavity.md, Why there is no order); a second
     root would make the branch history matter."""
     from shearthickening import cavityfields as cf
     case = planar.copy("cavityRegularised", tmp_path / "c", endTime=5, writeInterval=10)

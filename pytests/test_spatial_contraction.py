@@ -26,15 +26,15 @@ from shearthickening.foamcase import setEntries, runContinued
 
 def test_contraction_regularised_settles_independent_of_time_step(tmp_path):
     # upwind for nn and xi: on meshes below 12 cells across the tutorial's
-    # linearUpwind keeps a pseudo-transient oscillation (README, coarse
-    # meshes), and an oscillation's mean is not the point.
+    # linearUpwind keeps a pseudo-transient oscillation (docs/contraction.md,
+    # coarse meshes), and an oscillation's mean is not the point.
     # Upwind settles here: half range 7.0e-5 of Q over t = 70..100 at deltaT
     # 0.1 (4.7e-5 at 0.05), drift -6.6e-5 (-4.6e-5).  Balanced split: the
     # local step carries the old transport (advection and the gradient term)
     # as a source, so the steady state is that of the continuous-time
     # problem: deltaT 0.1 and 0.05 measured 2.0e-5 apart, of the size of the
     # settling left at t = 100 (uniform ends: 4.0e-6), the plain split 0.18
-    # apart (12 cells, linearUpwind, deltaT 0.05 and 0.1: 3.6e-8, README).
+    # apart (12 cells, linearUpwind, deltaT 0.05 and 0.1: 3.6e-8, docs/contraction.md).
     # 1e-4: above the settling left, far below the split error
     means = []
     for dt in (0.1, 0.05):
@@ -127,7 +127,7 @@ def test_contraction_column_converges_to_reference(tmp_path):
     # the upstream channel (half-width 1, G 26) as a 1D column with the
     # tutorial's model and numerics: in developed shear xi is uniform, so its
     # steady flow rate is the reference's (contraction.columnExact).  Measured
-    # (scripts/spatial/contraction_column.py, README): periodic ends, error
+    # (scripts/spatial/contraction_column.py, docs/contraction.md): periodic ends, error
     # +7.38e-4 on 18 cells and +1.99e-4 on 36 (order 1.9; settled to 1e-8 from
     # t = 442 and 556); uniform fixed end pressures (the contraction tutorial's
     # before, which the suspension's normal stresses meet with a flow across
@@ -178,7 +178,7 @@ def test_contraction_wall_edges_and_cells_along(tmp_path):
     # the cosine by up to 4.4e-4 (measured on 27 cells; here on 24 the first
     # point sits near the segment's middle) and meets the straight walls with
     # a kink; --wall polyLine 1000 puts the points within y'' h^2 / 8 = 3e-7
-    # of it (README: the two give the same Q to 2e-5)
+    # of it (docs/contraction.md, the wall edge: the two give the same Q to 2e-5)
     x, dy = wallPoints(contractionCase(tmp_path / "spline", n=24))
     assert 3e-4 < abs(dy).max() < 5e-4 and abs(dy[(x > 0.1) & (x < 0.9)]).max() < 2e-5, abs(dy).max()
     x, dy = wallPoints(contractionCase(tmp_path / "poly", n=24, wall=("polyLine", 1000), along=(24, 36, 24)))
@@ -190,8 +190,8 @@ def test_contraction_wall_edges_and_cells_along(tmp_path):
 def test_contraction_developed_inlet_fixes_the_inflowing_nn(tmp_path):
     # inlet="developed": the inflowing nn is the start's, the steady nn of
     # shear (the developed channel's at every y); the tutorial's zero gradient
-    # lets in the non-developed nn next to the axis (README, where the turn
-    # comes from); only the inlet entry changes
+    # lets in the non-developed nn next to the axis (docs/contraction.md, where
+    # the turn comes from); only the inlet entry changes
     from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
     nn = ParsedParameterFile(str(contractionCase(tmp_path / "dev", n=4, inlet="developed") / "0.orig" / "nn"))
     assert nn["boundaryField"]["inlet"]["type"] == "fixedValue"
@@ -343,7 +343,7 @@ def test_contraction_axis_wall_takes_two_sided_meshes():
 
 def test_contraction_study_coeffs_reach_the_model(tmp_path):
     # contraction_study.py --coeffs KEY=VALUE: entries of shearThickeningCoeffs
-    # (here the stabilisation stencil, which moves Q by 3 % on 27 cells, README).
+    # (here the stabilisation stencil, which moves Q by 3 % on 27 cells, docs/contraction.md).
     # The library echoes the stencil it runs with; a value it does not allow
     # stops the run with its message naming the entry, which the study reports
     import importlib.util
