@@ -1,21 +1,23 @@
 """The written fields of a lid-driven cavity run (cases/cavityRegularised, n x n cells of the
 unit square, one cell deep), cell by cell: the velocity gradient the model sees, how many roots
 the pressure equation has in every cell (the reference's root finder), how steep the pressure's
-response is, where f jumps between neighbours, and the stream function.
+response is and where f jumps between neighbours.
 
     from shearthickening import cavityfields as cf
     s = cf.state(case, "2500")
     roots, counts = cf.roots(s)
 
-Cells of blockMesh's single block: c = i + n j (i along x, j along y); internal faces are
-numbered by owner cell, the x-neighbour before the y-neighbour (checked against phi's length).
+Cells of blockMesh's single block, uniform or graded (simpleGrading): c = i + n j (i along x,
+j along y; checked against the written cell centres); internal faces are numbered by owner cell,
+the x-neighbour before the y-neighbour (checked against phi's length). Other meshes (several
+blocks, refineMesh) are refused.
 """
 import re
 from pathlib import Path
 
 import numpy as np
 
-from .foamcase import readField
+from .foamcase import cellCentres, readField
 from .local import splitE
 from .params import Parameters
 from .pressure import solvePiReduced
@@ -38,16 +40,46 @@ def _grid(a, n):
     return a.reshape(n, n, *a.shape[1:])    # [j, i, ...]
 
 
+def _faces(c):
+    """Face positions (n + 1,) of a row of hexahedra from their centres c (n,), from the wall at 0:
+    each centre lies halfway between its two faces."""
+    f = np.zeros(c.size + 1)
+    for k, ck in enumerate(c):
+        f[k + 1] = 2 * ck - f[k]
+    return f
+
+
+def grid(case, time):
+    """Cell centres x, y (n,) and face positions xf, yf (n + 1,) of blockMesh's single n x n block
+    of the unit square, uniform or graded, from the written cell centres (foamcase.cellCentres:
+    postProcess writes them at `time` the first time). ValueError for any other mesh."""
+    C = cellCentres(case, str(time))
+    N = C.shape[0]
+    n = int(round(np.sqrt(N)))
+    if n * n == N:
+        x, y = C[:n, 0], C[::n, 1]
+        xf, yf = _faces(x), _faces(y)
+        X, Y = np.meshgrid(x, y)                                   # [j, i]: c = i + n j
+        # the rows and columns line up, the faces close on the wall at 1 (1e-14 per cell: the
+        # recursion's round-off is a few 1e-16 per cell)
+        if (np.all(np.diff(xf) > 0) and np.all(np.diff(yf) > 0) and abs(xf[-1] - 1) < 1e-14 * n
+                and abs(yf[-1] - 1) < 1e-14 * n and np.allclose(C[:, 0], X.ravel(), rtol=0, atol=1e-14)
+                and np.allclose(C[:, 1], Y.ravel(), rtol=0, atol=1e-14)):
+            return x, y, xf, yf
+    raise ValueError(f"{case}: cavityfields reads blockMesh's single n x n block of the unit square (cells "
+                     f"ordered i + n j, uniform or graded); this mesh's {N} cells are not one")
+
+
 def state(case, time):
     """Fields at a written time as [j, i] grids: U (n, n, 3), L = dU_i/dx_j (n, n, 3, 3) as the
     library forms it (Gauss gradient of the face velocity: linear interpolation, its normal part
-    from phi; walls: the wall velocity), nn as A (n, n, 3, 3), xi, Pi, f, phi on x and y faces."""
+    from phi; walls: the wall velocity), nn as A (n, n, 3, 3), xi, Pi, f, phi on x and y faces;
+    cell centres x, y (n,), widths dx, dy (n,) and areas (n, n)."""
     d = Path(case) / str(time)
-    U = readField(d / "U")
-    N = U.shape[0]
-    n = int(round(np.sqrt(N)))
-    h = 1.0 / n
-    U = _grid(U, n)
+    x, y, xf, yf = grid(case, time)
+    n = x.size
+    dx, dy = np.diff(xf), np.diff(yf)
+    U = _grid(readField(d / "U"), n)
     phi = readField(d / "phi")
     if phi.size != 2 * n * (n - 1):
         raise ValueError(f"{case}: {phi.size} internal faces, not a single-block {n} x {n} mesh")
@@ -58,27 +90,29 @@ def state(case, time):
     start = np.concatenate([[0], np.cumsum(slots)[:-1]])
     phiX = phi[start[hasX]].reshape(n, n - 1)                  # face (i+1/2, j)
     phiY = phi[(start + hasX)[hasY]].reshape(n - 1, n)         # face (i, j+1/2)
-    # face velocities: interior linear (uniform mesh: the mean), normal part from phi
-    Ux = 0.5 * (U[:, 1:] + U[:, :-1])
-    Ux[..., 0] = phiX / (h * DEPTH)
-    Uy = 0.5 * (U[1:] + U[:-1])
-    Uy[..., 1] = phiY / (h * DEPTH)
-    x = (np.arange(n) + 0.5) * h
+    # face velocities: interior linear (the owner's weight: the face's distance to the neighbour's
+    # centre over the centres' distance), normal part from phi
+    wx = ((x[1:] - xf[1:-1]) / np.diff(x))[None, :, None]
+    wy = ((y[1:] - yf[1:-1]) / np.diff(y))[:, None, None]
+    Ux = wx * U[:, :-1] + (1 - wx) * U[:, 1:]
+    Ux[..., 0] = phiX / (dy[:, None] * DEPTH)
+    Uy = wy * U[:-1] + (1 - wy) * U[1:]
+    Uy[..., 1] = phiY / (dx[None, :] * DEPTH)
     lid = np.zeros((n, 3))
-    lid[:, 0] = 16 * LID * x ** 2 * (1 - x) ** 2
+    lid[:, 0] = 16 * LID * x ** 2 * (1 - x) ** 2               # at the lid's face centres, above the cells'
     zero = np.zeros((n, 1, 3))
     east = np.concatenate([Ux, zero], axis=1)
     west = np.concatenate([zero, Ux], axis=1)
     north = np.concatenate([Uy, lid[None]], axis=0)
     south = np.concatenate([zero.transpose(1, 0, 2), Uy], axis=0)
     L = np.zeros((n, n, 3, 3))
-    L[..., :, 0] = (east - west) / h       # dU_i/dx
-    L[..., :, 1] = (north - south) / h     # dU_i/dy
+    L[..., :, 0] = (east - west) / dx[None, :, None]       # dU_i/dx
+    L[..., :, 1] = (north - south) / dy[:, None, None]     # dU_i/dy
     nn = _grid(readField(d / "nn"), n)
     A = nn[..., [0, 1, 2, 1, 3, 4, 2, 4, 5]].reshape(n, n, 3, 3)
-    return {"case": Path(case), "n": n, "h": h, "x": x, "U": U, "L": L, "A": A, "xi": _grid(readField(d / "xi"), n),
-            "Pi": _grid(readField(d / "Pi"), n), "f": _grid(readField(d / "f"), n),
-            "phiX": phiX, "phiY": phiY}
+    return {"case": Path(case), "n": n, "x": x, "y": y, "dx": dx, "dy": dy, "area": dy[:, None] * dx[None, :],
+            "U": U, "L": L, "A": A, "xi": _grid(readField(d / "xi"), n), "Pi": _grid(readField(d / "Pi"), n),
+            "f": _grid(readField(d / "f"), n), "phiX": phiX, "phiY": phiY}
 
 
 def reduced(s, p):
@@ -176,10 +210,11 @@ def strainZeros(s):
     the point, and f drops to 0 around it. Each square of four neighbouring cell centres where
     both components change sign gets the zero of the plane fitted to them (least squares):
     rows (x, y, distance to the nearest cell centre in cells): how the cells sample the
-    cone-shaped rate there (0: a cell centre on the zero, 0.71 at a cell corner)."""
+    cone-shaped rate there (0: a cell centre on the zero, 0.71 at a cell corner). On a graded
+    mesh the plane is fitted in cell indices and mapped between the square's centres."""
     E = 0.5 * (s["L"] + np.swapaxes(s["L"], -1, -2))
     q = np.stack([E[..., 0, 0], E[..., 0, 1]], axis=-1)          # (n, n, 2)
-    h, x = s["h"], s["x"]
+    x, y = s["x"], s["y"]
     out = []
     for j in range(s["n"] - 1):
         for i in range(s["n"] - 1):
@@ -196,12 +231,12 @@ def strainZeros(s):
                 continue
             jj, ii = j + int(round(d[1])), i + int(round(d[0]))
             if 0 <= jj < s["n"] and 0 <= ii < s["n"]:
-                out.append((x[i] + d[0] * h, x[j] + d[1] * h, np.hypot(*(d - np.round(d))),
-                            np.abs(d - 0.5).max()))
+                out.append((x[i] + d[0] * (x[i + 1] - x[i]), y[j] + d[1] * (y[j + 1] - y[j]),
+                            np.hypot(*(d - np.round(d))), np.abs(d - 0.5).max(), i + d[0], j + d[1]))
     out = sorted(out, key=lambda r: r[3])   # the most central square first; one zero per cell
     keep = []
     for r in out:
-        if all(np.hypot(r[0] - k[0], r[1] - k[1]) > 1.5 * h for k in keep):
+        if all(np.hypot(r[4] - k[4], r[5] - k[5]) > 1.5 for k in keep):   # apart in cells
             keep.append(r)
     return np.array([k[:3] for k in keep]).reshape(-1, 3)
 

@@ -44,13 +44,13 @@ def fields(ns, time=None):
             notes.append(cf.noZero(s))
             zero = "none | none | "
         else:
-            X, Y = np.meshgrid(s["x"], s["x"])
+            X, Y = np.meshgrid(s["x"], s["y"])
             dist = np.hypot(X - z[0], Y - z[1])
             around = (dist < 0.1) | (dist == dist.min())   # with the nearest cell: below 7 x 7 it may be further
             zero = (f"({z[0]:.4f}, {z[1]:.4f}), {z[2]:.2f} | "
-                    f"{f[around].min():.3g}, {np.sum(around & (f < 0.5)) * s['h'] ** 2:.2e} | ")
+                    f"{f[around].min():.3g}, {np.sum(s['area'][around & (f < 0.5)]):.2e} | ")
         _, faces = cf.nearReversal(s)
-        upper = np.broadcast_to((s["x"] > 0.5)[:, None], f.shape)   # the primary vortex; below: corner eddies
+        upper = np.broadcast_to((s["y"] > 0.5)[:, None], f.shape)   # the primary vortex; below: corner eddies
         jump = [cf.faceJumps(s, q, faces, upper) for q in (f, s["A"][..., 0, 1], cf.shearRate(s), s["xi"])]
         low = max(np.abs(d)[m].max() for d, m in zip(cf.jumps(f), (upper[:, 1:] == 0, upper[1:] == 0)))
         thick = cf.gain(s, p)[f.ravel() > 0.01]
@@ -93,8 +93,8 @@ def sampling(ns, end):
         if z is None:
             notes.append(cf.noZero(s))
             z = np.full(3, np.nan)
-        low = np.broadcast_to((s["x"] < 0.5)[:, None], s["f"].shape)
-        area = [np.sum((s["f"] < 0.5) & m) * s["h"] ** 2 for m in (low, ~low)]
+        low = np.broadcast_to((s["y"] < 0.5)[:, None], s["f"].shape)
+        area = [np.sum(s["area"][(s["f"] < 0.5) & m]) for m in (low, ~low)]
         xiJ = p.xiJ1 - s["f"][-1] * (p.xiJ1 - p.xiJ2)
         chi = np.mean(p.chi0 / (1 - s["xi"][-1] / xiJ) ** 2)
         drift, steady = settling(t, fx)[:2]
