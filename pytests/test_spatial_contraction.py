@@ -341,16 +341,22 @@ def test_contraction_axis_wall_takes_two_sided_meshes():
     assert r.returncode == 2 and "tsA-W" in r.stderr, r.stderr
 
 
-def test_contraction_study_coeffs_reach_the_model(tmp_path):
-    # contraction_study.py --coeffs KEY=VALUE: entries of shearThickeningCoeffs
-    # (here the stabilisation stencil, which moves Q by 3 % on 27 cells, docs/contraction.md).
-    # The library echoes the stencil it runs with; a value it does not allow
-    # stops the run with its message naming the entry, which the study reports
+def contractionStudy():
+    """scripts/spatial/contraction_study.py as a module (a script, not in the package)."""
     import importlib.util
     from shearthickening.foamcase import ROOT
     spec = importlib.util.spec_from_file_location("contraction_study", ROOT / "scripts" / "spatial" / "contraction_study.py")
     study = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(study)
+    return study
+
+
+def test_contraction_study_coeffs_reach_the_model(tmp_path):
+    # contraction_study.py --coeffs KEY=VALUE: entries of shearThickeningCoeffs
+    # (here the stabilisation stencil, which moves Q by 3 % on 27 cells, docs/contraction.md).
+    # The library echoes the stencil it runs with; a value it does not allow
+    # stops the run with its message naming the entry, which the study reports
+    study = contractionStudy()
     study.OUT = tmp_path
     row, t, q, case = study.runOne("regularised", 4, 0.1, 0.3, coeffs={"stabilisationStencil": "compact"})
     assert row["rc"] == 0 and case.name.endswith("_stabilisationStencilcompact"), row
@@ -383,11 +389,30 @@ def test_damped_limit_recovers_an_oscillating_approach():
         assert abs(P / period - 1) < tol if np.isfinite(period) else P > 100 * 70, (period, P)
     assert abs(aitken(t, q, 20) / 4.2e-3 - 1) < 1e-9   # monotone: Aitken agrees
     # oscillating (a start-up swing of 1 % decaying by 0.5 per 20, period 150: 9e-7 of Q left at t = 250):
-    # Aitken returns Q(t), the fit the limit
+    # Aitken has no value (its last-value fallback is 5e-7 or more off), the fit the limit
     q = 4.2e-3 * (1 + 1e-2 * np.exp(-np.log(2) / 20 * t) * np.cos(2 * np.pi / 150 * t))
-    assert abs(aitken(t, q, 20) / 4.2e-3 - 1) > 5e-7 and abs(dampedLimit(t, q, 180, 250)[0] / 4.2e-3 - 1) < 1e-10
+    assert np.isnan(aitken(t, q, 20)) and abs(aitken(t, q, 20, last=True) / 4.2e-3 - 1) > 5e-7
+    assert abs(dampedLimit(t, q, 180, 250)[0] / 4.2e-3 - 1) < 1e-10
     with pytest.raises(ValueError, match="at least 8"):
         dampedLimit(t, q, 249.5, 250)
+
+
+def test_aitken_line_says_when_the_approach_is_not_monotone(capsys):
+    # planar.aitken from Q at t - 40, t - 20, t: the limit of a monotone approach (exact on a geometric
+    # one, to round-off: 1e-15 of Q); NaN where the two changes differ in sign or do not shrink, and
+    # the study's table says so instead of printing Q(t) as if it were a steady value
+    import numpy as np
+    from shearthickening.planar import aitken
+    t = np.arange(0, 100.0001, 20)
+    assert abs(aitken(t, 4.2e-3 * (1 + 1e-3 * 0.3 ** (t / 20)), 20) / 4.2e-3 - 1) < 1e-15
+    for q in (1 + 1e-3 * (-0.5) ** (t / 20), 1 + 1e-3 * t):   # oscillating; a steady drift
+        assert np.isnan(aitken(t, q, 20)) and aitken(t, q, 20, last=True) == q[-1]
+    assert aitken(t, np.full(t.size, 4.2e-3), 20) == 4.2e-3   # settled: Q itself
+    study = contractionStudy()
+    row = dict(model="regularised", cells=81, mean=4.2e-3, amplitude=1e-9, settledFrom=80.0, illPosed="0")
+    study.table([dict(row, n=3, limit=4.2001e-3), dict(row, n=4, limit=float("nan"))], ["regularised"], [3, 4])
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if "steady Q (Aitken" in ln)
+    assert line.endswith("| 4.2001000e-03 | not monotone (see damped) |"), line
 
 
 def test_observed_order_on_unequal_refinement_ratios():

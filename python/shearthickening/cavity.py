@@ -104,9 +104,10 @@ def steadyRuns(ns, end, dts):
 def settling(t, fx):
     """How far a run is from its steady lid force: the change over the last WINDOW, Aitken's
     steady value from the last three points WINDOW and 4 WINDOW apart (a monotone exponential
-    approach; where the two agree, the slowest mode dominates), and what is left from the last
-    value to the first (relative)."""
-    a, a4 = planar.aitken(t, fx, WINDOW), planar.aitken(t, fx, 4 * WINDOW)
+    approach; where the two agree, the slowest mode dominates; the last value where the approach is
+    not monotone, or the run shorter than 2 WINDOW), and what is left from the last value to the first
+    (relative)."""
+    a, a4 = planar.aitken(t, fx, WINDOW, last=True), planar.aitken(t, fx, 4 * WINDOW, last=True)
     return planar.steady(t, fx, WINDOW)[1], a, a4, abs(fx[-1] - a) / abs(a)
 
 

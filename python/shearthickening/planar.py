@@ -264,14 +264,19 @@ def zigzag(q):
     return float(np.sqrt(np.mean(np.diff(np.asarray(q, float), 2) ** 2) / 6))
 
 
-def aitken(t, q, dt):
+def aitken(t, q, dt, last=False):
     """Steady value of a monotone exponential approach from q at t_end - 2 dt, t_end - dt, t_end
-    (Aitken's delta-squared); the last value where the approach is not monotone."""
+    (Aitken's delta-squared); q itself where it did not change. Where the approach is not monotone
+    (the two differences change sign: an oscillation, planar.dampedLimit's case; or do not shrink)
+    there is no such value: NaN, or with last the last value (the cavity's tables, cavity.settling,
+    whose 'left to it' then reads 0)."""
     i = [int(np.argmin(abs(t - (t[-1] - k * dt)))) for k in (2, 1, 0)]
     a, b, c = (float(q[k]) for k in i)
     d1, d2 = b - a, c - b
-    if d1 == 0 or d1 * d2 <= 0 or abs(d2) >= abs(d1):
+    if d1 == 0 and d2 == 0:
         return c
+    if d1 == 0 or d1 * d2 <= 0 or abs(d2) >= abs(d1):
+        return c if last else float("nan")
     return c - d2 * d2 / (d2 - d1)
 
 

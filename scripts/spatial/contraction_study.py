@@ -15,7 +15,8 @@ t = end at the fixed pressure drop; the outlet flow rate Q of every step is
 kept.  Over the last 50 time units: the mean, half the peak-to-peak range
 (fluctuation amplitude) and the drift, and the time from which Q stays within
 1e-8 of its last value (settled; nan if it never does); the steady value from
-Q at t - 40, t - 20, t (Aitken: a monotone approach) and from a damped-cosine
+Q at t - 40, t - 20, t (Aitken: a monotone approach; where the two changes
+differ in sign or do not shrink, "not monotone (see damped)") and from a damped-cosine
 fit over the last 70 (planar.dampedLimit: an oscillating approach, as on
 graded meshes), with its change from the fit 20 earlier; over the meshes, the
 observed order of the mean (and of the fits) and its Richardson value.  --advection replaces the
@@ -131,8 +132,9 @@ def runOne(model, n, dt, end, reuse=False, advection=None, startup=None, wallGra
         row["mean"], row["amplitude"], row["drift"] = settled(t, q, WINDOW)
         row["last"], row["settledFrom"] = float(q[-1]), settledFrom(t, q, SETTLED)
         # fine meshes settle slowly: the limit of their exponential approach, from Q at t - 40, t - 20, t
+        # (NaN where the approach is not monotone)
         row["limit"] = aitken(t, q, AITKEN)
-        # an oscillating approach (Aitken returns Q(t) there): the damped fit over the last FIT, and over the
+        # an oscillating approach: the damped fit over the last FIT, and over the
         # window AITKEN earlier, whose difference says how well either is settled
         if t[-1] - t[0] >= FIT + AITKEN and np.count_nonzero(t >= t[-1] - FIT) >= 8:   # its least (dampedLimit)
             row["damped"], a, row["period"], row["fitRms"] = dampedLimit(t, q, t[-1] - FIT, t[-1])
@@ -245,7 +247,8 @@ def table(rows, models, meshes):
         qs = [x.get("mean", np.nan) for x in rs]
         fmt = {"mean Q": lambda x: f"{x['mean']:.7e}", "half range / mean": lambda x: f"{x['amplitude'] / x['mean']:.1e}",
                "settled to 1e-8 from t": lambda x: f"{x['settledFrom']:g}",
-               f"steady Q (Aitken, t - {2 * AITKEN:g}, t - {AITKEN:g}, t)": lambda x: f"{x['limit']:.7e}",
+               f"steady Q (Aitken, t - {2 * AITKEN:g}, t - {AITKEN:g}, t)":
+                   lambda x: f"{x['limit']:.7e}" if np.isfinite(x["limit"]) else "not monotone (see damped)",
                f"steady Q (damped fit over t - {FIT:g} .. t)": lambda x: f"{x['damped']:.7e}" if "damped" in x else "-",
                f"its change from the fit over t - {FIT + AITKEN:g} .. t - {AITKEN:g} (relative)":
                    lambda x: f"{x['damped'] / x['dampedEarlier'] - 1:.1e}" if "damped" in x else "-",
