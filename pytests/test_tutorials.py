@@ -15,7 +15,7 @@ from shearthickening import cases
 from shearthickening.foamcase import CASES, copyCase, readField, run
 
 NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
-SWITCH = {"on": "yes", "true": "yes", "off": "no", "false": "no"}  # PyFoam writes yes/no
+SWITCH = {"on": "yes", "true": "yes", "off": "no", "false": "no"}  # foamValue writes a setting's bool as yes/no
 
 
 def tokens(path, skip=()):

@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from PyFoam.Basics.DataStructures import FixedLength
+from PyFoam.Basics.DataStructures import BoolProxy, FixedLength
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from .flows import shearL  # noqa: F401  (the cases' callers use it from here)
@@ -95,9 +95,22 @@ def foamValue(v):
     return str(v)
 
 
+def _keepSpelling(d):
+    """The on/off/true/false entries of a parsed dictionary (and its sub-dictionaries) as their text:
+    PyFoam writes a dictionary's switches as yes/no whatever their spelling (FoamFileGenerator.strDict,
+    PyFoam 2026.6), so a user's `runTimeModifiable false;` would come back as `no`."""
+    for k in list(d):
+        if isinstance(d[k], BoolProxy):
+            d[k] = str(d[k])   # the spelling read (BoolProxy.textual)
+        elif isinstance(d[k], dict):
+            _keepSpelling(d[k])
+
+
 def setEntries(path, entries):
-    """Set entries of a dictionary file; keys are paths 'sub/dict/key'; None removes the entry."""
+    """Set entries of a dictionary file; keys are paths 'sub/dict/key'; None removes the entry; the
+    other entries keep their values and switches their spelling (PyFoam rewrites the layout)."""
     f = ParsedParameterFile(str(path))
+    _keepSpelling(f.content)
     for key, v in entries.items():
         *parents, last = key.split("/")
         d = f.content
