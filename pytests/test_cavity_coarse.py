@@ -1,10 +1,11 @@
 """The cavity study's field tools on meshes too coarse to resolve the primary vortex
 (scripts/spatial/cavity_convergence.py fields, sampling, render): a table row and a line
-saying what the mesh lacks, not a traceback. Real runs of cases/cavityRegularised: 8 x 8
+saying what the mesh lacks, not a traceback; the steady table of a run too short for its
+Fx at t = 400 and 1000 columns (steady --end 20). Real runs of cases/cavityRegularised: 8 x 8
 to t = 20 (40 steps, about 3 s), and a 10 x 10 mesh for the picture's ellipses."""
 import pytest
 
-from shearthickening import cavity, cavityfields as cf, cavitysampling, planar
+from shearthickening import cavity, cavityfields as cf, cavitysampling, cavitysteady, planar
 from shearthickening.foamcase import run
 
 
@@ -23,6 +24,7 @@ def study(out8, monkeypatch):
     """The study's tables written to out8 (md writes to cavity.OUT, the jobs read cavitysampling.OUT)."""
     monkeypatch.setattr(cavity, "OUT", out8)
     monkeypatch.setattr(cavitysampling, "OUT", out8)
+    monkeypatch.setattr(cavitysteady, "OUT", out8)
     return out8
 
 
@@ -47,6 +49,17 @@ def test_sampling_on_8x8_gives_its_row_and_says_why(study):
     assert next(ln for ln in text.splitlines() if ln.startswith("| 8 x 8 |")).count("| none |") == 1
     assert "8 x 8 (steady8): no strain-free point found" in text
     assert "1 mesh: no fit (Q + C n^-2 needs 3 meshes or more)" in text
+
+
+def test_steady_table_of_a_short_run_has_no_empty_column(study):
+    """To t = 20 no run reaches 400 + 50: the Fx at t = 400 and 1000 columns are left out, so
+    the header, separator and row have the same cells (before: an empty header cell, 11 cells
+    over a separator of 10)."""
+    cavitysteady.steadyTable([8], 20.0)
+    head, sep, row = (study / "steady.md").read_text().splitlines()[:3]
+    assert head.startswith("| cells | run to t | Fx there |") and "Fx at t" not in head
+    assert head.count("|") == sep.count("|") == row.count("|") == 11   # 10 cells
+    assert row.startswith("| 8 x 8 | 20 | ")
 
 
 @pytest.mark.parametrize("n, picked", [(10, 100), (40, 400)])

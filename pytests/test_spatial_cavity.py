@@ -94,6 +94,30 @@ def test_fitted_order_recovers_a_known_order():
     assert abs(p - 2) < 1e-6 and abs(Q + 13.4) < 1e-6 * 13.4
 
 
+def test_free_order_fit_needs_four_meshes():
+    """Three values fit Q, C and p exactly: no residual is left for the standard errors (curve_fit
+    gave p = 17.21 +- inf and an OptimizeWarning on 8, 9, 10 cells); fittedOrder refuses them and
+    the steady and sampling tables' line (cavitysteady.fitLine) says so, without a warning."""
+    import warnings
+
+    from shearthickening.cavitysteady import fitLine
+    n = np.array([20, 28, 40, 57.0])
+    q = -13.4 + 500.0 * n ** -2
+    with pytest.raises(ValueError, match="needs 4 values or more, not 3"):
+        planar.fittedOrder(n[:3], q[:3])
+    with pytest.raises(ValueError, match="needs 4 meshes or more, not 3"):   # its deviation: 0 / 0
+        planar.uncertainty(n[:3], q[:3])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")   # curve_fit's OptimizeWarning (covariance not estimated) fails the test
+        line = fitLine(list(n[:3]), list(q[:3]))
+        assert line == ("least-squares fit Q + C n^-p (order free): none over 3 meshes (three parameters: "
+                        "it needs 4 meshes or more)")
+        assert "p = 2.00 +- 0.00, Q = -13.4 +- " in fitLine(list(n), list(q))   # 4 meshes: the fit as before
+    # the steady lid forces of 8 to 11 cells at t = 20 zig-zag: the fit ends on a bound of p, said in words
+    zig = fitLine([8, 9, 10, 11], [-7.84596, -8.34725, -8.04547, -8.76424])
+    assert "(order free): no order between 0.1 and 20; Eca" in zig and "nan" not in zig
+
+
 def test_uncertainty_follows_eca_hoekstra():
     """planar.uncertainty (Eca & Hoekstra 2014): on values exactly Q + C n^-2 the fitted order is 2
     (inside 0.5..2.1), the fit's deviation 0, so U = 1.25 |C n^-2| on every mesh (to the fit's

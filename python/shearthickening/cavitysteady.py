@@ -10,10 +10,14 @@ from .cavity import OUT, TUTORIAL_DT, WINDOW, endOf, md, pyplot, settling, stead
 
 def fitLine(ns, q):
     """The order and limit of the least-squares fit Q + C n^-p over all the meshes (planar.fittedOrder)."""
+    if len(ns) < 4:   # 3 values fit Q, C and p exactly: no errors (planar.fittedOrder refuses them)
+        return (f"least-squares fit Q + C n^-p (order free): none over {len(ns)} mesh{'es' * (len(ns) != 1)} "
+                "(three parameters: it needs 4 meshes or more)")
     (p, Q), (dp, dQ), rms = planar.fittedOrder(ns, q)
-    U, pu, Qu, sd, D, Fs = planar.uncertainty(ns, q) if len(ns) > 3 else ([np.nan], np.nan, np.nan, 0, 0, 0)
-    return (f"least-squares fit Q + C n^-p over the {len(ns)} meshes (order free): p = {p:.2f} +- {dp:.2f}, "
-            f"Q = {Q:.6g} +- {dQ:.2g} (standard errors), rms residual {rms:.1e} (relative); Eca & Hoekstra "
+    U, pu, Qu, sd, D, Fs = planar.uncertainty(ns, q)
+    fit = (f"p = {p:.2f} +- {dp:.2f}, Q = {Q:.6g} +- {dQ:.2g} (standard errors), rms residual {rms:.1e} (relative)"
+           if np.isfinite(p) else "no order between 0.1 and 20")
+    return (f"least-squares fit Q + C n^-p over the {len(ns)} meshes (order free): {fit}; Eca & Hoekstra "
             f"(planar.uncertainty: order {pu:.2f}, safety factor {Fs:g}): finest {q[-1]:.6g} +- {U[-1]:.2g}")
 
 
@@ -21,11 +25,12 @@ def steadyTable(ns, end):
     """Steady lid force per mesh (each run up to t = end, or as far as it went), how settled it is,
     and the observed order of each consecutive triplet of meshes (any ratio of cells) with its
     Richardson value."""
-    cols = [T for T in (400.0, 1000.0) if T < end - WINDOW]
-    lines = ["| cells | " + " | ".join(f"Fx at t = {T:g}" for T in cols) +
-             f" | run to t | Fx there | change over the last {WINDOW:g} | steady estimate (Aitken, {WINDOW:g} apart) | "
-             f"the same, {4 * WINDOW:g} apart | left to it | outer iterations per step, first 40 steps, "
-             f"last {WINDOW:g} | steps at the cap | pimpleFoam [CPU s] |", "|---" * (len(cols) + 10) + "|"]
+    cols = [T for T in (400.0, 1000.0) if T < end - WINDOW]   # none on a run shorter than 450
+    head = ["cells"] + [f"Fx at t = {T:g}" for T in cols] + [
+        "run to t", "Fx there", f"change over the last {WINDOW:g}", f"steady estimate (Aitken, {WINDOW:g} apart)",
+        f"the same, {4 * WINDOW:g} apart", "left to it", f"outer iterations per step, first 40 steps, last {WINDOW:g}",
+        "steps at the cap", "pimpleFoam [CPU s]"]
+    lines = ["| " + " | ".join(head) + " |", "|---" * len(head) + "|"]
     plt = pyplot()
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.6))
     q = []
@@ -36,10 +41,11 @@ def steadyTable(ns, end):
         q.append(a)
         to, outer = planar.outerIterations(case)
         at = [fx[int(np.argmin(abs(t - T)))] for T in cols]
-        lines.append(f"| {n} x {n} | " + " | ".join(f"{x:.6g}" for x in at) + f" | {t[-1]:g} | {fx[-1]:.6g}" +
-                     f" | {drift:.1e} | {a:.6g} | {a4:.6g} | {left:.1e} | {np.mean(outer[:40]):.0f}, "
-                     f"{np.mean(outer[to > t[-1] - WINDOW]):.0f} | {int(np.sum(outer >= 300))} | "
-                     f"{planar.cpuSeconds(case):.0f} |")
+        row = [f"{n} x {n}"] + [f"{x:.6g}" for x in at] + [
+            f"{t[-1]:g}", f"{fx[-1]:.6g}", f"{drift:.1e}", f"{a:.6g}", f"{a4:.6g}", f"{left:.1e}",
+            f"{np.mean(outer[:40]):.0f}, {np.mean(outer[to > t[-1] - WINDOW]):.0f}", f"{int(np.sum(outer >= 300))}",
+            f"{planar.cpuSeconds(case):.0f}"]
+        lines.append("| " + " | ".join(row) + " |")
         ax[0].plot(t, fx, label=f"{n} x {n}")
         ax[1].semilogy(t, np.abs(fx - a) / abs(a) + 1e-12, label=f"{n} x {n}")
     lines += ["", "| meshes | differences of the steady estimates | observed order | Richardson value |",
@@ -129,6 +135,10 @@ def irregular(ns, end, families=()):
                 f"p = {p:.2f} +- {dp:.2f}, Q = {Qp:.6g} +- {dQp:.2g}, rms residual {rms:.1e}"
                 if np.isfinite(p) else "no order between 0.1 and 20" for (p, Qp), (dp, dQp), rms in fits))
     for fam in families:
+        if len(fam) < 4:
+            lines.append(f"\nEca & Hoekstra uncertainty, meshes {', '.join(map(str, fam))}: none (its free-order fit "
+                         "needs 4 meshes or more)")
+            continue
         i = [ns.index(m) for m in fam]
         U, p, Qu, sd, D, Fs = planar.uncertainty(fam, q[i])
         lines.append(f"\nEca & Hoekstra uncertainty, meshes {', '.join(map(str, fam))}: least-squares order {p:.2f} " +

@@ -197,9 +197,13 @@ def fittedOrder(n, q, sigma=None):
     the asymptotic behaviour, where triplets give no order): (p, Q), their standard errors from the
     fit's covariance, and the rms residual relative to |Q|; nan where the values do not fix an
     order between 0.1 and 20 (the fit ends on a bound). sigma: the scatter expected of each value
-    (relative), for a weighted fit (e.g. n^-2 where the scatter shrinks like the smooth error)."""
+    (relative), for a weighted fit (e.g. n^-2 where the scatter shrinks like the smooth error).
+    ValueError for fewer than 4 values: 3 fit the three parameters exactly, with no residual to
+    give their errors (curve_fit's covariance is then infinite)."""
     from scipy.optimize import curve_fit
     n, q = np.asarray(n, float), np.asarray(q, float)
+    if len(n) < 4:
+        raise ValueError(f"fittedOrder: a fit of Q + C n^-p with the order free needs 4 values or more, not {len(n)}")
     model = lambda m, Q, C, p: Q + C * m ** -p   # noqa: E731
     lo, hi = 0.1, 20.0
     try:
@@ -241,8 +245,11 @@ def uncertainty(n, q):
     order 2, Q + C n^-2, unweighted or weighted, whichever has the smaller s; error estimate
     e_i = |fit_i - Q|; data range D = (max q - min q) / (N - 1); safety factor 1.25 where
     0.5 <= p < 2.1 and s < D, else 3; U_i = Fs e_i + s + |q_i - fit_i| where s < D, else
-    3 s / D (e_i + s + |q_i - fit_i|). Needs at least 4 meshes. Returns (U per mesh, p, Q, s, D, Fs)."""
+    3 s / D (e_i + s + |q_i - fit_i|). Returns (U per mesh, p, Q, s, D, Fs). ValueError for fewer than
+    4 meshes: the free-order fit's deviation divides by N - 3."""
     n, q = np.asarray(n, float), np.asarray(q, float)
+    if len(n) < 4:
+        raise ValueError(f"uncertainty: the Eca & Hoekstra procedure needs 4 meshes or more, not {len(n)}")
     w = n / n.sum()
     fits = [min((_powerFit(n, q, wt, o) for wt in (np.full_like(n, 1 / len(n)), w)), key=lambda f: f[3])
             for o in (None, (2.0,))]
