@@ -75,16 +75,18 @@ def ellipses(centres, T, scale, resolution=24):
 
 
 def gridCells(g, n):
-    """Indices of the cells holding a regular grid of n points along the longer side, or one point
-    per cell where the cells are coarser than that (the median cell's in-plane size: a grid finer
-    than the cells would put no point near a centre, e.g. 20 points on 10 x 10 cells), and the spacing."""
+    """Indices of the cells holding a regular grid of n points along the longer side (each cell
+    once: one per cell where the cells are coarser than the grid), and the glyph spacing: the grid's,
+    or the median cell's in-plane size where that is larger. The points stay on the fine grid there:
+    a grid at the median cell's spacing misses cells of a curved or graded mesh (the annulus of
+    4 x 16 cells: 53 of its 64 at that spacing, all 64 on the grid of 20)."""
     b = g.bounds
     depth = b[5] - b[4]
     cell = float(np.median(np.sqrt(g.compute_cell_sizes().cell_data["Volume"] / depth)))
-    sp = max(max(b[1] - b[0], b[3] - b[2]) / n, cell)
+    sp = max(b[1] - b[0], b[3] - b[2]) / n
     X, Y = np.meshgrid(np.arange(b[0] + 0.501 * sp, b[1], sp), np.arange(b[2] + 0.501 * sp, b[3], sp))
     k = g.find_containing_cell(np.c_[X.ravel(), Y.ravel(), np.full(X.size, 0.5 * (b[4] + b[5]))])
-    return np.unique(k[k >= 0]), sp   # -1: a point outside the mesh (a contraction's corner)
+    return np.unique(k[k >= 0]), max(sp, cell)   # -1: a point outside the mesh (a contraction's corner)
 
 
 def renderPlanar(case, png, time=None, title="", glyphs=20, window=(1650, 560), logU=False, seeds=None, extra=None):

@@ -86,13 +86,9 @@ def render(case, png, title="", tiles=None, window=(1500, 640)):
         glyphs = tile(tensorGlyphs(sub, 0.45 * min(w, dy) / np.sqrt(maxEig)), nt, w)
         g = tile(g, nt)
     else:
-        # ellipsoids at the cells nearest a regular grid of ~300 points
-        from scipy.spatial import cKDTree
-        c = g.cell_centers().points
-        sp = np.sqrt((b[1] - b[0]) * (b[3] - b[2]) / 400)
-        X, Y = np.meshgrid(np.arange(b[0] + sp / 2, b[1], sp), np.arange(b[2] + sp / 2, b[3], sp))
-        d, k = cKDTree(c[:, :2]).query(np.c_[X.ravel(), Y.ravel()])
-        onGrid = np.unique(k[d < 0.5 * sp])
+        # ellipsoids in the cells holding a regular grid of 20 points along the longer side
+        from shearthickening.render import gridCells
+        onGrid, sp = gridCells(g, 20)
         glyphs = tensorGlyphs(g.extract_cells(onGrid), 0.45 * sp / np.sqrt(maxEig))
     S = g.cell_data["Sigma"].reshape(-1, 3, 3)
     if plane:
