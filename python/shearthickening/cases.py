@@ -16,10 +16,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from . import spatial
-from .foamcase import (CASES, copyCase, setEntries, coeffsEntries, symmStr, run, runAllrun, readField,
+from .foamcase import (CASES, copyCase, editDictionary, setEntries, coeffsEntries, symmStr, run, runAllrun, readField,
                        writeInternalField, cellCentres, latestTime)
 
 COMMON = dict(phi=0.56, jamming="stop", chiMax=1e4, integration="exact", advection="on",
@@ -133,12 +132,11 @@ def channelSetFields(case, A0, h):
     """setFieldsDict: A0 in the lower half, its mirror image (du/dy < 0) above y = h."""
     A1 = np.array(A0, float)
     A1[0, 1] = A1[1, 0] = -A1[0, 1]
-    f = ParsedParameterFile(str(Path(case) / "system" / "setFieldsDict"))
-    f["defaultFieldValues"][2] = symmStr(A0)
-    box = f["regions"][1]
-    box["box"][0] = f"(-1e9 {fmt(h)} -1e9)"
-    box["fieldValues"][2] = symmStr(A1)
-    f.writeFile()
+    with editDictionary(Path(case) / "system" / "setFieldsDict") as f:
+        f["defaultFieldValues"][2] = symmStr(A0)
+        box = f["regions"][1]
+        box["box"][0] = f"(-1e9 {fmt(h)} -1e9)"
+        box["fieldValues"][2] = symmStr(A1)
 
 
 def channel(s, stage=1):

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
-from .foamcase import CASES, copyCase, setEntries, runAllrun, runContinued
+from .foamcase import CASES, copyCase, editDictionary, setEntries, runAllrun, runContinued
 
 MODELS = ("regularised", "published", "newtonian")
 RAMP = "table ((0 0) (10 1000))"   # the tutorial's pressure drop over time
@@ -180,15 +180,13 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
     if ends is not None:
         if ends not in ENDS:
             raise ValueError(f"ends must be one of {tuple(ENDS)} or None (the tutorial's, fixedMean), not {ends!r}")
-        f = ParsedParameterFile(str(dest / "0.orig" / "p"))
-        f["boundaryField"]["inlet"], f["boundaryField"]["outlet"] = ENDS[ends]
-        f.writeFile()
+        with editDictionary(dest / "0.orig" / "p") as f:
+            f["boundaryField"]["inlet"], f["boundaryField"]["outlet"] = ENDS[ends]
     if inlet is not None:
         if inlet != "developed":
             raise ValueError(f"inlet must be 'developed' or None (the tutorial's, zero-gradient nn), not {inlet!r}")
-        f = ParsedParameterFile(str(dest / "0.orig" / "nn"))   # a named entry wins over the tutorial's pattern
-        f["boundaryField"]["inlet"] = {"type": "fixedValue", "value": f["internalField"]}
-        f.writeFile()
+        with editDictionary(dest / "0.orig" / "nn") as f:   # a named entry wins over the tutorial's pattern
+            f["boundaryField"]["inlet"] = {"type": "fixedValue", "value": f["internalField"]}
     setEntries(dest / "system" / "decomposeParDict", {"numberOfSubdomains": int(np_), "coeffs/n": f"({int(np_)} 1 1)"})
     return dest
 
@@ -231,14 +229,13 @@ def columnCase(dest, n=12, G=1.0, h=1.0, grading=1.0, periodic=False, **kw):
         setEntries(dest / "0.orig" / "p", {"boundaryField/inlet/uniformValue": f"table ((0 0) (10 {G * L!r}))"})
         return dest
     for field in ("U", "p", "nn"):   # a named entry wins over the tutorial's patterns
-        f = ParsedParameterFile(str(dest / "0.orig" / field))
-        for end in ("inlet", "outlet"):
-            f["boundaryField"][end] = {"type": "cyclic"}
-        if field == "p":   # the drop as a jump across the cyclic pair, ramped like the tutorial's
-            f["boundaryField"]["inlet"] = {"type": "uniformJump", "patchType": "cyclic", "value": "uniform 0",
-                                           "jumpTable": f"table ((0 0) (10 {-G * L!r}))"}
-            f["boundaryField"]["outlet"] = {"type": "uniformJump", "patchType": "cyclic", "value": "uniform 0"}
-        f.writeFile()
+        with editDictionary(dest / "0.orig" / field) as f:
+            for end in ("inlet", "outlet"):
+                f["boundaryField"][end] = {"type": "cyclic"}
+            if field == "p":   # the drop as a jump across the cyclic pair, ramped like the tutorial's
+                f["boundaryField"]["inlet"] = {"type": "uniformJump", "patchType": "cyclic", "value": "uniform 0",
+                                               "jumpTable": f"table ((0 0) (10 {-G * L!r}))"}
+                f["boundaryField"]["outlet"] = {"type": "uniformJump", "patchType": "cyclic", "value": "uniform 0"}
     setEntries(dest / "system" / "fvSolution", {"PIMPLE/pRefCell": 0, "PIMPLE/pRefValue": 0.0})
     return dest
 

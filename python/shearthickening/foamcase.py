@@ -9,6 +9,7 @@ import re
 import shutil
 import subprocess
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -106,22 +107,31 @@ def _keepSpelling(d):
             _keepSpelling(d[k])
 
 
-def setEntries(path, entries):
-    """Set entries of a dictionary file; keys are paths 'sub/dict/key'; None removes the entry; the
-    other entries keep their values and switches their spelling (PyFoam rewrites the layout)."""
+@contextmanager
+def editDictionary(path):
+    """A dictionary file's parsed content to change in place, written back on leaving the block (not
+    where it raises): every dictionary the package rewrites goes through here, so that its switches
+    keep their spelling (_keepSpelling); PyFoam rewrites the layout and drops the comments."""
     f = ParsedParameterFile(str(path))
     _keepSpelling(f.content)
-    for key, v in entries.items():
-        *parents, last = key.split("/")
-        d = f.content
-        for p in parents:
-            d = d[p]
-        if v is None:
-            if last in d:
-                del d[last]
-        else:
-            d[last] = foamValue(v)
+    yield f.content
     f.writeFile()
+
+
+def setEntries(path, entries):
+    """Set entries of a dictionary file; keys are paths 'sub/dict/key'; None removes the entry; the
+    other entries keep their values and switches their spelling (editDictionary)."""
+    with editDictionary(path) as content:
+        for key, v in entries.items():
+            *parents, last = key.split("/")
+            d = content
+            for p in parents:
+                d = d[p]
+            if v is None:
+                if last in d:
+                    del d[last]
+            else:
+                d[last] = foamValue(v)
 
 
 # Text edits that keep a file as it is written, for values PyFoam would not read
