@@ -47,6 +47,17 @@ def test_long_time_transient_reaches_direct_steady_state():
     assert np.allclose(A, st.steadyState(SHEAR, 0.56, 50), rtol=1e-12, atol=1e-14)
 
 
+def test_normal_stress_ratios_undefined_without_shear_stress():
+    # a start-up from nn = 0 has no stress at strain 0: N1/Sigma_xy is 0/0 there, reported as NaN with
+    # no floating-point warning (the division used to warn); from the first strain on they are finite
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = protocols.startup(st.Parameters(), 1.0, strain=np.array([0.0, 0.5, 5.0]), A0=np.zeros((3, 3)))
+    assert r["eta_r"][0] == 0 and np.isnan(r["N1_ratio"][0]) and np.isnan(r["N2_ratio"][0])
+    assert np.all(np.isfinite(r["N1_ratio"][1:])) and np.all(np.isfinite(r["N2_ratio"][1:])) and r["eta_r"][1] > 0
+
+
 def test_pure_rotation_leaves_isotropic_state_and_has_no_steady_state():
     W = np.array([[0, 1.0, 0], [-1.0, 0, 0], [0, 0, 0]])
     A0 = 0.2 * np.eye(3)

@@ -46,11 +46,18 @@ def evaluate(A, L, Pi, p, flow=None, xi=None):
             S = flow.R.T @ Sigma @ flow.R
             Af = flow.R.T @ A @ flow.R
         sxy = S[..., i, j]
-        out["N1_ratio"] = (S[..., i, i] - S[..., j, j]) / sxy
-        out["N2_ratio"] = (S[..., j, j] - S[..., k, k]) / sxy
+        out["N1_ratio"] = _byShear(S[..., i, i] - S[..., j, j], sxy)
+        out["N2_ratio"] = _byShear(S[..., j, j] - S[..., k, k], sxy)
         trA = trace(Af)  # zero only for an empty microstructure, whose anisotropy is reported as 0
         out["A_xy_over_trA"] = np.divide(Af[..., i, j], trA, out=np.zeros_like(trA), where=trA != 0)
     return out
+
+
+def _byShear(N, sxy):
+    """A normal-stress difference over the shear stress; NaN where the shear stress is zero (no
+    microstructure yet, e.g. a start-up from nn = 0): the ratio is undefined there, not infinite."""
+    N, sxy = np.broadcast_arrays(np.asarray(N, float), np.asarray(sxy, float))
+    return np.divide(N, sxy, out=np.full(N.shape, np.nan), where=sxy != 0)
 
 
 def _rate(gammaDot_r, p):
@@ -151,7 +158,8 @@ def steadyShearCurve(p, u):
     rate = np.where(fin, u * p.PiStar / Pi1, 0.0)
     sxy = S1[..., 0, 1]
     return {"gammaDot_r": rate * p.etaS / p.PiStar, "eta_r": np.where(fin, sxy / p.etaS, np.inf),
-            "N1_ratio": (S1[..., 0, 0] - S1[..., 1, 1]) / sxy, "N2_ratio": (S1[..., 1, 1] - S1[..., 2, 2]) / sxy,
+            "N1_ratio": _byShear(S1[..., 0, 0] - S1[..., 1, 1], sxy),
+            "N2_ratio": _byShear(S1[..., 1, 1] - S1[..., 2, 2], sxy),
             "chi": chi}
 
 
