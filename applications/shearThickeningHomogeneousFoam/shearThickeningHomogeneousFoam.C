@@ -20,6 +20,8 @@ Description
                                  // segment (at its end time) with the
                                  // steady nn of its L and its stress
         csvFile  "postProcessing/homogeneous.csv";   // or an absolute path
+        gradientScale  1;        // multiplies every L: rates a dictionary
+                                 // cannot hold (denormal 1e-320, say)
 
     steadyOnly: the Pi branch of segment 1 is the smallest root (as a
     march from rest), of each later one the root nearest the previous
@@ -208,10 +210,20 @@ int runDriver(const argList& args)
             IOobject::MUST_READ, IOobject::NO_WRITE
         )
     );
-    const List<Tuple2<scalar, tensor>> segments
+    List<Tuple2<scalar, tensor>> segments
     (
         history.get<List<Tuple2<scalar, tensor>>>("segments")
     );
+    // OpenFOAM reads no denormal number (strtod's range error): a scale
+    // reaches those gradients by multiplication
+    const scalar gradientScale = history.getCheckOrDefault<scalar>
+    (
+        "gradientScale", 1, [](const scalar s) { return s > 0 && s < VGREAT; }
+    );
+    for (auto& seg : segments)
+    {
+        seg.second() *= gradientScale;
+    }
     if (segments.empty())
     {
         FatalIOErrorInFunction(history)

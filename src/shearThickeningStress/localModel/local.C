@@ -15,6 +15,19 @@ namespace shearThickeningLocal
 
 void eigenDecompose(const symmTensor& E, scalar lambda[3], tensor& V)
 {
+    // A tiny or huge E: decompose the exactly scaled copy (the squares
+    // below would under- or overflow), then scale the eigenvalues back
+    const int e = scaleExponent(E);
+    if (e != 0)
+    {
+        eigenDecompose(ldexp(E, -e), lambda, V);
+        for (label k = 0; k < 3; ++k)
+        {
+            lambda[k] = std::ldexp(lambda[k], e);
+        }
+        return;
+    }
+
     // Cyclic Jacobi: each rotation zeroes one off-diagonal entry; converges
     // quadratically and handles repeated eigenvalues without special cases
     scalar a[3][3] =
@@ -123,6 +136,16 @@ void splitE
     if (emptyAxis < 0)
     {
         splitE(E, Ec, Ee);
+        return;
+    }
+    // A tiny or huge E: split the exactly scaled copy (the projector below
+    // divides by squares that would under- or overflow), then scale back
+    const int e = scaleExponent(E);
+    if (e != 0)
+    {
+        splitE(ldexp(E, -e), emptyAxis, Ec, Ee);
+        Ec = ldexp(Ec, e);
+        Ee = ldexp(Ee, e);
         return;
     }
     // In-plane axes i < j; the coupling to the empty axis k must vanish

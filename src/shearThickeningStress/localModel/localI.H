@@ -21,22 +21,78 @@ inline symmTensor closureContract(const symmTensor& B, const symmTensor& A)
 }
 
 
+// * * * * * * * * * * * * * * * Exact scaling  * * * * * * * * * * * * * //
+
+// Squares of components below 1e-154 underflow and above 1e+154 overflow:
+// the split and the directions of such a tensor are computed from a copy
+// scaled by a power of two, which is exact.  Within [1e-100, 1e+100] the
+// tensor is used as it is, so ordinary gradients keep every bit.
+inline int scaleExponent(const symmTensor& T)
+{
+    const scalar m = cmptMax(cmptMag(T));
+    if (!(m > 0) || (m > 1e-100 && m < 1e100) || !std::isfinite(m))
+    {
+        return 0;
+    }
+    int e;
+    std::frexp(m, &e);
+    return e;
+}
+
+
+inline symmTensor ldexp(const symmTensor& T, const int e)
+{
+    symmTensor R;
+    for (direction i = 0; i < symmTensor::nComponents; ++i)
+    {
+        R[i] = std::ldexp(T[i], e);
+    }
+    return R;
+}
+
+
+//- T, or T/2^e with components of order one where its squares would
+//  under- or overflow: ratios and directions are those of T
+inline symmTensor scaled(const symmTensor& T)
+{
+    const int e = scaleExponent(T);
+    return e == 0 ? T : ldexp(T, -e);
+}
+
+
+//- sqrt(T:T) for any finite T
+inline scalar magnitude(const symmTensor& T)
+{
+    const int e = scaleExponent(T);
+    if (e == 0)
+    {
+        return Foam::sqrt(T && T);
+    }
+    const symmTensor S(ldexp(T, -e));
+    return std::ldexp(Foam::sqrt(S && S), e);
+}
+
+
 // * * * * * * * * * * * * * * * Jamming functions  * * * * * * * * * * * * //
 
 inline scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec)
 {
-    const scalar magEc = Foam::sqrt(Ec && Ec);
-    if (magEc <= VSMALL)
+    // xi depends on the direction of Ec only
+    const symmTensor S(scaled(Ec));
+    const scalar magS = Foam::sqrt(S && S);
+    if (magS <= VSMALL)
     {
         return 0;
     }
-    return -(A && Ec)/magEc;
+    return -(A && S)/magS;
 }
 
 
 inline scalar frictionFraction(const scalar Pi, const scalar PiStar)
 {
-    return Pi > 0 ? Foam::exp(-PiStar/Pi) : 0;
+    // exp(-746) is zero in double precision; the bound also keeps
+    // PiStar/Pi from overflowing for a tiny (denormal) Pi
+    return Pi > PiStar/746 && Pi > 0 ? Foam::exp(-PiStar/Pi) : 0;
 }
 
 

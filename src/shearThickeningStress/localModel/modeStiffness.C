@@ -143,7 +143,8 @@ struct tangentBase
         scalar dxi = 0;
         if (!fs.xiState && magEc > VSMALL)
         {
-            dxi = (-(A && dEc) + (A && fs.Ec)*(fs.Ec && dEc)/sqr(magEc))/magEc;
+            // ratios first: sqr(magEc) underflows for |Ec| below 1e-154
+            dxi = (-(A && dEc) + ((A && fs.Ec)/magEc)*((fs.Ec && dEc)/magEc))/magEc;
         }
         const scalar chi = fs.st.chi;
         const scalar R =

@@ -40,7 +40,7 @@ struct pressureFunction
         {
             const scalar w = 1 - xi/xiJ;
             const scalar dchidxiJ = -2*chi/w*xi/sqr(xiJ);
-            const scalar dfdPi = f*p.PiStar/sqr(Pi);
+            const scalar dfdPi = f > 0 ? f*p.PiStar/sqr(Pi) : 0;     // 0/0 at a tiny Pi
             dPmdPi = c1*dchidxiJ*(p.xiJ2 - p.xiJ1)*dfdPi;
         }
         return Pi*(1 - dPmdPi);
@@ -119,7 +119,7 @@ pressureState solvePressure
 {
     pressureState st{0, 0, p.xiJ1, p.chi0, false, false};
 
-    const scalar magEc = Foam::sqrt(Ec && Ec);
+    const scalar magEc = magnitude(Ec);
     // The regularised model's state xi enters chi; Pi = -tr(Sigma)/3 keeps
     // -A:Ec (= xi_inst |Ec|) in front of chi either way
     const scalar xi = xiState ? *xiState : jammingCoordinate(A, Ec);
@@ -162,9 +162,10 @@ pressureState solvePressure
     const scalar chiAt0 = cappedStiffness(xi, p.xiJ1, p);
     const scalar chiAt1 = cappedStiffness(xi, p.xiJ2, p);
 
-    // xi < 0 is unphysical (A not positive) but handled: G is then
-    // monotone increasing, one root between the f = 0 and f = 1 values
-    if (c1 < 0)
+    // xi < 0 (A not positive, or a lagged xi undershooting): chi then
+    // falls with f, so G is monotone increasing, one root between the
+    // f = 0 and f = 1 values, never jammed; the same for c1 < 0
+    if (c1 < 0 || xi < 0)
     {
         scalar a = min(c0 + c1*chiAt0, c0 + c1*chiAt1);
         scalar b = max(c0 + c1*chiAt0, c0 + c1*chiAt1);

@@ -32,6 +32,7 @@
 #ifndef shearThickeningLocal_H
 #define shearThickeningLocal_H
 
+#include <cmath>
 #include "symmTensor.H"
 #include "tensor.H"
 

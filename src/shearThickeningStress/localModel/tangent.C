@@ -28,7 +28,7 @@ scalar stiffnessSlope(const pressureState& st, const scalar xi, const parameters
     }
     // chi = chi0 w^-2, w = 1 - xi/xiJ: dchi/dxiJ = -2 chi xi/(w xiJ^2)
     const scalar dchidxiJ = -2*st.chi/w*xi/sqr(st.xiJ);
-    const scalar dfdPi = st.f*p.PiStar/sqr(st.Pi);
+    const scalar dfdPi = st.f > 0 ? st.f*p.PiStar/sqr(st.Pi) : 0;
     return dchidxiJ*(p.xiJ2 - p.xiJ1)*dfdPi;
 }
 

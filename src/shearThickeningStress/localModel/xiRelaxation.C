@@ -15,7 +15,12 @@ namespace shearThickeningLocal
 
 scalar xiRelaxationRate(const symmTensor& E, const parameters& p)
 {
-    return Foam::sqrt(2*(E && E))/p.gammaXi;
+    // gammaDot = sqrt(2 E:E); E:E underflows below |E| = 1e-154
+    if (scaleExponent(E) == 0)
+    {
+        return Foam::sqrt(2*(E && E))/p.gammaXi;
+    }
+    return Foam::sqrt(2.0)*magnitude(E)/p.gammaXi;
 }
 
 
@@ -39,7 +44,9 @@ symmTensor advanceExactXi
     const symmTensor E(symm(L));
     symmTensor Ec, Ee;
     splitE(E, p.emptyAxis, Ec, Ee);
-    const scalar magEc = Foam::sqrt(Ec && Ec);
+    // the direction of Ec, from its exactly scaled copy (any finite Ec)
+    const symmTensor Ecs(scaled(Ec));
+    const scalar magEcs = Foam::sqrt(Ecs && Ecs);
     const scalar r = xiRelaxationRate(E, p);
 
     // G = [[M, 0, s + sA], [r c, -r, sXi], [0, 0, 0]] dt on [a, xi, 1], with
@@ -51,11 +58,11 @@ symmTensor advanceExactXi
     // product on top of the 6x6 of the published update
     static const scalar w6[6] = {1, 2, 2, 1, 2, 1};
     Vec6 wv = {0, 0, 0, 0, 0, 0};
-    if (magEc > VSMALL)
+    if (magEcs > VSMALL)
     {
         for (label j = 0; j < 6; ++j)
         {
-            wv[j] = -r*dt*w6[j]*Ec.component(j)/magEc;
+            wv[j] = -r*dt*w6[j]*Ecs.component(j)/magEcs;
         }
     }
     const scalar rho = -r*dt;
