@@ -262,4 +262,20 @@ void coeffReader::warnUnknown() const
     }
 }
 
+void coeffReader::warnMisplaced(const dictionary& parent) const
+{
+    for (const entry& e : parent)
+    {
+        const word& key = e.keyword();
+        if (known_.found(key))
+        {
+            WarningInFunction
+                << "Entry " << key << " in " << parent.dictName()
+                << " {} is not read (the run uses the value of "
+                << owner_ << "Coeffs or its default): move it into "
+                << owner_ << "Coeffs {}" << endl;
+        }
+    }
+}
+
 } // End namespace Foam

@@ -116,6 +116,11 @@ public:
     //- Warn about every entry whose key is not known, naming the closest
     //  known key
     void warnUnknown() const;
+
+    //- Warn for each known coefficient written in the dictionary around
+    //  the coefficients (laminar {} instead of laminar { <model>Coeffs {} }),
+    //  where the model never reads it
+    void warnMisplaced(const dictionary& parent) const;
 };
 
 

@@ -77,6 +77,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     illPosedCheck_(10),
     modes_(),
     illPosedWarned_(false),
+    cellAddressing_(),
     nn_
     (
         IOobject
@@ -175,6 +176,21 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         IOobject::MUST_READ
     ).typeHeaderOk<volSymmTensorField>(false);
 
+    // decomposePar's map to the undecomposed mesh, for messages
+    if (Pstream::parRun())
+    {
+        IOobject addrIO
+        (
+            "cellProcAddressing", this->mesh_.facesInstance(),
+            polyMesh::meshSubDir, this->mesh_,
+            IOobject::READ_IF_PRESENT, IOobject::NO_WRITE, false
+        );
+        if (addrIO.typeHeaderOk<labelIOList>(true))
+        {
+            cellAddressing_ = labelIOList(addrIO);
+        }
+    }
+
     readCoeffs();
     readRestartState();
     initialiseNN(nnFound);
@@ -184,7 +200,6 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     // there (2e-5 after one step in a box split across its periodic flow
     // direction).  Idempotent on a restart: written values are evaluated.
     nn_.correctBoundaryConditions();
-    checkStartState();
 
     // Keep old-time copies: each correct() restarts from the old state, so
     // repeated calls within one time step (outer correctors) are consistent
@@ -208,6 +223,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
         }
         xi_.oldTime();
     }
+    checkStartState();
 
     if (type == typeName)
     {

@@ -241,6 +241,7 @@ protected:
     label illPosedCheck_;            // ... every so many steps
     shearThickeningLocal::modeSpace modes_;  // modes the mesh can carry
     bool illPosedWarned_;            // the warning header given once
+    labelList cellAddressing_;       // parallel: undecomposed cell labels
 
     // State
     volSymmTensorField nn_;
@@ -279,6 +280,10 @@ protected:
     // Read and check the coefficients
     void readCoeffs();
 
+    // Warn for a volume fraction at or above jamming, and for an ell
+    // larger than the mesh or smaller than every cell
+    void warnPhysicalScales() const;
+
     // nn read from the start time, or zero with zeroGradient patches
     static tmp<volSymmTensorField> readOrZeroNN
     (
@@ -295,6 +300,10 @@ protected:
 
     // Set nn by initialNN (at the first time, or where nn was not found)
     void initialiseNN(const bool nnFound);
+
+    // The label of a local cell in the undecomposed mesh (the one a user
+    // finds in the case); the local label where none was written
+    label globalCell(const label celli) const;
 
     // Stop on a start state no run can use: nn of wrong dimensions, not
     // finite or not positive semidefinite; Pi or U of wrong dimensions

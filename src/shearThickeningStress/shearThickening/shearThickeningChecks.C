@@ -12,6 +12,14 @@ namespace laminarModels
 {
 
 template<class BasicTurbulenceModel>
+label shearThickening<BasicTurbulenceModel>::globalCell(const label celli) const
+{
+    return cellAddressing_.size() == this->mesh_.nCells()
+        ? cellAddressing_[celli] : celli;
+}
+
+
+template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::checkInputs
 (
     const volTensorField& gradU,
@@ -78,7 +86,7 @@ void shearThickening<BasicTurbulenceModel>::checkInputs
 
     forAll(gradU, celli)
     {
-        checkPoint(gradU[celli], nu[celli], "cell " + Foam::name(celli));
+        checkPoint(gradU[celli], nu[celli], "cell " + Foam::name(globalCell(celli)));
     }
     forAll(gradU.boundaryField(), patchi)
     {

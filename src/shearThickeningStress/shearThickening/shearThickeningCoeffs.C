@@ -446,6 +446,68 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     }
 
     d.warnUnknown();
+    d.warnMisplaced(this->laminarDict_);
+    warnPhysicalScales();
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::warnPhysicalScales() const
+{
+    const shearThickeningLocal::parameters& p = params_;
+
+    // Steady-shear nn is proportional to phi: phi xiJ/xi_inf(phi) is the
+    // volume fraction at which steady shear jams
+    const scalar xiPerPhi = shearThickeningLocal::steadyShearXi(p.beta, 1);
+    const scalar phiJ1 = p.xiJ1/xiPerPhi, phiJ2 = p.xiJ2/xiPerPhi;
+    if (p.phi >= phiJ1)
+    {
+        WarningInFunction
+            << "phi = " << p.phi << " is at or above frictionless jamming"
+            << " (phiJ1 = " << phiJ1 << " from xiJ1 = " << p.xiJ1
+            << "): steady shear is jammed at any stress and the run will"
+            << " stop 'Shear jammed'.  Check phi, xiJ1 (or phiJ1)" << endl;
+    }
+    else if (p.phi >= phiJ2 && !p.limit)
+    {
+        WarningInFunction
+            << "phi = " << p.phi << " is at or above frictional jamming"
+            << " (phiJ2 = " << phiJ2 << "): steady shear jams once the"
+            << " stress exceeds a few PiStar ('jamming limit' caps chi)"
+            << endl;
+    }
+
+    // ell against the mesh: longer than the domain, the length is the
+    // domain's and no longer the material's; shorter than every cell
+    // spacing, the gradient term resolves nothing
+    if (regularised() && p.ell > 0)
+    {
+        const boundBox& bb = this->mesh_.bounds();
+        const scalar extent = cmptMax(bb.span());
+        scalar h = GREAT;
+        const surfaceScalarField& dc = this->mesh_.deltaCoeffs();
+        forAll(dc, facei)
+        {
+            h = min(h, 1/dc[facei]);
+        }
+        reduce(h, minOp<scalar>());
+        if (p.ell > extent)
+        {
+            WarningInFunction
+                << "ell = " << p.ell << " m is larger than the mesh ("
+                << extent << " m across): is ell in the mesh's units?"
+                << "  With ell of the domain's size the solution is the"
+                << " domain's, not the material's" << endl;
+        }
+        else if (h < GREAT && p.ell < h)
+        {
+            WarningInFunction
+                << "ell = " << p.ell << " m is below the smallest cell"
+                << " spacing (" << h << " m): the gradient term resolves"
+                << " nothing on this mesh (cells of ell/4 or finer do)"
+                << endl;
+        }
+    }
 }
 
 } // End namespace laminarModels

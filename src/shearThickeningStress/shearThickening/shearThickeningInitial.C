@@ -226,6 +226,43 @@ void shearThickening<BasicTurbulenceModel>::checkStartState() const
             );
         }
     }
+    // A read xi (regularised model): below xiJ1, or the start is jammed;
+    // slightly negative values are what an unbounded div(phi,xi) scheme
+    // writes (a restart must take them), far negative ones are an error
+    if (regularised() && xiRead_)
+    {
+        label nNeg = 0;
+        scalar xiMin = 0;
+        forAll(xi_, celli)
+        {
+            const scalar x = xi_[celli];
+            if (!(x < params_.xiJ1 && x >= -params_.xiJ1))
+            {
+                FatalErrorInFunction
+                    << "xi at cell " << globalCell(celli) << " = " << x
+                    << " (file " << xi_.objectPath() << ") at time "
+                    << runTime.timeName() << "; allowed: -xiJ1 <= xi < xiJ1 = "
+                    << params_.xiJ1 << " (xi >= xiJ1 is jammed without"
+                    << " friction)" << nl
+                    << "    Remove the file to start from the instantaneous"
+                    << " xi of nn and the flow" << exit(FatalError);
+            }
+            if (x < 0)
+            {
+                ++nNeg;
+                xiMin = min(xiMin, x);
+            }
+        }
+        reduce(nNeg, sumOp<label>());
+        reduce(xiMin, minOp<scalar>());
+        if (nNeg)
+        {
+            WarningInFunction
+                << "xi < 0 in " << nNeg << " cells of " << xi_.name()
+                << " (min " << xiMin << "): taken as it is (chi below chi0,"
+                << " never jammed)" << endl;
+        }
+    }
     if (PiRead_)
     {
         const scalar bound = pow3(maxMagnitude);

@@ -148,6 +148,28 @@ void shearThickening<BasicTurbulenceModel>::transportXi
         xiEqn -= *transport0;   // onto the right-hand side
     }
     xiEqn.solve();
+
+    // An unbounded scheme for div(phi,xi) (linearUpwind, say) or a large ell
+    // can undershoot below 0; the pressure takes such an xi as it is (chi
+    // below chi0, never jammed): say where it happens
+    label nNeg = 0;
+    scalar xiMin = 0;
+    forAll(xi_, celli)
+    {
+        if (xi_[celli] < 0)
+        {
+            ++nNeg;
+            xiMin = min(xiMin, xi_[celli]);
+        }
+    }
+    reduce(nNeg, sumOp<label>());
+    if (nNeg)
+    {
+        reduce(xiMin, minOp<scalar>());
+        Info<< "shearThickening: xi < 0 in " << nNeg << " cells (min "
+            << xiMin << ") after its transport: an unbounded div(phi,xi)"
+            << " scheme or a large ell" << endl;
+    }
 }
 
 } // End namespace laminarModels

@@ -39,13 +39,14 @@ void shearThickening<BasicTurbulenceModel>::checkImplicitStep
     }
     scalar worstAll = worst;
     reduce(worstAll, maxOp<scalar>());
+    // the worst cell's label in the undecomposed mesh, known on every rank
+    label worstGlobal = (worst == worstAll && worstCell >= 0) ? globalCell(worstCell) : -1;
+    reduce(worstGlobal, maxOp<label>());
     if (worstAll > implicitMaxStrainStep_)
     {
         FatalErrorInFunction
             << "Implicit integration step too large at cell "
-            << (worst == worstAll ? worstCell : -1)
-            << (Pstream::parRun() && worst != worstAll
-                ? " (of another processor)" : "")
+            << worstGlobal
             << ": beta*gammaDot*deltaT = " << worstAll
             << " > implicitMaxStrainStep = " << implicitMaxStrainStep_
             << " (expected first-order error in eta_r about "
@@ -189,16 +190,41 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
     const volScalarField& Pi0 = Pi_.oldTime();
     label nLimited = 0;
 
-    auto jammedError = [&](const word& where, const label i, const scalar xi)
+    // patchi < 0: cell i; else face i of that patch, whose nn (and xi) is
+    // the boundary condition's: no option of the model applies there
+    auto jammedError = [&](const label patchi, const label i, const scalar xi)
     {
+        const word patch
+        (
+            patchi < 0 ? word::null : this->mesh_.boundary()[patchi].name()
+        );
+        const string where
+        (
+            patchi < 0 ? "cell " + Foam::name(globalCell(i))
+          : "face " + Foam::name(i) + " of patch " + patch
+        );
         FatalErrorInFunction
-            << "Shear jammed at " << where << ' ' << i
+            << "Shear jammed at " << where.c_str()
             << ": xi = " << xi << " has no self-consistent particle pressure"
             << " with finite contact stiffness (xiJ1 = " << params_.xiJ1
             << ", xiJ2 = " << params_.xiJ2 << ") at time "
-            << runTime.timeName() << nl
-            << "    Use 'jamming limit; chiMax <value>;' to cap chi"
-            << exit(FatalError);
+            << runTime.timeName() << nl;
+        if (patchi >= 0)
+        {
+            FatalError
+                << "    The value is the boundary condition's: set nn"
+                << (regularised() ? " (and xi)" : "") << " on patch " << patch
+                << " to a microstructure below jamming (xi < xiJ2), e.g."
+                << " zeroGradient, or the steady nn of the inflow";
+        }
+        else
+        {
+            FatalError
+                << "    Use 'jamming limit; chiMax <value>;' to cap chi (then"
+                << " keep the Courant number below 1: a capped flow is"
+                << " stiff), or a volume fraction phi below jamming";
+        }
+        FatalError << exit(FatalError);
     };
 
     forAll(nn_, celli)
@@ -213,7 +239,7 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
         );
         if (!ok)
         {
-            jammedError("cell", celli, xi);
+            jammedError(-1, celli, xi);
         }
         Sigma_[celli] = S;
         Pi_[celli] = Pi;
@@ -253,12 +279,7 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
             );
             if (!ok)
             {
-                jammedError
-                (
-                    "face of patch " + this->mesh_.boundary()[patchi].name(),
-                    facei,
-                    xi
-                );
+                jammedError(patchi, facei, xi);
             }
             Sigma_.boundaryFieldRef()[patchi][facei] = S;
             Pi_.boundaryFieldRef()[patchi][facei] = Pi;

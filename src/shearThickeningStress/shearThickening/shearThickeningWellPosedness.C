@@ -134,7 +134,9 @@ void shearThickening<BasicTurbulenceModel>::checkWellPosedness
         return;
     }
     const label nCells = returnReduce(nn_.size(), sumOp<label>());
-    const bool here = (worstLocal == worst);
+    // the worst cell's label in the undecomposed mesh, known on every rank
+    label worstGlobal = (worstLocal == worst && worstCell >= 0) ? globalCell(worstCell) : -1;
+    reduce(worstGlobal, maxOp<label>());
     const Time& runTime = this->runTime_;
     if (illPosed_ == illPosedPolicy::stop)
     {
@@ -142,8 +144,7 @@ void shearThickening<BasicTurbulenceModel>::checkWellPosedness
             << "Ill-posed: the frozen-state mode stiffness is negative in "
             << nBad << " of " << nCells << " cells at time "
             << runTime.timeName() << "; smallest " << worst << " [m2/s]"
-            << " at cell " << (here ? worstCell : -1)
-            << (Pstream::parRun() && !here ? " (of another processor)" : "")
+            << " at cell " << worstGlobal
             << nl << "    The published model loses ellipticity in thickened"
             << " 2D and 3D flows (README, Well-posedness): grid-scale modes"
             << " grow.  Use the regularised model, or 'illPosed warn;' to"
@@ -161,7 +162,7 @@ void shearThickening<BasicTurbulenceModel>::checkWellPosedness
     }
     Info<< "shearThickening: ill-posed in " << nBad << " of " << nCells
         << " cells; smallest mode stiffness " << worst << " at cell "
-        << (Pstream::parRun() && !here ? -1 : worstCell) << endl;
+        << worstGlobal << endl;
 }
 
 } // End namespace laminarModels

@@ -1,0 +1,93 @@
+"""What a user meets on a first case of their own: silent mistakes get a warning at start-up,
+a negative xi is a state and not jamming, a jammed boundary value names its patch.
+
+Each test runs the library (the homogeneous driver, a few steps) and reads its log.
+"""
+import numpy as np
+import pytest
+
+from shearthickening.foamcase import homogeneousCase, runHomogeneous, shearL, addCoeff
+
+pytestmark = pytest.mark.foam
+
+REG = {"regularisation": "xiRelaxation", "gammaXi": 0.05, "ell": 0}
+SHEAR = [(0.2, shearL(1.0))]
+
+
+def log(case):
+    return (case / "log.run").read_text()
+
+
+def test_coefficients_outside_their_dictionary_warn(tmp_path):
+    """phi and alpha written in laminar {} next to shearThickeningCoeffs: each named, the run goes on."""
+    c = homogeneousCase(tmp_path / "c", SHEAR, 0.1)
+    tp = c / "constant" / "turbulenceProperties"
+    tp.write_text(tp.read_text().replace("laminarModel    shearThickening;",
+                                         "laminarModel    shearThickening;\n    phi 0.5;\n    alpha 90;"))
+    rc, _ = runHomogeneous(c)
+    text = log(c)
+    for key in ("phi", "alpha"):
+        assert f"Entry {key} in laminar {{}} is not read" in text, text[-3000:]
+    assert "laminarModel in laminar" not in text  # only coefficients are named
+
+
+@pytest.mark.parametrize("phi, expect", [(0.95, "at or above frictionless jamming"),
+                                         (0.60, "at or above frictional jamming"),
+                                         (0.56, None)])
+def test_phi_at_jamming_warns(tmp_path, phi, expect):
+    """The paper's xiJ1, xiJ2 correspond to phiJ1 = 0.65, phiJ2 = 0.57 (xi_inf proportional to phi)."""
+    c = homogeneousCase(tmp_path / "c", SHEAR, 0.1, coeffs={"phi": phi})
+    runHomogeneous(c, check=False)
+    text = log(c)
+    if expect is None:
+        assert "jamming (phiJ" not in text
+    else:
+        line = next(ln for ln in text.splitlines() if f"is {expect}" in ln)
+        assert float(line.split("phi = ")[1].split()[0]) == pytest.approx(phi)
+
+
+@pytest.mark.parametrize("ell, expect", [(5.0, "is larger than the mesh"),
+                                         (0.01, "is below the smallest cell spacing"),
+                                         (0.5, None)])
+def test_ell_against_the_mesh_warns(tmp_path, ell, expect):
+    """The driver's cube is 1 m across; 4 x 4 x 4 cells of 0.25 m."""
+    c = homogeneousCase(tmp_path / "c", SHEAR, 0.1, coeffs={**REG, "ell": ell}, nCells=4)
+    runHomogeneous(c, check=False)
+    text = log(c)
+    if expect is None:
+        assert f"ell = {ell:g} m is" not in text
+    else:
+        assert f"ell = {ell:g} m {expect}" in text, text[-3000:]
+
+
+def writeXi(case, value):
+    (case / "0" / "xi").write_text(
+        "FoamFile { version 2.0; format ascii; class volScalarField; object xi; }\n"
+        f"dimensions [0 0 0 0 0 0 0];\ninternalField uniform {value!r};\n"
+        "boundaryField { box { type zeroGradient; } }\n")
+
+
+def test_negative_xi_is_a_state_not_jamming(tmp_path):
+    """A slightly negative xi (what an unbounded scheme writes) starts the run: chi below chi0, a
+    finite pressure, never 'Shear jammed'. Before, the pressure solve found no bracket and jammed."""
+    c = homogeneousCase(tmp_path / "c", SHEAR, 0.001, coeffs=REG, nn0=[0.2, -0.05, 0, 0.15, 0, 0.1])
+    writeXi(c, -0.02)
+    rc, out = runHomogeneous(c, check=False)
+    text = log(c)
+    assert rc == 0, text[-3000:]
+    assert "xi < 0 in 1 cells of xi (min -0.02)" in text
+    assert out["xi"][0] == pytest.approx(-0.02)
+    assert np.all(np.isfinite(out["Pi"])) and np.all(out["chi"][:1] < 2.4)  # chi0/(1 + 0.02/xiJ)^2
+
+
+@pytest.mark.parametrize("value", [-1.5, 0.9])
+def test_xi_file_out_of_range_is_an_error(tmp_path, value):
+    """Far below zero (a sign mistake) or at frictionless jamming (0.88): a fatal error naming the
+    cell, the file and the allowed range."""
+    c = homogeneousCase(tmp_path / "c", SHEAR, 0.1, coeffs=REG)
+    writeXi(c, value)
+    rc, _ = runHomogeneous(c, check=False)
+    text = log(c)
+    assert rc != 0
+    assert f"xi at cell 0 = {value:g}" in text and "allowed: -xiJ1 <= xi < xiJ1 = 0.88" in text, text[-3000:]
+    assert "Remove the file" in text
