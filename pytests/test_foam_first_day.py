@@ -3,6 +3,8 @@ a negative xi is a state and not jamming, a jammed boundary value names its patc
 
 Each test runs the library (the homogeneous driver, a few steps) and reads its log.
 """
+import re
+
 import numpy as np
 import pytest
 
@@ -91,3 +93,56 @@ def test_xi_file_out_of_range_is_an_error(tmp_path, value):
     assert rc != 0
     assert f"xi at cell 0 = {value:g}" in text and "allowed: -xiJ1 <= xi < xiJ1 = 0.88" in text, text[-3000:]
     assert "Remove the file" in text
+
+
+# ---- OpenFOAM's own planarContraction switched to the model (pytests/stock.py) --------------------
+
+def runStock(case):
+    from shearthickening.foamcase import run
+    run("blockMesh > log.blockMesh 2>&1", case)
+    r = run("pimpleFoam > log.pimpleFoam 2>&1", case, check=False)
+    return r.returncode, (case / "log.pimpleFoam").read_text()
+
+
+def test_initialNN_steady_from_rest_with_inflow(tmp_path):
+    """From rest with a fixed inflow the first cells are compressed without shear: no steady structure
+    exists there. The message names the cell and the options that apply (it named neither)."""
+    import stock
+    rc, text = runStock(stock.planarContraction(tmp_path / "c", initialNN="steady"))
+    assert 0 < rc < 128, text[-3000:]
+    assert "initialNN steady: no unique steady microstructure at cell 0" in text
+    assert "Use initialNN isotropic or zero" in text
+
+
+def test_jammed_inlet_value_names_the_boundary_condition(tmp_path):
+    """An inlet nn of 0.9 I has xi = 0.9 >= xiJ1 = 0.88 wherever the face is compressed: the message
+    is about the patch's value, not the 'jamming limit' option that cannot help there."""
+    import stock
+    c = stock.planarContraction(tmp_path / "c")
+    stock.sub(c / "0" / "nn", r"inlet\s*\{[^}]*\}", "inlet { type fixedValue; value uniform (0.9 0 0 0.9 0 0.9); }")
+    rc, text = runStock(c)
+    assert 0 < rc < 128, text[-3000:]
+    assert "Shear jammed at face" in text and "of patch inlet" in text, text[-3000:]
+    assert "The value is the boundary condition's: set nn on patch inlet" in text
+    assert "jamming limit" not in text.split("Shear jammed")[1]
+
+
+def test_diverging_coupling_stops_early(tmp_path):
+    """cases/cavity (deltaT 0.2) with 'jamming limit; chiMax 1000;', what the jam message used to advise:
+    the strain per step grew 1.7, 4.5, 12.6, 192, 2922 ... until the 1e6 check (or a SIGFPE in the U
+    solve). Now the run stops at about 12 with the message that the coupling diverges and what to change."""
+    from shearthickening.foamcase import CASES, copyCase, run
+    c = copyCase(CASES / "cavity", tmp_path / "c")
+    tp = c / "constant" / "turbulenceProperties"
+    tp.write_text(tp.read_text().replace("jamming     stop;", "jamming limit; chiMax 1000;"))
+    cd = c / "system" / "controlDict"
+    cd.write_text(re.sub(r"^endTime\s+[^;]*;", "endTime 8;", cd.read_text(), flags=re.M))
+    run("cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1", c)
+    r = run("pimpleFoam > log.pimpleFoam 2>&1", c, check=False)
+    text = (c / "log.pimpleFoam").read_text()
+    assert 0 < r.returncode < 128, text[-3000:]
+    m = re.search(r"Flow diverging at time \S+: the strain per step max \|dU_i/dx_j\| deltaT grew "
+                  r"(\S+) -> (\S+) -> (\S+)", text)
+    assert m, text[-3000:]
+    assert float(m.group(3)) < 1e3  # stopped while the numbers still say why
+    assert "Velocity gradient diverging" not in text and "PIMPLE settings of the README" in text

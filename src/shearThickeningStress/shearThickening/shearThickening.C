@@ -78,6 +78,8 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     modes_(),
     illPosedWarned_(false),
     cellAddressing_(),
+    growthTimeIndex_(-1),
+    stepStrain_(scalar(0)),
     nn_
     (
         IOobject

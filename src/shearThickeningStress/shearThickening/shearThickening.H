@@ -242,6 +242,8 @@ protected:
     shearThickeningLocal::modeSpace modes_;  // modes the mesh can carry
     bool illPosedWarned_;            // the warning header given once
     labelList cellAddressing_;       // parallel: undecomposed cell labels
+    mutable label growthTimeIndex_;  // checkGrowth: the step of ...
+    mutable FixedList<scalar, 3> stepStrain_;  // ... the last 3 strains per step
 
     // State
     volSymmTensorField nn_;
@@ -318,6 +320,10 @@ protected:
         const volScalarField& nu,
         const scalar dt
     ) const;
+    // Stop a diverging flow: the largest strain per step (gdtLocal, at
+    // local cell celli) unresolved and doubling twice in a row
+    void checkGrowth(const scalar gdtLocal, const label celli) const;
+
     // Read illPosed, illPosedCheck; the modes of this mesh
     void readIllPosed(coeffReader& d);
 

@@ -20,6 +20,55 @@ label shearThickening<BasicTurbulenceModel>::globalCell(const label celli) const
 
 
 template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::checkGrowth
+(
+    const scalar gdtLocal,
+    const label celli
+) const
+{
+    // The largest strain per step max|dU_i/dx_j| deltaT (about the Courant
+    // number in a resolved flow) of the last three time steps; within a
+    // step (outer correctors) the largest evaluation counts
+    scalar gdt = gdtLocal;
+    reduce(gdt, maxOp<scalar>());
+    label at = (gdtLocal == gdt && celli >= 0) ? globalCell(celli) : -1;
+    reduce(at, maxOp<label>());
+    const label ti = this->runTime_.timeIndex();
+    if (ti != growthTimeIndex_)
+    {
+        stepStrain_[0] = stepStrain_[1];
+        stepStrain_[1] = stepStrain_[2];
+        stepStrain_[2] = gdt;
+        growthTimeIndex_ = ti;
+    }
+    else
+    {
+        stepStrain_[2] = max(stepStrain_[2], gdt);
+    }
+    // Unresolved in time and doubling twice in a row: a diverging coupling
+    // grows like that (a factor of 3 to 15 per step) well before any
+    // number overflows; a resolved start-up does not
+    const scalar s0 = stepStrain_[0], s1 = stepStrain_[1], s2 = stepStrain_[2];
+    if (s2 > 10 && s0 > 0 && s1 > 2*s0 && s2 > 2*s1)
+    {
+        FatalErrorInFunction
+            << "Flow diverging at time " << this->runTime_.timeName()
+            << ": the strain per step max |dU_i/dx_j| deltaT grew "
+            << s0 << " -> " << s1 << " -> " << s2
+            << " over the last three steps (largest at cell " << at << ")"
+            << nl << "    The pressure-velocity coupling is not converging:"
+            << " use a smaller deltaT (Courant number below 1), more"
+            << " correctors, or the PIMPLE settings of the README"
+            << " (Pressure-velocity coupling: outer correctors with"
+            << " consistent yes and residualControl)"
+            << (params_.limit ? ".  A capped chi (jamming limit) makes the"
+                " flow stiff: it needs the smaller deltaT" : "")
+            << exit(FatalError);
+    }
+}
+
+
+template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::checkInputs
 (
     const volTensorField& gradU,
@@ -43,6 +92,8 @@ void shearThickening<BasicTurbulenceModel>::checkInputs
             << exit(FatalError);
     }
 
+    scalar gdtMax = -1;     // the largest strain per step, and where
+    label gdtCell = -1;
     auto checkPoint = [&](const tensor& G, const scalar nuS, const string& at)
     {
         if (!(nuS >= 1/maxMagnitude && nuS <= maxMagnitude))
@@ -87,6 +138,16 @@ void shearThickening<BasicTurbulenceModel>::checkInputs
     forAll(gradU, celli)
     {
         checkPoint(gradU[celli], nu[celli], "cell " + Foam::name(globalCell(celli)));
+        const scalar gdt = cmptMax(cmptMag(gradU[celli]))*dt;
+        if (gdt > gdtMax)
+        {
+            gdtMax = gdt;
+            gdtCell = celli;
+        }
+    }
+    if (advection_)
+    {
+        checkGrowth(gdtMax, gdtCell);
     }
     forAll(gradU.boundaryField(), patchi)
     {

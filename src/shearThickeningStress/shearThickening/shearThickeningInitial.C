@@ -143,9 +143,23 @@ void shearThickening<BasicTurbulenceModel>::initialiseNN(const bool nnFound)
             }
             const tensor L(s > 0 ? G.T()/s : tensor::zero);
             const symmTensor E(symm(L));
-            nnI[celli] =
+            nnI[celli] = iso;
+            if
+            (
                 cmptMax(cmptMag(E)) > 1e-12
-              ? steadyMicrostructure(L, params_) : iso;
+             && !steadyMicrostructure(L, params_, symmTensor::zero, nnI[celli])
+            )
+            {
+                FatalErrorInFunction
+                    << "initialNN steady: no unique steady microstructure"
+                    << " at cell " << globalCell(celli) << " for the"
+                    << " velocity gradient there, L/max|L_ij| = " << L
+                    << " at time " << runTime.timeName() << nl
+                    << "    (a flow without a steady structure, such as the"
+                    << " first cells of an inflow into fluid at rest)."
+                    << "  Use initialNN isotropic or zero, or write "
+                    << runTime.timeName() << "/nn" << exit(FatalError);
+            }
         }
     }
     else

@@ -219,6 +219,16 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
         }
         else
         {
+            if (steady_)
+            {
+                // simpleFoam's iterates are not flows: a loosely solved one
+                // can jam where the converged flow does not
+                FatalError
+                    << "    On the steady path an unconverged iterate can"
+                    << " jam: solve U and p tightly (relTol 0, tolerance"
+                    << " 1e-10 or less, as cases/pipeSteady's fvSolution)"
+                    << nl;
+            }
             FatalError
                 << "    Use 'jamming limit; chiMax <value>;' to cap chi (then"
                 << " keep the Courant number below 1: a capped flow is"
