@@ -12,8 +12,8 @@ def test_rate_from_stress_inverts_the_flow_curve_of_the_given_parameters(change)
     The inversion interpolates a 20001-point log table monotonically (PCHIP in log-log):
     its error is far below 1e-6 on this smooth curve, while each change of a coefficient
     moves the rate at fixed stress by more than 1 %, so a table built from the paper's
-    values would fail by orders of magnitude. (Rates are reduced, gammaDot etaS/PiStar, so
-    PiStar itself does not enter.)"""
+    values would fail by orders of magnitude. (p has etaS = PiStar = 1, so the rate is also the
+    reduced rate; test_inversion_units.py checks other units.)"""
     p = Parameters(phi=0.56, xiJ1=0.88, xiJ2=0.78, **change)
     g = np.array([1e-3, 0.01, 0.03, 0.1, 1.0])
     tau = g * (1 + spatial.flowCurve(p, g))

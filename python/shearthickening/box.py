@@ -18,10 +18,11 @@ from .flows import shear
 from .foamcase import CASES, cellCentres, copyCase, readDat, run, setEntries, writeInternalField
 
 
-def wallStress1D(gammaDot_r, phi=0.56, nu=1.0):
-    """|tau_xy| of steady plane Couette: nu gammaDot (1 + eta_r) from the reference's flow curve."""
+def wallStress1D(gammaDot_r, phi=0.56):
+    """|tau_xy| of steady plane Couette from the reference's flow curve: nu gammaDot (1 + eta_r)
+    = PiStar gammaDot_r (1 + eta_r(gammaDot_r)), whatever nu (gammaDot = gammaDot_r PiStar/nu)."""
     p = spatial.params(phi)
-    return nu * gammaDot_r * (1.0 + float(spatial.flowCurve(p, np.array([gammaDot_r]))[0]))
+    return p.PiStar * gammaDot_r * (1.0 + float(spatial.flowCurve(p, np.array([gammaDot_r]))[0]))
 
 
 def writePerturbedShear(case, gammaDot_r=1.0, ampNN=1e-3, seed=1, phi=0.56):

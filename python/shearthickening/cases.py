@@ -215,11 +215,18 @@ def wideGapBlockMesh(s):
     raise ValueError(f"mesh must be wedge or annulus, not {s['mesh']}")
 
 
+def wideGapNu(s):
+    """The solvent nu of the steady profile (the tutorial's PiStar is 1; for the Stokes twin
+    the thickened profile at nu = 1 is only a start)."""
+    return s["nu"] if s["model"] == "shearThickening" else None
+
+
 def wideGapT1(s):
     """Time (units of 1/Omega) to steady state: strain 5 at the outer wall, the slowest shear."""
     if s["t1"] is not None:
         return s["t1"]
-    sol = spatial.wideGapSteady(spatial.params(s["phi"], s["jamming"], s["chiMax"]), s["Omega"], s["R1"], s["R2"])
+    sol = spatial.wideGapSteady(spatial.params(s["phi"], s["jamming"], s["chiMax"]), s["Omega"], s["R1"], s["R2"],
+                                wideGapNu(s))
     return max(5.0 / max(sol["gdot"][-1], 1e-12), 0.5) * s["Omega"]
 
 
@@ -253,7 +260,7 @@ def wideGapInitialFields(case, s):
     R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -sn, sn, c, 1
     writeInternalField(Path(case) / "0" / "nn", R @ A0 @ np.swapaxes(R, 1, 2), "symmTensor")
     if s["U0"] == "steady":
-        sol = spatial.wideGapSteady(p, s["Omega"], s["R1"], s["R2"])
+        sol = spatial.wideGapSteady(p, s["Omega"], s["R1"], s["R2"], wideGapNu(s))
         u = spatial.interpProfile(np.hypot(C[:, 0], C[:, 1]), sol["r"], sol["u"])
         writeInternalField(Path(case) / "0" / "U", np.stack([-u * sn, u * c, 0 * u], axis=1), "vector")
 

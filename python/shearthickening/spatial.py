@@ -3,11 +3,13 @@
 * homogeneous start-up / reversal (Couette in the low-Reynolds limit):
   the exact transient of the reference under piecewise-constant shear;
 * steady profiles by inverting the steady flow curve: the total shear
-  stress tau = nu gammaDot (1 + eta_r(gammaDot)) is known in space
+  stress tau = nu gammaDot (1 + eta_r(gammaDot nu/PiStar)) is known in space
   (1/r^2 in cylindrical Couette, linear in a channel) and the local rate is
   its inverse, integrated for the velocity.
 
-Reduced units (nu = etaS = PiStar = 1) unless nu is passed.
+Stresses are kinematic (OpenFOAM's units) with PiStar = p.PiStar and the solvent
+viscosity nu = p.etaS unless nu is passed; spatial.params() gives the reduced
+units nu = PiStar = 1 of the project's cases.
 """
 from functools import lru_cache
 
@@ -55,21 +57,29 @@ def _curve(p, lo=-9.0, hi=4.0, n=20001):
 
 
 def flowCurve(p, gdot):
-    """eta_r at the rates gdot (steady simple shear)."""
+    """eta_r at the reduced rates gdot = gammaDot etaS/PiStar (steady simple shear)."""
     return np.array([r["eta_r"] for r in protocols.flowCurve(p, np.atleast_1d(gdot))])
 
 
-def rateFromStress(p, tau, nu=1.0):
-    """Local shear rate where the total steady shear stress is tau (kinematic, any sign)."""
+def rateFromStress(p, tau, nu=None):
+    """Local shear rate gammaDot where the total steady shear stress is tau (kinematic, any sign).
+
+    tau = nu gammaDot (1 + eta_r(gammaDot_r)) with gammaDot_r = gammaDot nu/PiStar, so
+    tau/PiStar = gammaDot_r (1 + eta_r(gammaDot_r)) is the reduced curve _curve tabulates:
+    the stress is reduced by PiStar (not nu) and the rate found is reduced, then scaled
+    back by PiStar/nu. nu: the solvent viscosity, p.etaS unless given."""
+    nu = p.etaS if nu is None else float(nu)
+    if not (np.isfinite(nu) and nu > 0):
+        raise ValueError(f"nu = {nu!r}: the solvent viscosity must be a finite number > 0")
     g, eta, t = _curve(p)
     tau = np.asarray(tau, float)
-    a = np.abs(tau) / nu
+    a = np.abs(tau) / p.PiStar
     out = np.empty_like(a)
     low = a <= t[0]
     out[low] = a[low] / (1 + eta[0])  # Newtonian plateau below the table
     inv = PchipInterpolator(np.log(t), np.log(g))
     out[~low] = np.exp(inv(np.log(a[~low])))
-    return np.sign(tau) * out
+    return np.sign(tau) * out * (p.PiStar / nu)
 
 
 # ------------------------------------------------------ homogeneous transients
@@ -95,7 +105,7 @@ def couetteHistory(p, gr, strain1, strain2, strainsOut, A0):
 
 
 # ------------------------------------------------------------ steady profiles
-def wideGapSteady(p, Omega, R1, R2, nu=1.0, n=4001):
+def wideGapSteady(p, Omega, R1, R2, nu=None, n=4001):
     """Cylindrical Couette, inner cylinder at Omega, outer at rest.
 
     tau(r) = tau1 (R1/r)^2 (torque balance); gammaDot(r) = -r d(omega)/dr is
@@ -112,6 +122,8 @@ def wideGapSteady(p, Omega, R1, R2, nu=1.0, n=4001):
     lo, hi = 1e-12, 1.0
     while omegaOf(hi)[0][0] < Omega:
         hi *= 4
+    while omegaOf(lo)[0][0] > Omega:   # a bracket in any units (tau1 below 1e-12)
+        lo /= 4
     for _ in range(200):  # bisection in log tau1 to round-off
         mid = np.sqrt(lo * hi)
         if omegaOf(mid)[0][0] < Omega:
@@ -125,7 +137,7 @@ def wideGapSteady(p, Omega, R1, R2, nu=1.0, n=4001):
     return {"r": r, "u": r * w, "gdot": gd, "tau": tau1 * (R1 / r) ** 2, "tau1": tau1}
 
 
-def channelSteady(p, G, h, nu=1.0, n=4001):
+def channelSteady(p, G, h, nu=None, n=4001):
     """Channel between walls y = 0 and 2h, driving force G per unit mass along x.
 
     tau(y) = G (h - y); u(y) = int_0^y gammaDot(tau) dy (symmetric); returns
@@ -138,7 +150,7 @@ def channelSteady(p, G, h, nu=1.0, n=4001):
     return {"y": y, "u": u, "gdot": gd, "Q": Q, "tauW": G * h}
 
 
-def pipeSteady(p, G, R=1.0, nu=1.0, n=4001):
+def pipeSteady(p, G, R=1.0, nu=None, n=4001):
     """Pipe of radius R, driving force G per unit mass along the axis.
 
     tau(r) = G r/2 (force balance on the cylinder of radius r); u(r) =
