@@ -22,13 +22,18 @@ measured 3e-8 (as in test_fit), so 1e-6 there. Reducing the stress by nu
 instead of PiStar (the bug this guards) was wrong by 57 % to a factor 75.
 """
 import math
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from shearthickening import Parameters, cases, flows, local, microstructure, spatial
+from shearthickening import Parameters, casecheck, cases, flows, local, microstructure, spatial
+from shearthickening.foamcase import setEntries
+
+ROOT = Path(__file__).resolve().parents[1]
 
 PAIRS = [(0.1, 1.0), (1.0, 0.1), (3.0, 0.4)]   # (nu, PiStar), all nu != PiStar
 TOL = 1e-8        # the inversions (see above)
@@ -140,3 +145,32 @@ def test_wide_gap_tutorial_runs_to_steady_state_at_its_own_nu():
     Omega, g2 = wideGap(t1, 1.0, 2.0, nu, 1.0)
     s = cases.settings("wideGapCouette", f"Omega={Omega!r}", f"nu={nu!r}")
     assert abs(cases.wideGapT1(s) / (5.0 / g2 * Omega) - 1) < TOL
+
+
+@pytest.mark.parametrize("nu,PiStar", PAIRS)
+def test_couette_history_ends_on_the_steady_stress(nu, PiStar):
+    # the transient is the exact matrix exponential; the structure relaxes over a strain
+    # ~1/beta, so at strain 10 after the start and after the reversal it is steady to
+    # round-off and the total stress is +-nu gammaDot (1 + eta_r), solvent nu gammaDot =
+    # PiStar gammaDot_r included. Measured within 2e-12 of the reference.
+    p, gr = physical(nu, PiStar), 0.03
+    sxy = spatial.couetteHistory(p, gr, 10.0, 10.0, [10.0, 20.0], spatial.isoNN(p))
+    want = stress(gr * PiStar / nu, nu, PiStar)
+    assert np.max(np.abs(sxy / np.array([want, -want]) - 1)) < TOL
+
+
+def test_casecheck_takes_the_units_of_the_case(tmp_path):
+    # casecheck compares a finished case with these references in the case's own units: its nu
+    # (also in the dimensioned form) becomes etaS and its PiStar is read, so a case at nu 0.1
+    # is not compared with the nu = 1 answer
+    for case in ("channel", "pipe", "wideGapCouette", "couetteTransient"):
+        assert casecheck.caseParams(ROOT / "cases" / case, 0.56) == spatial.params()
+    c = tmp_path / "c"
+    shutil.copytree(ROOT / "cases" / "channel" / "constant", c / "constant")
+    setEntries(c / "constant" / "transportProperties", {"nu": "[0 2 -1 0 0 0 0] 0.1"})
+    setEntries(c / "constant" / "turbulenceProperties", {"laminar/shearThickeningCoeffs/PiStar": 0.4})
+    p = casecheck.caseParams(c, 0.56)
+    assert (p.etaS, p.PiStar) == (0.1, 0.4)
+    # the same answer as nu passed by hand (to round-off: the table is built at another etaS)
+    Q = spatial.channelSteady(reduced(0.4), 3.0, 0.5, nu=0.1)["Q"]
+    assert abs(spatial.channelSteady(p, 3.0, 0.5)["Q"] / Q - 1) < 1e-12

@@ -5,8 +5,10 @@ transient; channel: the steady profile and flow rate against the inverted flow
 curve; wideGap: torque, torque balance and u_theta(r) against wideGapSteady;
 wideGapReversal: the mid-gap stress after a reversal against the homogeneous
 reversal; pipe: the steady flow rate and profile against the inverted flow
-curve; pipeStartupReversal: the mean velocity against the 1D radial solver.  Each reads what it needs from the case itself.
+curve; pipeStartupReversal: the mean velocity against the 1D radial solver.  Each reads what it needs
+from the case itself, the units included (caseParams: its nu and PiStar).
 """
+import dataclasses
 import math
 import re
 from pathlib import Path
@@ -22,6 +24,17 @@ from .foamcase import readSeries, readField, latestTime, cellCentres
 DEPTH = 0.1  # of every spatial mesh (one cell in z)
 
 
+def caseParams(case, phi, jamming="stop", chiMax=1e4):
+    """spatial.params in the case's units: etaS = its nu (constant/transportProperties, with or
+    without dimensions) and its PiStar (1, the library's default, when not given)."""
+    case = Path(case)
+    nu = ParsedParameterFile(str(case / "constant" / "transportProperties"))["nu"]
+    nu = float(nu) if isinstance(nu, (int, float)) else float(nu[-1])
+    laminar = ParsedParameterFile(str(case / "constant" / "turbulenceProperties"))["laminar"]
+    PiStar = float(laminar.get("shearThickeningCoeffs", {}).get("PiStar", 1.0))
+    return dataclasses.replace(spatial.params(phi, jamming, chiMax), etaS=nu, PiStar=PiStar)
+
+
 def couette(case, gr, strain1, strain2, phi=0.56, skip=0.2, **kw):
     """Top-wall stress vs the reference.
 
@@ -30,11 +43,11 @@ def couette(case, gr, strain1, strain2, phi=0.56, skip=0.2, **kw):
     remember the extra strain for a while); errRev: every step after the
     reversal; errRevFirst / errRevLate: its first step (where the table
     reversal ramps the wall speed) and every later one."""
-    p = spatial.params(phi, kw.get("jamming", "stop"), kw.get("chiMax", 1e4))
+    p = caseParams(case, phi, kw.get("jamming", "stop"), kw.get("chiMax", 1e4))
     d = readSeries(case, "tauTop", "surfaceFieldValue.dat")
     b = readSeries(case, "tauBottom", "surfaceFieldValue.dat")
     strain = d[:, 0] * gr
-    exp = spatial.couetteHistory(p, gr, strain1, strain2, strain, spatial.isoNN(p))
+    exp = spatial.couetteHistory(p, gr * p.etaS / p.PiStar, strain1, strain2, strain, spatial.isoNN(p))
     since = np.where(strain <= strain1 + 1e-9, strain, strain - strain1)
     err = np.abs(d[:, 1] - exp) / np.abs(exp)
     st1 = strain <= strain1 + 1e-9
@@ -48,7 +61,7 @@ def couette(case, gr, strain1, strain2, phi=0.56, skip=0.2, **kw):
 
 
 def channel(case, G, h=1.0, phi=0.56, **kw):
-    p = spatial.params(phi, kw.get("jamming", "stop"), kw.get("chiMax", 1e4))
+    p = caseParams(case, phi, kw.get("jamming", "stop"), kw.get("chiMax", 1e4))
     sol = spatial.channelSteady(p, G, h)
     T = latestTime(case)
     U = readField(Path(case) / T / "U")[:, 0]
@@ -94,7 +107,7 @@ def torqueSeries(case, fo="torque"):
 def wideGap(case, phi=None, **kw):
     s = wideGapSettings(case)
     R1, R2, Om = s["R1"], s["R2"], s["Omega"]
-    p = spatial.params(phi or s["phi"], kw.get("jamming", "stop"), kw.get("chiMax", 1e4))
+    p = caseParams(case, phi or s["phi"], kw.get("jamming", "stop"), kw.get("chiMax", 1e4))
     sol = spatial.wideGapSteady(p, Om, R1, R2)
     Mi = readSeries(case, "torque", "moment.dat")
     Mo = readSeries(case, "torqueOuter", "moment.dat")
@@ -125,19 +138,20 @@ def wideGapReversal(case):
     Exact only in the narrow-gap limit (uniform rate)."""
     s = wideGapSettings(case)
     R1, R2, Om, t1 = s["R1"], s["R2"], s["Omega"], s["table"][1][0]
-    p = spatial.params(s["phi"])
+    p = caseParams(case, s["phi"])
     sol = spatial.wideGapSteady(p, Om, R1, R2)
     Rm = 0.5 * (R1 + R2)
     gm = float(np.interp(Rm, sol["r"], sol["gdot"]))
+    gmR = gm * p.etaS / p.PiStar                 # the reduced rate the reference takes
     t, tau = torqueSeries(case)
     after = t > t1 + 1e-12
     strain = gm * (t[after] - t1)
     tauM = -tau[after] * (R1 / Rm) ** 2          # reversed: positive in the new direction
-    rv = protocols.reversal(p, gm, strain=strain)
-    tRef = rv["Sigma_xy"] + gm                   # total (solvent + particle), reduced units
+    rv = protocols.reversal(p, gmR, strain=strain)
+    tRef = rv["Sigma_xy"] + p.etaS * gm          # total (solvent + particle)
     before = tau[~after][-1] * (R1 / Rm) ** 2
     return {"strain": strain, "tau": tauM, "ref": tRef, "gMid": gm, "tauBefore": before,
-            "err": np.abs(tauM - tRef) / (gm * (1 + spatial.flowCurve(p, [gm])[0])),
+            "err": np.abs(tauM - tRef) / (p.etaS * gm * (1 + spatial.flowCurve(p, [gmR])[0])),
             "minTau": float(tauM.min()), "minRef": float(tRef.min()),
             "strainMin": float(strain[np.argmin(tauM)]), "strainMinRef": float(strain[np.argmin(tRef)])}
 
@@ -153,17 +167,17 @@ def torqueCurve(out, omegas=(0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4), **s
     """Torque against Omega on the wedge: the apparent flow curve (narrow-gap
     formula) against the true one, and the torque against the inverted flow curve."""
     rows = []
-    p = spatial.params()
     settings = {"t1": 1, "stepsPerUnit": 800, **settings}
     for Om in omegas:
         case, ts, _ = runCase("wideGapCouette", Path(out) / f"Om{Om:g}", f"Omega={Om}",
                               *[f"{k}={v}" for k, v in settings.items()])
         c = wideGap(case)
+        p = caseParams(case, wideGapSettings(case)["phi"])
         gApp, tauApp = apparent(Om, c["tau1"], c["R1"], c["R2"])
         rows.append({"Omega": Om, "tau1": c["tau1"], "tau1Ref": c["tau1Ref"], "errTau": c["errTau"],
-                     "errU": c["errU"], "gApp": gApp, "etaApp": tauApp / gApp - 1,
+                     "errU": c["errU"], "gApp": gApp, "etaApp": tauApp / (p.etaS * gApp) - 1,
                      "gInner": c["sol"]["gdot"][0], "gOuter": c["sol"]["gdot"][-1],
-                     "etaTrue": spatial.flowCurve(p, [gApp])[0], "time": ts})
+                     "etaTrue": spatial.flowCurve(p, [gApp * p.etaS / p.PiStar])[0], "time": ts})
     return rows
 
 
@@ -173,7 +187,7 @@ def pipe(case, G, R=1.0):
     t = latestTime(case)
     U = readField(Path(case) / t / "U")
     mean = readSeries(case, "meanU", "volFieldValue.dat")
-    sol = spatial.pipeSteady(spatial.params(), G, R)
+    sol = spatial.pipeSteady(caseParams(case, 0.56), G, R)
     Ubar = mean[-1, 3]
     rc = cellCentres(case, t)[:, 0]  # any radial grading
     uref = spatial.interpProfile(rc, sol["r"], sol["u"])

@@ -84,22 +84,23 @@ def rateFromStress(p, tau, nu=None):
 
 # ------------------------------------------------------ homogeneous transients
 def couetteHistory(p, gr, strain1, strain2, strainsOut, A0):
-    """Shear stress (total, signed) under +gr for strain1, then -gr for strain2, from A0.
+    """Shear stress (total, signed) under the reduced rate +gr for strain1, then -gr for strain2, from A0.
 
-    strainsOut: accumulated |strain| gr*t at which to report.  Returns the total
-    sigma_xy = gr_signed + Sigma_xy (particle) and eta_r = |Sigma_xy|/gr.
+    strainsOut: accumulated |strain| at which to report.  Returns the total
+    sigma_xy = PiStar gr_signed (the solvent's nu gammaDot) + Sigma_xy (particle),
+    in the units of p.
     """
     s = np.asarray(strainsOut, float)
     pos, neg = flows.shear(), flows.Flow("shear-neg", -flows.shear().Lhat, (0, 1, 2))
     s1 = s[s <= strain1 + 1e-12]
     r1 = protocols.transient(p, gr, pos, A0, np.append(s1, strain1))
-    sxy = list(r1["Sigma_xy"][:-1] + gr)
+    sxy = list(r1["Sigma_xy"][:-1] + p.PiStar * gr)
     if strain2 > 0 and s.size > s1.size:
         A1 = np.array([[r1["nn_xx"][-1], r1["nn_xy"][-1], r1["nn_xz"][-1]],
                        [r1["nn_xy"][-1], r1["nn_yy"][-1], r1["nn_yz"][-1]],
                        [r1["nn_xz"][-1], r1["nn_yz"][-1], r1["nn_zz"][-1]]])
         r2 = protocols.transient(p, gr, neg, A1, s[s.size - (s.size - s1.size):] - strain1)
-        sxy += list(r2["Sigma_xy"] - gr)
+        sxy += list(r2["Sigma_xy"] - p.PiStar * gr)
     sxy = np.array(sxy)
     return sxy
 
