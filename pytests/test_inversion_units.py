@@ -1,4 +1,5 @@
-"""The steady inversions of shearthickening.spatial in units where nu != PiStar.
+"""shearthickening.spatial's steady inversions, and the homogeneous Couette history, in units
+where nu != PiStar; the callers that pass the units on (cases, casecheck).
 
 The reference here never reduces anything: the total steady shear stress at a
 physical rate gammaDot, nu gammaDot + Sigma_xy, comes from the package's local
@@ -36,8 +37,8 @@ from shearthickening.foamcase import setEntries
 ROOT = Path(__file__).resolve().parents[1]
 
 PAIRS = [(0.1, 1.0), (1.0, 0.1), (3.0, 0.4)]   # (nu, PiStar), all nu != PiStar
-TOL = 1e-8        # the inversions (see above)
-TOL_TORQUE = 1e-6 # wideGapTorque's spline
+TOL = 1e-8         # the inversions (see above)
+TOL_TORQUE = 1e-6  # wideGapTorque's spline
 
 
 def physical(nu, PiStar):
