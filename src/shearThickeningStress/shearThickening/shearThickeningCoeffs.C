@@ -241,18 +241,37 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
             << ", phiJ2 " << phiJ2 << " -> xiJ2 " << p.xiJ2 << endl;
     }
 
+    // An entry of an option (chiMax, gammaXi, ell, fFixed): required where
+    // the option is on; where it is off, a given value is still checked
+    // and said to be unused (a user who wrote it expects it to act)
+    auto optionEntry = [&]
+    (
+        const word& key, const bool on, const scalar off,
+        const scalar lo, const bool loIncl, const scalar hi, const bool hiIncl,
+        const char* range, const char* why
+    )
+    {
+        if (!on && !d.found(key))
+        {
+            return off;
+        }
+        const scalar v = d.getRequired(key, lo, loIncl, hi, hiIncl, range, why);
+        if (on)
+        {
+            return v;
+        }
+        WarningInFunction
+            << key << ' ' << v << " is not used: " << why << endl;
+        return off;
+    };
+
     jamming_ = d.choice("jamming", jammingPolicyNames, jammingPolicy::stop);
     p.limit = (jamming_ == jammingPolicy::limit);
-    p.chiMax = VGREAT;
-    d.known("chiMax");
-    if (p.limit)
-    {
-        p.chiMax = d.getRequired
-        (
-            "chiMax", p.chi0, false, big, true, "chi0 < chiMax <= 1e50",
-            "jamming limit caps chi at chiMax"
-        );
-    }
+    p.chiMax = optionEntry
+    (
+        "chiMax", p.limit, VGREAT, p.chi0, false, big, true,
+        "chi0 < chiMax <= 1e50", "jamming limit caps chi at chiMax"
+    );
 
     integration_ = d.choice
     (
@@ -262,23 +281,19 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     (
         "regularisation", regularisationTypeNames, regularisationType::none
     );
-    p.gammaXi = 0;
-    p.ell = 0;
-    d.known("gammaXi");
-    d.known("ell");
+    p.gammaXi = optionEntry
+    (
+        "gammaXi", regularised(), 0, 0, false, big, true, "0 < gammaXi <= 1e50",
+        "regularisation xiRelaxation relaxes xi over the strain gammaXi"
+    );
+    p.ell = optionEntry
+    (
+        "ell", regularised(), 0, 0, true, big, true, "0 <= ell <= 1e50 [m]",
+        "regularisation xiRelaxation needs the length of its gradient"
+        " term (0: none)"
+    );
     if (regularised())
     {
-        p.gammaXi = d.getRequired
-        (
-            "gammaXi", 0, false, big, true, "0 < gammaXi <= 1e50",
-            "regularisation xiRelaxation relaxes xi over the strain gammaXi"
-        );
-        p.ell = d.getRequired
-        (
-            "ell", 0, true, big, true, "0 <= ell <= 1e50 [m]",
-            "regularisation xiRelaxation needs the length of its gradient"
-            " term (0: none)"
-        );
         if (integration_ != integrationMethod::exact)
         {
             FatalIOErrorInFunction(d.dict())
@@ -399,16 +414,11 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
 
     friction_ = d.choice("friction", frictionModelNames, frictionModel::pressure);
     p.fixedFriction = (friction_ == frictionModel::fixed);
-    p.fFixed = 0;
-    d.known("fFixed");
-    if (p.fixedFriction)
-    {
-        p.fFixed = d.getRequired
-        (
-            "fFixed", 0, true, 1, true, "0 <= fFixed <= 1",
-            "friction fixed sets f = fFixed"
-        );
-    }
+    p.fFixed = optionEntry
+    (
+        "fFixed", p.fixedFriction, 0, 0, true, 1, true, "0 <= fFixed <= 1",
+        "friction fixed sets f = fFixed"
+    );
 
     readIllPosed(d);
 
