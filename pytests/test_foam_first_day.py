@@ -146,3 +146,42 @@ def test_diverging_coupling_stops_early(tmp_path):
     assert m, text[-3000:]
     assert float(m.group(3)) < 1e3  # stopped while the numbers still say why
     assert "Velocity gradient diverging" not in text and "PIMPLE settings of the README" in text
+
+
+def test_parallel_messages_name_the_undecomposed_cell(tmp_path):
+    """A cell-level error on 2 ranks names the cell as the user's (undecomposed) mesh numbers it,
+    not a processor's local label or -1: a 0/xi at frictionless jamming in cell 13 of 20."""
+    from shearthickening.foamcase import couetteCase, run
+    c = couetteCase(tmp_path / "c", 1.0, nCells=20, strain=0.01)
+    addCoeff(c / "constant" / "turbulenceProperties", "regularisation xiRelaxation; gammaXi 0.05; ell 0;")
+    values = ["0.5"] * 20
+    values[13] = "0.9"
+    (c / "0" / "xi").write_text(
+        "FoamFile { version 2.0; format ascii; class volScalarField; object xi; }\n"
+        f"dimensions [0 0 0 0 0 0 0];\ninternalField nonuniform List<scalar> 20({' '.join(values)});\n"
+        "boundaryField { \"(top|bottom)\" { type zeroGradient; } \"(left|right)\" { type cyclic; }"
+        " frontAndBack { type empty; } }\n")
+    (c / "system" / "decomposeParDict").write_text(
+        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n"
+        "numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (1 2 1); }\n")
+    run("blockMesh > log.blockMesh 2>&1 && decomposePar > log.decomposePar 2>&1", c)
+    r = run("mpirun --allow-run-as-root --oversubscribe -np 2 pimpleFoam -parallel > log.pimpleFoam 2>&1", c,
+            check=False)
+    text = (c / "log.pimpleFoam").read_text()
+    assert r.returncode != 0
+    assert "xi at cell 13 = 0.9" in text, text[-3000:]
+
+
+def test_steady_path_with_loose_tolerances(tmp_path):
+    """simpleFoam on cases/pipeSteady with a stock tutorial's solver tolerances (relTol 0.05 and 0.1):
+    the second iterate is far from a flow and jams. The message says so and how to solve tightly."""
+    from shearthickening.foamcase import CASES, copyCase, run
+    c = copyCase(CASES / "pipeSteady", tmp_path / "c")
+    fv = c / "system" / "fvSolution"
+    fv.write_text(fv.read_text().replace("tolerance 1e-10; relTol 0;", "tolerance 1e-6; relTol 0.05;")
+                  .replace("tolerance 1e-12; relTol 0;", "tolerance 1e-6; relTol 0.1;"))
+    run("cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1", c)
+    r = run("simpleFoam > log.simpleFoam 2>&1", c, check=False)
+    text = (c / "log.simpleFoam").read_text()
+    assert 0 < r.returncode < 128, text[-3000:]
+    assert "Shear jammed at cell" in text and "On the steady path an unconverged iterate can jam" in text
