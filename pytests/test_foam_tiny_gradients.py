@@ -59,6 +59,9 @@ CASES = {
     "planar regularised": (SHEAR, [NN0[0], NN0[1], 0, NN0[3], 0, NN0[5]], REG, True),
     "3D published": (GRAD3D, NN0, {}, False),
     "3D regularised": (GRAD3D, NN0, REG, False),
+    "3D jamming limit": (GRAD3D, NN0, {"jamming": "limit", "chiMax": 3}, False),
+    "planar fixed friction": (SHEAR, [NN0[0], NN0[1], 0, NN0[3], 0, NN0[5]], {"friction": "fixed", "fFixed": 0.5},
+                              True),
 }
 
 

@@ -190,6 +190,14 @@ pressureState solvePressure
     const scalar Pm0 = c0 + c1*chiAt0;
     const bool nonPositiveRoot = (Pm0 <= 0);
 
+    // chi the same at f = 0 and f = 1 (capped at chiMax throughout, or
+    // xi = 0): Pi_model does not depend on Pi, the root is Pm0 (the
+    // bracket's margins below would vanish for a denormal Pm0)
+    if (chiAt1 == chiAt0)
+    {
+        return finish(Pm0);
+    }
+
     // Bracket for positive roots in u = ln Pi
     scalar PiHi;
     if (chiAt1 < jammedChi)
