@@ -1,22 +1,22 @@
-"""scripts/spatial/cavity_convergence.py reads its command line into jobs without running any: every
-job the README and the cavity's study record (docs/cavity.md) quote after the script's name is one
+"""studies/cavity/cavity_convergence.py reads its command line into jobs without running any: every
+job the README and the docs (the cavity's study record docs/cavity.md among them) quote after the script's name is one
 it knows, the options reach the jobs, and an unknown job stops before anything runs (a typo would
 otherwise stop a long study half way)."""
 import re
-import sys
 from pathlib import Path
 
 import pytest
 
+from studies.cavity import cavity_convergence as cc
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import cavity_convergence as cc  # noqa: E402
 
 
-def test_readme_jobs_are_known():
-    for page in ("README.md", "docs/cavity.md"):
-        quoted = re.findall(r"cavity_convergence\.py\s+([a-z]+)", (ROOT / page).read_text())
-        assert quoted, f"{page} quotes no cavity_convergence.py job"
+def test_quoted_jobs_are_known():
+    pages = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+    quotes = {p.name: re.findall(r"cavity_convergence\.py\s+([a-z]+)", p.read_text()) for p in pages}
+    assert quotes["cavity.md"], "docs/cavity.md quotes no cavity_convergence.py job"
+    for page, quoted in quotes.items():
         for job in quoted:
             assert [j for j, _ in cc.jobs([job])] == [job], f"{page}: {job}"
 

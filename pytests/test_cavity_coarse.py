@@ -1,12 +1,22 @@
 """The cavity study's field tools on meshes too coarse to resolve the primary vortex
-(scripts/spatial/cavity_convergence.py fields, sampling, render): a table row and a line
+(studies/cavity/cavity_convergence.py fields, sampling, render): a table row and a line
 saying what the mesh lacks, not a traceback; the steady table of a run too short for its
 Fx at t = 400 and 1000 columns (steady --end 20). Real runs of cases/cavityRegularised: 8 x 8
 to t = 20 (40 steps, about 3 s), and a 10 x 10 mesh for the picture's ellipses."""
 import pytest
 
-from shearthickening import cavity, cavityfields as cf, cavitysampling, cavitysteady, planar
+from studies.cavity import cavity
+
+from studies.cavity import cavityfields as cf
+
+from studies.cavity import cavitysampling
+
+from studies.cavity import cavitysteady
+
+from studies import planar
 from shearthickening.foamcase import run
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 @pytest.fixture(scope="module")

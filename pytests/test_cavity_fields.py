@@ -6,8 +6,12 @@ import re
 import numpy as np
 import pytest
 
-from shearthickening import cavityfields as cf, planar
+from studies.cavity import cavityfields as cf
+
+from studies import planar
 from shearthickening.foamcase import run
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 def graded(case, grading):

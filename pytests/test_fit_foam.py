@@ -15,6 +15,9 @@ from shearthickening import fit, fitreport, rheodata, spatial, foamcase, caseche
 from shearthickening import fitexample as ex
 from shearthickening.cases import runCase
 import shearthickening as st
+import pytest
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 def test_wide_gap_fit_torque_on_the_openfoam_wedge(tmp_path):

@@ -6,6 +6,8 @@ import pytest
 from shearthickening.foamcase import homogeneousCase, runHomogeneous, shearL, setEntry, run, readCsv
 from shearthickening.microstructure import steadyState
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 
 def fatalMessage(log):
     assert "FOAM FATAL" in log, log[-1500:]

@@ -12,6 +12,8 @@ import shearthickening as st
 from shearthickening import protocols
 from shearthickening.foamcase import couetteCase, run, wallShearStress
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 
 @pytest.mark.parametrize("gr", [0.01, 0.1, 1.0])
 def test_steady_wall_stress_is_the_flow_curve(tmp_path, gr):

@@ -4,7 +4,11 @@ functionObjectList calls it for every entry under `functions`; Debian 13's
 GCC 14 build of v1912 fails there, so where dictionaryDigestCheck shows that
 failure Allwmake builds a replacement (src/dictionaryDigestFix) that etc/bashrc
 puts on LD_LIBRARY_PATH. Every case test with a function object relies on it."""
-from shearthickening.foamcase import ROOT, run
+from studies import ROOT
+from shearthickening.foamcase import run
+import pytest
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 def test_digest_works_with_the_project_environment(tmp_path):

@@ -13,6 +13,8 @@ from shearthickening import protocols
 from shearthickening.tensors import mat
 from shearthickening.foamcase import homogeneousCase, runHomogeneous, shearL
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 P = st.Parameters()  # the case's coefficients: the paper's fit, nu = PiStar = 1
 NN = ["nn_xx", "nn_xy", "nn_xz", "nn_yy", "nn_yz", "nn_zz"]
 

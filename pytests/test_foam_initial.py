@@ -7,6 +7,8 @@ import pytest
 from shearthickening.foamcase import homogeneousCase, runHomogeneous, shearL, setEntry
 from shearthickening.microstructure import steadyState
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 NN = ("xx", "xy", "xz", "yy", "yz", "zz")
 
 

@@ -5,6 +5,8 @@ import numpy as np
 import pytest
 from shearthickening.foamcase import homogeneousCase, runHomogeneous, shearL, setEntry, removeEntry, addCoeff, run, readCsv
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 
 def test_restart_continues_exactly(tmp_path):
     gr, dt = 0.1, 0.1

@@ -13,6 +13,9 @@ from shearthickening import spatial
 from shearthickening.flows import shear
 from shearthickening.foamcase import CASES, cellCentres, copyCase, latestTime, readField, run, setEntries, \
     writeInternalField
+import pytest
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 DECOMPOSE = """FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }
 numberOfSubdomains 2;

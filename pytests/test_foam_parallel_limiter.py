@@ -23,6 +23,8 @@ import pytest
 
 from shearthickening.foamcase import CASES, readField, run, setEntries, writeInternalField
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 HEADER = "FoamFile {{ version 2.0; format ascii; class {cls}; object {obj}; }}\n"
 FILES = {
     "0/T": ("volScalarField", """dimensions [0 0 0 0 0 0 0];

@@ -14,8 +14,10 @@ cell coupled across a processor patch: the wall cell alone on one rank).
 import pytest
 
 from shearthickening.cases import pipeCase, runPipe
-from shearthickening.contraction import contractionCase, runContraction
+from studies.contraction.contraction import contractionCase, runContraction
 from shearthickening.foamcase import runContinued, setEntries
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 def contraction(dest, endTime, advection=None):

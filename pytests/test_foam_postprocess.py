@@ -18,16 +18,16 @@ in one -postProcess), the steady Couette in simpleFoam, the published cavity and
 force, forces; xi read back), and the regularised cavity on 2 ranks
 (-parallel).
 """
-import sys
 from pathlib import Path
 
 import pytest
 
-from shearthickening import planar
+from studies import planar
 from shearthickening.foamcase import couetteCase, run, setEntries
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts" / "spatial"))
-import steady_check  # noqa: E402
+from studies.spatial import steady_check  # noqa: E402
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 def rows(path, t):

@@ -12,6 +12,8 @@ from shearthickening import protocols
 from shearthickening.foamcase import homogeneousCase, runHomogeneous, shearL, setEntry
 from test_foam_wellposed import steadyCase, field
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 REG = {"regularisation": "xiRelaxation", "gammaXi": 0.005, "ell": 0}
 P = st.Parameters(gammaXi=0.005)
 NN = ["nn_xx", "nn_xy", "nn_xz", "nn_yy", "nn_yz", "nn_zz"]

@@ -6,8 +6,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shearthickening as st
-from shearthickening.foamcase import ROOT, homogeneousCase, runHomogeneous, shearL, setEntry, run, couetteCase
+from studies import ROOT
+from shearthickening.foamcase import (homogeneousCase, runHomogeneous, shearL, setEntry, run, couetteCase)
 from shearthickening.tangent import minMode2D, minMode3D
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 P = st.Parameters()
 SH = st.flows.shear().Lhat
@@ -149,7 +152,7 @@ def test_check_schedule_counts_the_time_index(tmp_path):
     # check as the uninterrupted run does (it wrote 1 and GREAT before);
     # every file of every time after the restart is equal text.  deltaT 1/32:
     # exact times (the pressure ramp; test_foam_parallel_restart.py)
-    from shearthickening.contraction import contractionCase, runContraction
+    from studies.contraction.contraction import contractionCase, runContraction
     from shearthickening.foamcase import runContinued, setEntries
     dt, cases, logs = 0.03125, [], []
     for name, end in (("a", 30 * dt), ("b", 15 * dt)):

@@ -6,8 +6,9 @@ go through the same foamcase.editDictionary."""
 import re
 import shutil
 
-from shearthickening import cases, contraction
+from shearthickening import cases
 from shearthickening.foamcase import CASES, setEntries
+from studies.contraction import contraction
 
 SWITCH = re.compile(r"^\s*(\w+)\s+(on|off|true|false|yes|no)\s*;", re.M)
 

@@ -19,8 +19,10 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 import numpy as np
 import pytest
-from shearthickening.foamcase import (ROOT, homogeneousCase, couetteCase, shearL, setEntry, removeEntry, addCoeff,
-                                      readCsv, run)
+from studies import ROOT
+from shearthickening.foamcase import (homogeneousCase, couetteCase, shearL, setEntry, removeEntry, addCoeff, readCsv, run)
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 N_DRIVER = 280   # mutations through the homogeneous driver (0.1 to 0.4 s each)
 N_PIMPLE = 40    # through pimpleFoam (about 0.5 s each)

@@ -1,11 +1,10 @@
-"""scripts/spatial/render.py's picture of the full annulus (wideGapCouette mesh=annulus) on a
+"""studies/spatial/render.py's picture of the full annulus (wideGapCouette mesh=annulus) on a
 coarse mesh: its ellipses come from shearthickening.render.gridCells, the rule the planar
 renderer uses, and every cell of a 4 x 16 annulus gets one. Before, the script kept the cell
 nearest each point of a 20 x 20 grid if within half a spacing: 56 of the 64 cells, and on
 8 x 32 cells 160 of the 196 grid points inside the annulus (the shown 20 x 96 mesh is fine
 enough for either rule); the shared rule at the median cell's spacing picked 53 of the 64.
 A real run: 4 x 16 cells at Omega = 0.01 to t1 = 2 (about 2 s)."""
-import sys
 from pathlib import Path
 
 import pytest
@@ -13,8 +12,9 @@ import pytest
 from shearthickening import render as planarRender
 from shearthickening.cases import runCase
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts" / "spatial"))
-import render  # noqa: E402  (scripts/spatial/render.py)
+from studies.spatial import render  # noqa: E402
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 @pytest.fixture(scope="module")

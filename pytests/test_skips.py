@@ -12,6 +12,8 @@ import pytest
 from shearthickening.foamcase import (homogeneousCase, runHomogeneous, couetteCase, run, readCsv, setEntry,
                                       addCoeff, shearL)
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 NN = ["nn_xx", "nn_xy", "nn_xz", "nn_yy", "nn_yz", "nn_zz"]
 COLS = ["Sigma_xx", "Sigma_xy", "Sigma_xz", "Sigma_yy", "Sigma_yz", "Sigma_zz"] + NN + ["chi", "Pi", "eta_r"]
 

@@ -1,4 +1,4 @@
-"""The 3D plane-Couette box (cases/box3d, shearthickening.box) on a coarse 6^3 mesh, gammaDot_r 1.
+"""The 3D plane-Couette box (cases/box3d, studies.box3d.box) on a coarse 6^3 mesh, gammaDot_r 1.
 
 Regularised (the tutorial's gammaXi 0.005, ell 1): from the steady 1D state with random noise in
 nn in every cell, the noise decays and the wall shear stress equals the plane Couette value
@@ -13,7 +13,9 @@ step and the run stops with the jamming message (not a signal or a NaN) within s
 import numpy as np
 import pytest
 
-from shearthickening import box
+from studies.box3d import box
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 RUN = dict(n=6, endTime=4.0, deltaT=0.02)
 

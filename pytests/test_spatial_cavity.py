@@ -9,7 +9,7 @@ SIMPLEC outer correctors to a residual of 1e-6 and transports nn and xi with
 linearUpwind (second order, unlimited).
 
 The reference is the lid force at t = 20 (deltaT 0.5) on 80 x 80 cells
-(scripts/spatial/cavity_convergence.py mesh table): -10.3069, -10.6216,
+(studies/cavity/cavity_convergence.py mesh table): -10.3069, -10.6216,
 -10.8193, -10.9151, -10.8548 on 20, 28, 40, 57, 80 cells, not monotone (57
 is beyond 80), so there is no Richardson value; the test runs the 20 x 20
 mesh, whose difference from the 80 x 80 value was measured as ERR20 (the
@@ -20,7 +20,7 @@ positive semidefiniteness (linearUpwind is not bounded).
 import numpy as np
 import pytest
 
-from shearthickening import planar
+from studies import planar
 from shearthickening.foamcase import readField
 
 FX20 = -10.8548   # Fx at t = 20, deltaT 0.5, on 80 x 80 (the 20 x 20 mesh gives -10.3069)
@@ -29,6 +29,7 @@ LID = 0.1
 TOL = 1e-5
 
 
+@pytest.mark.foam
 def test_regularised_cavity_lid_force_within_mesh_error(tmp_path):
     case = planar.copy("cavityRegularised", tmp_path / "c", endTime=20)
     rc, _ = planar.run(case)
@@ -41,6 +42,7 @@ def test_regularised_cavity_lid_force_within_mesh_error(tmp_path):
     assert np.linalg.eigvalsh(nn).min() > 0
 
 
+@pytest.mark.foam
 def test_regularised_cavity_two_ranks_equal_serial(tmp_path):
     """Both runs end each step's outer loop at initial residuals below 1e-6 and, taking the
     same number of outer iterations, differ by the linear solvers' 1e-10 only (measured
@@ -58,6 +60,7 @@ def test_regularised_cavity_two_ranks_equal_serial(tmp_path):
     assert np.max(np.abs(Fs[:, 0] - Fp[:, 0])) < TOL * np.max(np.abs(Fs[:, 0]))
 
 
+@pytest.mark.foam
 def test_cavity_pressure_is_the_reference_root_in_every_cell(tmp_path):
     """The written Pi of every cell is a root of the reference's pressure equation (pressure.py)
     for that cell's nn, xi and the velocity gradient rebuilt from the written U and phi
@@ -67,7 +70,7 @@ def test_cavity_pressure_is_the_reference_root_in_every_cell(tmp_path):
     (normal part interpolated instead of taken from phi: O(1) somewhere). One root per cell is
     what the steady study found on every mesh (docs/cavity.md, Why there is no order); a second
     root would make the branch history matter."""
-    from shearthickening import cavityfields as cf
+    from studies.cavity import cavityfields as cf
     case = planar.copy("cavityRegularised", tmp_path / "c", endTime=5, writeInterval=10)
     assert planar.run(case)[0] == 0
     s = cf.state(case, "5")
@@ -100,7 +103,7 @@ def test_free_order_fit_needs_four_meshes():
     the steady and sampling tables' line (cavitysteady.fitLine) says so, without a warning."""
     import warnings
 
-    from shearthickening.cavitysteady import fitLine
+    from studies.cavity.cavitysteady import fitLine
     n = np.array([20, 28, 40, 57.0])
     q = -13.4 + 500.0 * n ** -2
     with pytest.raises(ValueError, match="needs 4 values or more, not 3"):

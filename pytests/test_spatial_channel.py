@@ -1,7 +1,7 @@
 """Pressure-driven channel (body force G, cyclic along x) against the profile
 from inverting the reference flow curve with tau(y) = G (h - y).
 
-The error is the mesh's: second order (scripts/spatial/convergence.py
+The error is the mesh's: second order (studies/spatial/convergence.py
 channelMesh).  With the library's flux-consistent gradient and wide
 stabilisation stencil at stabilisation 1 (b3f16a1), n = 20, measured errQ
 5.0e-3, 4.3e-3, 1.1e-3, 3.7e-4 and profile errors 2.5e-3, 2.2e-3, 7.9e-4,
@@ -17,6 +17,8 @@ import pytest
 from shearthickening.foamcase import latestTime, readField
 from shearthickening.cases import runCase
 from shearthickening import casecheck
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 @pytest.mark.parametrize("G", [0.3, 1.0, 3.0])
@@ -55,7 +57,7 @@ def test_channel_thickening_range(tmp_path):
 
 def test_channel_quadratic_wall_gradient(tmp_path):
     # G = 1 on 20 cells: flow-rate error -2.37e-4 with wallGradient quadratic,
-    # +1.05e-3 with the one-sided default (scripts/spatial/wallgradient_check.py)
+    # +1.05e-3 with the one-sided default (studies/spatial/wallgradient_check.py)
     case, _, _ = runCase("channel", tmp_path / "c", "G=1", "n=20", "wallGradient=quadratic")
     c = casecheck.channel(case, 1.0)
     assert abs(c["Q"] / c["Qref"] - 1) < 3.6e-4, c["Q"] / c["Qref"] - 1

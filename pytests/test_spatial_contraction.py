@@ -2,7 +2,7 @@
 the narrow part, with the tutorial's fixedMean end pressures, on the coarse
 mesh of 4 cells across (144 cells).
 
-Measured by scripts/spatial/contraction_study.py (README, Planar
+Measured by studies/contraction/contraction_study.py (README, Planar
 contraction): the regularised flow rate rises monotonically over 12 to 27
 cells across (observed order 5.6; 36 cells 4e-4 lower: not yet
 asymptotic), the published model is ill-posed in
@@ -19,11 +19,12 @@ import shutil
 
 import pytest
 
-from shearthickening.contraction import (contractionCase, columnCase, columnExact, runContraction, flowRate, settled)
-from shearthickening.planar import observedOrder
+from studies.contraction.contraction import (contractionCase, columnCase, columnExact, runContraction, flowRate, settled)
+from studies.planar import observedOrder
 from shearthickening.foamcase import setEntries, runContinued
 
 
+@pytest.mark.foam
 def test_contraction_regularised_settles_independent_of_time_step(tmp_path):
     # upwind for nn and xi: on meshes below 12 cells across the tutorial's
     # linearUpwind keeps a pseudo-transient oscillation (docs/contraction.md,
@@ -57,6 +58,7 @@ def twoRankGap(serial, parallel, start="0"):
     return max(abs(q[1] - q[0]) / abs(q[0]))
 
 
+@pytest.mark.foam
 @pytest.mark.parametrize("ends", [None, "uniform"])
 def test_contraction_two_ranks_equal_serial(tmp_path, ends):
     # the tutorial's linearUpwind for nn and xi, decomposed from t = 0 and
@@ -73,6 +75,7 @@ def test_contraction_two_ranks_equal_serial(tmp_path, ends):
     assert twoRankGap(*cases) < 1e-8
 
 
+@pytest.mark.foam
 def test_contraction_two_ranks_limited_scheme_from_a_serial_step(tmp_path):
     # limitedLinear for nn and xi (the tutorial's scheme before linearUpwind).
     # Decomposed from t = 0 it differs from serial by 1.2e-4 in nn after step
@@ -97,6 +100,7 @@ def test_contraction_two_ranks_limited_scheme_from_a_serial_step(tmp_path):
     assert twoRankGap(*cases, start="0.05") < 1e-8
 
 
+@pytest.mark.foam
 def test_contraction_published_model_is_flagged(tmp_path):
     case = contractionCase(tmp_path / "pub", n=4, model="published", deltaT=0.05, endTime=0.5)
     rc, log, _ = runContraction(case)
@@ -107,6 +111,7 @@ def test_contraction_published_model_is_flagged(tmp_path):
     assert rc != 0 and "at cell" in log and "time 0.05" in log, log[-2000:]
 
 
+@pytest.mark.foam
 def test_contraction_newtonian_second_order(tmp_path):
     # Stokes flow of nu = 500 (the suspension's apparent viscosity); the
     # pseudo-transient SIMPLEC iteration has converged to 1e-9 by t = 100 on
@@ -123,11 +128,12 @@ def test_contraction_newtonian_second_order(tmp_path):
     assert math.isfinite(rich)
 
 
+@pytest.mark.foam
 def test_contraction_column_converges_to_reference(tmp_path):
     # the upstream channel (half-width 1, G 26) as a 1D column with the
     # tutorial's model and numerics: in developed shear xi is uniform, so its
     # steady flow rate is the reference's (contraction.columnExact).  Measured
-    # (scripts/spatial/contraction_column.py, docs/contraction.md): periodic ends, error
+    # (studies/contraction/contraction_column.py, docs/contraction.md): periodic ends, error
     # +7.38e-4 on 18 cells and +1.99e-4 on 36 (order 1.9; settled to 1e-8 from
     # t = 442 and 556); uniform fixed end pressures (the contraction tutorial's
     # before, which the suspension's normal stresses meet with a flow across
@@ -146,6 +152,7 @@ def test_contraction_column_converges_to_reference(tmp_path):
     assert -2.3e-2 < err[18, False] < -1.2e-2, err   # the ends' error, 24 times larger
 
 
+@pytest.mark.foam
 def test_contraction_grading_maps_every_mesh_alike(tmp_path):
     # gradingRatio(n, s) = s^((n-1)/n) puts the points at y = (s^(i/n) - 1)/(s - 1):
     # blockMesh's geometric progression samples one mapping on every mesh
@@ -172,6 +179,7 @@ def wallPoints(case):
     return pts[on, 0], pts[on, 1] - wall[on]
 
 
+@pytest.mark.foam
 def test_contraction_wall_edges_and_cells_along(tmp_path):
     # the tutorial's wall is blockMesh's Catmull-Rom spline through 21 points:
     # its end tangents are the end chords, so in the end segments it lies off
@@ -187,6 +195,7 @@ def test_contraction_wall_edges_and_cells_along(tmp_path):
         contractionCase(tmp_path / "bad", n=4, wall=("arc", 10))
 
 
+@pytest.mark.foam
 def test_contraction_developed_inlet_fixes_the_inflowing_nn(tmp_path):
     # inlet="developed": the inflowing nn is the start's, the steady nn of
     # shear (the developed channel's at every y); the tutorial's zero gradient
@@ -208,6 +217,7 @@ def test_contraction_developed_inlet_fixes_the_inflowing_nn(tmp_path):
     assert math.isfinite(flowRate(case)[1][-1])
 
 
+@pytest.mark.foam
 def test_contraction_ell_reaches_the_model(tmp_path):
     # contraction_study.py --ell L: the regularised model's gradient length
     # (contractionCase's ell=, an entry of shearThickeningCoeffs).  20 steps of
@@ -217,7 +227,7 @@ def test_contraction_ell_reaches_the_model(tmp_path):
     import subprocess
     import sys
     from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
-    from shearthickening.foamcase import ROOT
+    from studies import ROOT
     q = {}
     for ell in (None, 0.4):
         case = contractionCase(tmp_path / f"ell{ell}", n=4, inlet="developed", deltaT=0.1, endTime=2,
@@ -229,17 +239,18 @@ def test_contraction_ell_reaches_the_model(tmp_path):
         q[ell] = flowRate(case)[1][-1]
     assert q[0.4] / q[None] - 1 > 0.1, q
     # out of the library's range: the study stops before any run, naming the option and the range
-    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "spatial" / "contraction_study.py"), "regularised",
+    r = subprocess.run([sys.executable, str(ROOT / "studies" / "contraction" / "contraction_study.py"), "regularised",
                         "--ell", "-1"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "--ell" in r.stderr and "0 <= ell <= 1e50" in r.stderr, r.stderr
 
 
+@pytest.mark.foam
 def test_contraction_two_sided_grading_samples_one_mapping(tmp_path):
     # twoSided(axis, wall): two geometric regions, from the axis and towards the wall,
     # whose lengths add up to the half-width and whose cell size is continuous where
     # they meet; blockMesh's multi-grading (yGrading) puts the points on that mapping
     # on every even n, to round-off
-    from shearthickening.contraction import twoSided, yGrading, cellSizes
+    from studies.contraction.contraction import twoSided, yGrading, cellSizes
     from shearthickening.foamcase import run
     r = twoSided(0.12, 0.5)
     (L1, N1, s1), (L2, N2, s2) = r
@@ -269,7 +280,7 @@ def test_contraction_two_sided_grading_samples_one_mapping(tmp_path):
 
 def test_contraction_wall_part_recovers_a_known_split():
     # cellSizes: the first and last intervals of the mapping gradingRatio samples
-    from shearthickening.contraction import cellSizes, wallPart
+    from studies.contraction.contraction import cellSizes, wallPart
     for n, s in ((12, 4.0), (18, 0.25), (36, 1.0)):
         y = [i / n if s == 1 else (s ** (i / n) - 1) / (s - 1) for i in range(n + 1)]
         a, w = cellSizes(n, s)
@@ -287,6 +298,7 @@ def test_contraction_wall_part_recovers_a_known_split():
         wallPart([1.0, 2.0, 1.5] + q[3:], meshes, meshes[:3])
 
 
+@pytest.mark.foam
 def test_contraction_continuation_writes_its_end_and_steps_once(tmp_path):
     # continueRun: its last write is at endTime whatever time it starts from (runTime writes
     # count from the start time: endTime / 4 from t = 1 would write 1.55 and 2.1, not 2.2);
@@ -295,7 +307,7 @@ def test_contraction_continuation_writes_its_end_and_steps_once(tmp_path):
     # pressure ramp, to t = 10, is evaluated at the written time 1.6 against the summed
     # 1.6000000000000003, which moves Q by 3e-13 relative)
     import numpy as np
-    from shearthickening.contraction import continueRun, flowRateSeries
+    from studies.contraction.contraction import continueRun, flowRateSeries
     from shearthickening.foamcase import latestTime
     case = contractionCase(tmp_path / "c", n=8, deltaT=0.1, endTime=1.0)
     rc, log, _ = runContraction(case)
@@ -321,14 +333,14 @@ def test_contraction_axis_wall_takes_two_sided_meshes():
     # reference's 1e-5, and a mesh label that is neither a number nor tsA-W stops with the usage
     import subprocess
     import sys
-    from shearthickening.contraction import cellSizes, twoSided
-    from shearthickening.foamcase import ROOT
+    from studies.contraction.contraction import cellSizes, twoSided
+    from studies import ROOT
     F = lambda a: 4.2e-3 - 0.02 * (a - 0.027) ** 2
     meshes = [(12, "8"), (18, "4"), (36, "1"), (24, "ts0.12-1"), (36, "ts0.25-0.5"), (27, "8"), (24, "ts0.25-1")]
     grading = lambda g: twoSided(*map(float, g[2:].split("-"))) if g.startswith("ts") else float(g)
     sizes = [cellSizes(n, grading(g)) for n, g in meshes]
     args = [f"{n}:{g}:{F(a) + 1e-3 * w ** 2!r}" for (n, g), (a, w) in zip(meshes, sizes)]
-    script = str(ROOT / "scripts" / "spatial" / "contraction_axis_wall.py")
+    script = str(ROOT / "studies" / "contraction" / "contraction_axis_wall.py")
     r = subprocess.run([sys.executable, script, *args], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     for (n, g), (a, w) in zip(meshes[3:], sizes[3:]):
@@ -342,15 +354,16 @@ def test_contraction_axis_wall_takes_two_sided_meshes():
 
 
 def contractionStudy():
-    """scripts/spatial/contraction_study.py as a module (a script, not in the package)."""
+    """studies/contraction/contraction_study.py as a module (a script, not in the package)."""
     import importlib.util
-    from shearthickening.foamcase import ROOT
-    spec = importlib.util.spec_from_file_location("contraction_study", ROOT / "scripts" / "spatial" / "contraction_study.py")
+    from studies import ROOT
+    spec = importlib.util.spec_from_file_location("contraction_study", ROOT / "studies" / "contraction" / "contraction_study.py")
     study = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(study)
     return study
 
 
+@pytest.mark.foam
 def test_contraction_study_coeffs_reach_the_model(tmp_path):
     # contraction_study.py --coeffs KEY=VALUE: entries of shearThickeningCoeffs
     # (here the stabilisation stencil, which moves Q by 3 % on 27 cells, docs/contraction.md).
@@ -376,7 +389,7 @@ def test_damped_limit_recovers_an_oscillating_approach():
     # points L comes back to a few 1e-11 (noise / sqrt(points)), asserted to 1e-9, the decay and the
     # period to 1 % (the oscillation is 1e-6 of Q by then, 1e3 times the noise)
     import numpy as np
-    from shearthickening.planar import aitken, dampedLimit
+    from studies.planar import aitken, dampedLimit
     t = np.arange(0, 250.0001, 0.1)
     rng = np.random.default_rng(1)
     for period, decay, noise in ((65.0, 0.35, 0.0), (150.0, 0.45, 0.0), (31.0, 0.19, 0.0), (90.0, 0.39, 1e-9), (np.inf, 0.3, 0.0)):
@@ -402,7 +415,7 @@ def test_aitken_line_says_when_the_approach_is_not_monotone(capsys):
     # one, to round-off: 1e-15 of Q); NaN where the two changes differ in sign or do not shrink, and
     # the study's table says so instead of printing Q(t) as if it were a steady value
     import numpy as np
-    from shearthickening.planar import aitken
+    from studies.planar import aitken
     t = np.arange(0, 100.0001, 20)
     assert abs(aitken(t, 4.2e-3 * (1 + 1e-3 * 0.3 ** (t / 20)), 20) / 4.2e-3 - 1) < 1e-15
     for q in (1 + 1e-3 * (-0.5) ** (t / 20), 1 + 1e-3 * t):   # oscillating; a steady drift

@@ -21,6 +21,8 @@ from shearthickening.cases import runCase
 from shearthickening import casecheck
 from shearthickening import spatial as ref
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 
 @pytest.mark.parametrize("gr", [0.01, 0.1, 1.0])
 def test_couette_startup_reversal_matches_homogeneous(tmp_path, gr):

@@ -9,6 +9,9 @@ import numpy as np
 from shearthickening.foamcase import latestTime, readField
 from shearthickening.cases import runCase
 from shearthickening import casecheck
+import pytest
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 JAM = ("phi=0.58", "jamming=limit", "chiMax=1e4")
 

@@ -5,7 +5,7 @@ independent 1D radial solver (shearthickening.radial) for the transients.
 Before the flux-consistent wedge-face velocity (wedgeFluxVelocity.H) the
 spurious cell-centred U_r became a hoop strain in the prism cells on the
 axis and the run shear-jammed there for G >= 5 within a few steps.  Measured
-since (scripts/spatial/pipe_check.py study): every G = 5..30 on 10..80 cells
+since (studies/spatial/pipe_check.py study): every G = 5..30 on 10..80 cells
 runs and the axis cell keeps the steady xi = 0.7621 of simple shear.  With
 OpenFOAM's one-sided wall gradient (wallGradient linear) the flow-rate error
 is second order but 2.45e-3, 6.1e-4, 1.5e-4, 3.8e-5 at G = 30 on 10, 20, 40,
@@ -19,6 +19,8 @@ import pytest
 from shearthickening import casecheck
 from shearthickening.cases import pipeCase, runPipe
 from shearthickening.foamcase import latestTime, readField, run, setEntries
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 XI_STEADY = 0.7621  # steady simple shear at phi 0.56, beta 50 (rate independent)
 
@@ -112,7 +114,7 @@ def test_pipe_startup_and_reversal_against_1d_reference(tmp_path):
     # (the start-up takes about 0.005: u ~ G t at first).  The reference:
     # 1D finite volumes with the local model on every face, BDF
     # (shearthickening.radial), 20 cells.  Both converge to the same answer
-    # (scripts/spatial/pipe_check.py transient: the library on 40 cells
+    # (studies/spatial/pipe_check.py transient: the library on 40 cells
     # extrapolated to dt -> 0 and the reference on 80 cells agree to 5e-4
     # of the steady mean velocity at the end); here they differ by their
     # mesh errors (about 1.5e-3 at steady state) and the library's first-order

@@ -25,6 +25,8 @@ from shearthickening.cases import runCase
 from shearthickening import casecheck
 from shearthickening import spatial as ref
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 
 def test_widegap_annulus_below_thickening(tmp_path):
     # Omega = 0.01: wall rates 0.022 (inner) to 0.0077 (outer), below the steep

@@ -1,4 +1,4 @@
-"""Regression subset of the stability map (shearthickening.stability.QUICK, scripts/stability_map.py --quick),
+"""Regression subset of the stability map (studies.stability.stability.QUICK, studies/stability/stability_map.py --quick),
 run for real.
 
 beta in {3.5, 500}, phi in {0.40, 0.56, 0.60}, gammaDot_r in {0.01, 1},
@@ -9,7 +9,11 @@ reference jams too, or (implicit only) stop at the accuracy guard; no NaN or inf
 (piecewise-constant L) whatever the step.
 """
 import numpy as np
-from shearthickening import stability as smap
+import pytest
+
+from studies.stability import stability as smap
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 def test_quick_stability_map():

@@ -7,19 +7,19 @@ marching's) and the marching's own steady answer.  Converged iterates change
 by less than 1e-12 per iteration here, so the 1e-6 tolerances are the
 linear solvers' and the residual control's, not the mesh's.
 """
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import steady_check  # noqa: E402
+from studies.spatial import steady_check  # noqa: E402
 from shearthickening import casecheck, spatial as ref  # noqa: E402
 from shearthickening.cases import pipeCase, runPipe  # noqa: E402
 from shearthickening.foamcase import (couetteCase, run, wallShearStress, addCoeff, readSeries, readField,  # noqa: E402
                                       latestTime)
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 @pytest.mark.parametrize("gr", [0.01, 1.0])

@@ -14,6 +14,8 @@ import pytest
 from shearthickening import cases
 from shearthickening.foamcase import CASES, copyCase, readField, run
 
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
 NUMBER = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
 SWITCH = {"on": "yes", "true": "yes", "off": "no", "false": "no"}  # foamValue writes a setting's bool as yes/no
 

@@ -2,7 +2,7 @@
 """Cost of two numerical options against their defaults, on the tutorials
 they are meant for (scripts/bench_cost.py measures the model on the 3D box).
 
-Each pair copies one tutorial (shearthickening.planar.copy) once for the
+Each pair copies one tutorial (studies.planar.copy) once for the
 default and once for each option, with one setting changed, and runs them
 for STEPS steps of the tutorial's time step:
 
@@ -31,9 +31,8 @@ import statistics
 import sys
 from pathlib import Path
 
-from shearthickening import planar
+from studies import planar
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_cost import instructions, run_case  # noqa: E402  (one runner for both benchmarks)
 
 ROOT = Path(__file__).resolve().parent.parent

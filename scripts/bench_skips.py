@@ -32,7 +32,9 @@ import time
 from pathlib import Path
 import numpy as np
 
-from shearthickening.foamcase import ROOT, homogeneousCase, couetteCase, run, readCsv, shearL, addCoeff, setEntry
+from studies import ROOT
+
+from shearthickening.foamcase import homogeneousCase, couetteCase, run, readCsv, shearL, addCoeff, setEntry
 
 WORK = ROOT / "output" / "bench_skips"
 COLS = ["Sigma_xx", "Sigma_xy", "Sigma_yy", "Sigma_zz", "nn_xx", "nn_xy", "nn_yy", "nn_zz", "Pi", "eta_r"]

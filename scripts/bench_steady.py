@@ -21,15 +21,13 @@ ExecutionTime at the first step after which the relative error stays below
 it.  Median of the repeats, interleaved (a shared machine).
 """
 import argparse
-import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import steady_check  # noqa: E402
+from studies.spatial import steady_check  # noqa: E402
 from shearthickening import spatial as ref  # noqa: E402
 from shearthickening.cases import pipeCase  # noqa: E402
 from shearthickening.foamcase import readSeries, run  # noqa: E402

@@ -8,7 +8,7 @@ import csv
 import numpy as np
 import shearthickening as st
 from shearthickening import protocols
-from shearthickening.foamcase import ROOT
+from studies import ROOT
 
 GAMMA_XI = (0.001, 0.002, 0.005, 0.01)
 RATES = (0.01, 0.1, 1.0)

@@ -6,13 +6,13 @@ Each section runs real OpenFOAM cases in output/runs/ and records its figures;
 further sections are the files scripts/showcase_*.py, each with run(OUT, RUNS).
 """
 import importlib.util
-import sys
 import time
 from pathlib import Path
 import numpy as np
 import shearthickening as st
 from shearthickening import protocols
-from shearthickening.foamcase import ROOT, homogeneousCase, runHomogeneous, shearL
+from studies import ROOT
+from shearthickening.foamcase import homogeneousCase, runHomogeneous, shearL
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
@@ -64,8 +64,7 @@ def homogeneousReversal():
 
 def paperFigures():
     section("Paper figures (Python reference)")
-    sys.path.insert(0, str(ROOT / "scripts"))
-    import paper_figures
+    import paper_figures   # beside this script
     paper_figures.main(str(OUT / "figures"))
     rows = protocols.flowCurve(P, [1e-3, 1e-2, 0.1, 1, 10])
     summary.append("Steady particle viscosity at phi = 0.56: " +

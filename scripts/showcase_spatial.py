@@ -10,7 +10,6 @@ OUT/spatial/, runs to RUNS/spatial/.  About 1.5 minutes on 2 cores.
     .venv/bin/python scripts/showcase_spatial.py     # standalone: output/spatial/
 """
 import re
-import sys
 import time
 import traceback
 from pathlib import Path
@@ -22,9 +21,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from shearthickening import spatial as ref, casecheck  # noqa: E402
 from shearthickening.cases import runCase  # noqa: E402
-from shearthickening.foamcase import ROOT  # noqa: E402
+from studies import ROOT  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parent / "spatial"))  # the studies below
 
 
 def rel(p, OUT):
@@ -77,17 +75,17 @@ def couette(OUT, RUNS, md):
 
 
 def couetteSweep(OUT, RUNS, md):
-    import sweep
+    from studies.spatial import sweep
     rows, png = sweep.couetteRates(RUNS / "sweep", OUT / "couette_rate_sweep.png", quiet=True)
     md.append("### Couette rate sweep (PyFoam ParsedParameterFile + BasicRunner), steady wall stress vs flow curve\n")
     md.append("| gammaDot_r | eta_r OpenFOAM | eta_r reference | rel. error | run time |\n|---|---|---|---|---|")
     for r in rows:
         md.append(f"| {r['gr']:g} | {r['eta']:.4f} | {r['etaRef']:.4f} | {r['err']:.1e} | {r['time']:.2f} s |")
-    md.append(f"\nPlot: `{rel(png, OUT)}`; command: `.venv/bin/python scripts/spatial/sweep.py couette`.\n")
+    md.append(f"\nPlot: `{rel(png, OUT)}`; command: `.venv/bin/python studies/spatial/sweep.py couette`.\n")
 
 
 def channelSeries(OUT, RUNS, md):
-    import sweep
+    from studies.spatial import sweep
     rows, png = sweep.channelForces(RUNS / "sweep_channel", OUT / "channel_Q_vs_G.png", quiet=True)
     md.append("### Channel flow rate against the driving force (PyFoam series, 20 cells)\n")
     md.append("| G | wall rate | Q OpenFOAM | Q reference | rel. error | run time |\n|---|---|---|---|---|---|")
@@ -97,16 +95,16 @@ def channelSeries(OUT, RUNS, md):
         md.append(f"| {r['G']:g} | {r['gw']:.3g} | {q} |")
     md.append(f"\nG = 10 (wall rate 0.04) needs the case's 4 PISO correctors (with 2 a cell-centred wall-normal "
               f"velocity grew). Plot: `{rel(png, OUT)}`; "
-              "command: `.venv/bin/python scripts/spatial/sweep.py channel`.\n")
+              "command: `.venv/bin/python studies/spatial/sweep.py channel`.\n")
 
 
 def convergence(OUT, RUNS, md):
-    import convergence as cv
+    from studies.spatial import convergence as cv
     cv.OUT = OUT / "convergence"
     runs = RUNS / "convergence"
     dt = cv.couetteDt(runs)
     mesh = cv.channelMesh(runs)
-    md.append("### Convergence (scripts/spatial/convergence.py)\n")
+    md.append("### Convergence (studies/spatial/convergence.py)\n")
     md.append("Couette start-up + table reversal at gammaDot_r = 0.1, 10 cells:\n")
     md.append("| strain per step | start-up error | first step after reversal | later | run time |\n|---|---|---|---|---|")
     for r in dt:
@@ -117,7 +115,7 @@ def convergence(OUT, RUNS, md):
         md.append(f"| {r[0]} | {r[1]:.2e} | {r[2]:.2e} | {r[3]:.2f} | {r[4]:.2f} s |")
     md.append(f"\nPlots: `{rel(cv.OUT / 'couette_timestep.png', OUT)}`, `{rel(cv.OUT / 'channel_mesh.png', OUT)}` "
               "(error against resolution and against run time). The inertial Couette mesh study and the "
-              "channel time-step study: `.venv/bin/python scripts/spatial/convergence.py couetteMesh channelDt`.\n")
+              "channel time-step study: `.venv/bin/python studies/spatial/convergence.py couetteMesh channelDt`.\n")
 
 
 def channel(OUT, RUNS, md):
@@ -145,7 +143,7 @@ def channel(OUT, RUNS, md):
     png = OUT / "channel_profiles.png"
     fig.savefig(png, dpi=130)
     plt.close(fig)
-    md.append(f"\nThe error is the mesh's (second order, see `scripts/spatial/convergence.py`). "
+    md.append(f"\nThe error is the mesh's (second order, see `studies/spatial/convergence.py`). "
               f"Plot: `{rel(png, OUT)}`.\n")
     return RUNS / "channel_G1.0"
 
@@ -180,7 +178,7 @@ def jamming(OUT, RUNS, md):
 
 def wideGapWedge(OUT, RUNS, md):
     """Axisymmetric wedge: profile at Omega = 0.1, torque curve, reversal (narrow and wide gap)."""
-    import widegap_check as wg
+    from studies.spatial import widegap_check as wg
     md.append("### Wide-gap cylindrical Couette on an axisymmetric wedge (R2/R1 = 2, 2 degrees, 20 cells, "
               "800 steps per 1/Omega)\n")
     rows = casecheck.torqueCurve(RUNS / "widegap_wedge", omegas=(0.002, 0.02, 0.1, 0.4))
@@ -219,7 +217,7 @@ def wideGapWedge(OUT, RUNS, md):
               f"from {rw['tauBefore']:.1f} to {rw['minTau']:.3f} at strain {rw['strainMin']:.3f} (homogeneous "
               f"{rw['minRef']:.3f} at {rw['strainMinRef']:.3f}) and recovers faster. "
               f"Plots: `{rel(png1, OUT)}`, `{rel(png2, OUT)}`; command: "
-              f"`.venv/bin/python scripts/spatial/widegap_check.py`.\n")
+              f"`.venv/bin/python studies/spatial/widegap_check.py`.\n")
 
 
 def wideGap(OUT, RUNS, md):
@@ -245,8 +243,7 @@ def wideGap(OUT, RUNS, md):
 
 
 def renderings(OUT, md, cases):
-    import render
-    import export
+    from studies.spatial import export, render
     md.append("### Renderings (pyvista, offscreen) and export (meshio)\n")
     for name, case, title in cases:
         if case is None:

@@ -23,7 +23,8 @@ from pathlib import Path
 
 from shearthickening import casecheck
 from shearthickening.cases import runCase
-from shearthickening.foamcase import CASES, addCoeff, readSeries, run, setEntries
+from studies import CASES
+from shearthickening.foamcase import addCoeff, readSeries, run, setEntries
 
 ROOT = Path(__file__).resolve().parents[1]
 WEDGE = ("wedge Omega 0.1, 20 cells", ["Omega=0.1", "t1=1", "n=20"])

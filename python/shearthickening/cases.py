@@ -18,7 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from . import spatial
-from .foamcase import (CASES, copyCase, editDictionary, setEntries, coeffsEntries, symmStr, run, runAllrun, readField,
+from .params import Parameters, checkEntry, toCoeffsDict
+from .foamcase import (tutorials, copyCase, editDictionary, setEntries, coeffsEntries, symmStr, run, runAllrun, readField,
                        writeInternalField, cellCentres, latestTime)
 
 COMMON = dict(phi=0.56, jamming="stop", chiMax=1e4, integration="exact", advection="on",
@@ -80,15 +81,18 @@ def initialNN(s, Lhat):
 
 def commonEntries(s, endTime, deltaT, start=0.0):
     """{file: {entry: value}} that every spatial tutorial shares."""
-    coeffs = dict(phi=s["phi"], jamming=s["jamming"], integration=s["integration"], advection=s["advection"],
-                  stabilisation=float(s["stabilisation"]), velocityGradient=s["gradient"],
-                  stabilisationStencil=s["stencil"],
-                  # absent from the tutorials: linear is the library's default
-                  wallGradient=None if s["wallGradient"] == "linear" else s["wallGradient"])
-    coeffs["chiMax"] = float(s["chiMax"]) if s["jamming"] == "limit" else None
-    reg = s["regularisation"] != "none"  # the regularised model (xi a state)
-    coeffs.update(regularisation=s["regularisation"] if reg else None, gammaXi=float(s["gammaXi"]) if reg else None,
-                  ell=float(s["ell"]) if reg else None)
+    reg = checkEntry("regularisation", s["regularisation"]) != "none"
+    p = Parameters(phi=float(s["phi"]), chiMax=float(s["chiMax"]) if checkEntry("jamming", s["jamming"]) == "limit"
+                   else None, **(dict(gammaXi=float(s["gammaXi"]), ell=float(s["ell"])) if reg else {}))
+    coeffs = dict.fromkeys(("chiMax", "gammaXi", "ell"))    # absent unless the model needs them
+    coeffs.update(toCoeffsDict(p))
+    if not p.regularised:
+        coeffs["regularisation"] = None                     # absent from the published tutorials
+    options = dict(integration=s["integration"], advection=s["advection"], stabilisation=float(s["stabilisation"]),
+                   velocityGradient=s["gradient"], stabilisationStencil=s["stencil"],
+                   # absent from the tutorials: linear is the library's default
+                   wallGradient=None if s["wallGradient"] == "linear" else s["wallGradient"])
+    coeffs.update({k: v if v is None else checkEntry(k, v) for k, v in options.items()})
     # runTime writeControl counts from the start time of the run (stage 2 of a flip)
     return {"system/controlDict": {"endTime": float(endTime), "deltaT": float(deltaT),
                                    "writeInterval": (endTime - start) / s["writes"]},
@@ -310,7 +314,7 @@ def runCase(kind, dest, *argv, timeout=900, edit=None):
     Returns (dest, seconds in pimpleFoam, seconds in all)."""
     t0 = time.perf_counter()
     s = settings(kind, *argv)
-    case = copyCase(CASES / kind, dest)
+    case = copyCase(tutorials() / kind, dest)
     flipAt = setup(kind, case, s)
     if edit is not None:
         edit(case)
@@ -334,7 +338,7 @@ def pipeCase(dest, G=10.0, n=20, deltaT=1.6e-4, t1=0.04, t2=None, np_=1, grading
     """Copy cases/pipe to dest: n radial cells (grading: blockMesh's expansion ratio, wall
     cell over axis cell), body force G up to t1, then -G up to t2 (t2 None: no reversal,
     the run ends at t1); coeffs go to shearThickeningCoeffs."""
-    dest = copyCase(CASES / "pipe", dest)
+    dest = copyCase(tutorials() / "pipe", dest)
     shutil.rmtree(dest / "0")  # the tutorial's Allrun restores it
     setEntries(dest / "system" / "blockMeshDict", {"blocks": blocks(f"({int(n)} 1 1)", f"({fmt(grading)} 1 1)").replace(
         "(0 1 2 3 4 5 6 7)", "(0 1 2 0 3 4 5 3)")})

@@ -1,9 +1,10 @@
 """Command line: shearthickening {flow-curve, reversal, startup, history, fit} [options]."""
 import argparse
+import dataclasses
 import math
 import sys
 import numpy as np
-from .params import Parameters, ParameterError
+from .params import COEFFS, Parameters, ParameterError
 from .pressure import JammingError
 from .segments import readSegments, SegmentError
 from . import flows, protocols, fitcli
@@ -16,14 +17,16 @@ def _paramArgs(ap):
 
 
 def _modelArgs(ap):
+    """--NAME for every Parameters field: the dictionary's entries (params.COEFFS, with their meaning
+    and range as help) and the solvent viscosity etaS; defaults those of Parameters."""
     g = ap.add_argument_group("model parameters (defaults: the paper's fit at phi = 0.56)")
-    for name, default in (("phi", 0.56), ("alpha", 120.0), ("chi0", 2.4), ("beta", 50.0),
-                          ("PiStar", 1.0), ("etaS", 1.0)):
-        g.add_argument(f"--{name}", type=float, default=default)
-    for name in ("xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax"):
-        g.add_argument(f"--{name}", type=float, default=None)
-    g.add_argument("--gammaXi", type=float, default=None,
-                   help="regularised model: strain scale over which xi relaxes (default: published model)")
+    defaults = {f.name: f.default for f in dataclasses.fields(Parameters)}
+    for e in COEFFS:
+        if e.field:
+            g.add_argument(f"--{e.field}", type=float, default=defaults[e.field],
+                           help=f"{e.meaning}; {e.allowed}" + (f" [{e.unit}]" if e.unit != "-" else ""))
+    g.add_argument("--etaS", type=float, default=defaults["etaS"],
+                   help="solvent viscosity (OpenFOAM: the transport model's nu); > 0")
 
 
 def _flowArgs(ap):
@@ -41,8 +44,7 @@ def _flow(a):
 
 
 def _params(a):
-    kw = {k: getattr(a, k) for k in ("phi", "alpha", "chi0", "beta", "PiStar", "etaS",
-                                      "xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax", "gammaXi")}
+    kw = {f.name: getattr(a, f.name) for f in dataclasses.fields(Parameters)}
     return Parameters(**kw)
 
 

@@ -9,12 +9,14 @@ nu = etaS/density) sheared at RATE; at steady state the wall shear stress
 times the density is the fitted model's stress at that rate.
 """
 import subprocess
+from pathlib import Path
 
 import numpy as np
 
 from . import fit, foamcase
 from .params import Parameters
-from .foamcase import ROOT
+
+ROOT = Path(__file__).resolve().parents[2]   # the checkout (study code, to leave the package: issue 24)
 
 CSV = ROOT / "docs" / "fit_example" / "flow_curve.csv"
 ETAS, DENSITY = 0.02, 1200.0          # Pa s (a water-glycerol solvent), kg/m^3

@@ -5,6 +5,7 @@ run utilities with the project's environment, read fields and function-object
 output back.  The homogeneous driver's cases and the steady Couette case are
 built here too, since the library tests use them.
 """
+import os
 import re
 import shutil
 import subprocess
@@ -18,8 +19,23 @@ from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from .flows import shearL  # noqa: F401  (the cases' callers use it from here)
 
-ROOT = Path(__file__).resolve().parents[2]  # the repository (editable install)
-CASES = ROOT / "cases"
+
+def tutorials():
+    """The folder of the library's tutorials, $STS_DIR/cases: the checkout's etc/bashrc sets STS_DIR
+    (as OpenFOAM's etc/bashrc sets FOAM_TUTORIALS); the package itself may be installed anywhere."""
+    d = os.environ.get("STS_DIR")
+    if not d:
+        raise RuntimeError("STS_DIR is not set: source etc/bashrc of the shearThickeningStress checkout "
+                           "(it also puts the library and its driver on the paths)")
+    return Path(d) / "cases"
+
+
+def __getattr__(name):   # CASES: the tutorials at the time of use (PEP 562)
+    if name == "CASES":
+        return tutorials()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 NCOMP = {"scalar": 1, "vector": 3, "symmTensor": 6, "tensor": 9}
 OUTPUTS = ("log.*", "postProcessing", "processor*", "[1-9]*", "0.[0-9]*", "polyMesh", "runs", "VTK",
            "PyFoam*")
@@ -30,9 +46,9 @@ FixedLength.__str__ = lambda self: "(" + " ".join(repr(v) for v in self.vals) + 
 
 
 def run(cmd, cwd, check=True, timeout=900):
-    """Run a shell command with the project's OpenFOAM environment; returns CompletedProcess."""
-    r = subprocess.run(["bash", "-c", f". '{ROOT}/etc/bashrc' && {cmd}"], cwd=cwd, capture_output=True,
-                       text=True, timeout=timeout)
+    """Run a shell command in the current environment (OpenFOAM's and the library's: `. etc/bashrc`
+    of the checkout first); returns CompletedProcess."""
+    r = subprocess.run(["bash", "-c", cmd], cwd=cwd, capture_output=True, text=True, timeout=timeout)
     if check and r.returncode != 0:
         raise RuntimeError(f"'{cmd}' failed in {cwd} (exit {r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}")
     return r
@@ -288,7 +304,7 @@ def homogeneousCase(dest, segments, deltaT, integration="exact", nn0=None, stead
                     nCells=1):
     """A copy of cases/homogeneous in dest (nCells^3 identical cells; one is enough):
     segments = [(duration, L 3x3)], nn0 = 6 components; coeffs: value None removes the entry."""
-    dest = copyCase(CASES / "homogeneous", dest)
+    dest = copyCase(tutorials() / "homogeneous", dest)
     setEntry(dest / "system" / "controlDict", "deltaT", float(deltaT))
     if nn0 is not None:
         setEntry(dest / "0" / "nn", "internalField", "uniform (" + " ".join(repr(float(x)) for x in nn0) + ")")
@@ -323,7 +339,7 @@ def runHomogeneous(case, check=True):
 def couetteCase(dest, gammaDot_r, nCells=20, strainPerStep=0.005, strain=10.0, **coeffs):
     """Plane Couette (gap 1, nu = PiStar = 1) from cases/couette in dest; coeffs go to
     shearThickeningCoeffs (integration, advection, stabilisation, ...)."""
-    dest = copyCase(CASES / "couette", dest)
+    dest = copyCase(tutorials() / "couette", dest)
     T = strain / gammaDot_r
     cd = dest / "system" / "controlDict"
     for k, v in (("endTime", T), ("deltaT", strainPerStep / gammaDot_r), ("writeInterval", T)):

@@ -194,7 +194,7 @@ COEFFS = (
        "frozen velocity gradient at any step) or implicit (backward Euler, first order)"),
     _w("regularisation", ("none", "xiRelaxation"), "none: the published model; xiRelaxation: the "
        "regularised model, xi a state relaxing over the strain gammaXi with a gradient term of length "
-       "ell (needs integration exact and a 0/xi file)"),
+       "ell (needs integration exact; 0/xi is read if present, else xi starts at its instantaneous value)"),
     _s("gammaXi", None, 0, False, BIG, True, "-", "strain over which xi relaxes (required with "
        "regularisation xiRelaxation)", field="gammaXi", needs=("regularisation", "xiRelaxation")),
     _s("ell", None, 0, True, BIG, True, "m", "length of the gradient term of xi, 0: none (required with "

@@ -1,0 +1,1 @@
+"""Study: box3d (see studies/__init__.py)."""

@@ -1,0 +1,1 @@
+"""Study: cavity (see studies/__init__.py)."""

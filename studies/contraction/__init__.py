@@ -1,0 +1,1 @@
+"""Study: contraction (see studies/__init__.py)."""

@@ -1,0 +1,1 @@
+"""Study: spatial (see studies/__init__.py)."""

@@ -1,0 +1,1 @@
+"""Study: stability (see studies/__init__.py)."""

@@ -1,0 +1,1 @@
+"""Study: wellposedness (see studies/__init__.py)."""
