@@ -50,3 +50,17 @@ def test_the_rewritten_fields_and_setFieldsDict_keep_switches(tmp_path, monkeypa
     f.write_text((CASES / "channel" / "system" / "setFieldsDict").read_text() + "\nuserSwitch true;\n")
     cases.channelSetFields(tmp_path, [[0.3, 0.1, 0], [0.1, 0.3, 0], [0, 0, 0.4]], 1.0)
     assert SWITCH.findall(f.read_text()) == [("userSwitch", "true")] and "(-1e9 1.0 -1e9)" in f.read_text()
+
+
+def test_pasted_block_carries_every_model_entry(tmp_path):
+    """pasteCoeffs takes every model entry of the table (the regularisation, its lengths, the jamming
+    limit as well as the coefficients), so the pasted case runs the model of the block."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+    from shearthickening.foamcase import copyCase, pasteCoeffs
+    from shearthickening.params import Parameters, fromCoeffsDict, toCoeffsDict
+    p = Parameters(phi=0.55, alpha=100.0, PiStar=2.0, chiMax=1e3, gammaXi=0.05, ell=0.1, phiJ1=0.64, phiJ2=0.58)
+    case = copyCase(CASES / "couette", tmp_path / "c")
+    block = "shearThickeningCoeffs\n{\n" + "".join(f"    {k} {v};\n" for k, v in toCoeffsDict(p).items()) + "}\n"
+    pasteCoeffs(case, block)
+    coeffs = ParsedParameterFile(str(case / "constant" / "turbulenceProperties")).content["laminar"]["shearThickeningCoeffs"]
+    assert "xiJ1" not in coeffs and fromCoeffsDict(dict(coeffs)) == p   # the case's options are read and ignored

@@ -1,9 +1,10 @@
 """Reading, writing and running OpenFOAM cases, on top of PyFoam.
 
 Copy a shipped tutorial, change its entries (PyFoam's ParsedParameterFile),
-run utilities with the project's environment, read fields and function-object
-output back.  The homogeneous driver's cases and the steady Couette case are
-built here too, since the library tests use them.
+run utilities in the current environment (`. etc/bashrc` of the checkout
+first), read fields and function-object output back.  The homogeneous
+driver's cases and the steady Couette case are built here too, since the
+library tests use them.
 """
 import os
 import re
@@ -18,6 +19,7 @@ from PyFoam.Basics.DataStructures import BoolProxy, FixedLength
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from .flows import shearL  # noqa: F401  (the cases' callers use it from here)
+from .params import MODEL_ENTRIES
 
 
 def tutorials():
@@ -174,7 +176,7 @@ def addCoeff(path, line):
                                  count=1))
 
 
-COEFF_KEYS = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
+COEFF_KEYS = MODEL_ENTRIES   # the model's entries of the one table (params.COEFFS)
 
 
 def pasteCoeffs(case, block):

@@ -15,7 +15,6 @@ blocks, refineMesh) are refused.
 from pathlib import Path
 
 import numpy as np
-from PyFoam.Basics.DataStructures import BoolProxy
 from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from shearthickening.foamcase import cellCentres, readField
@@ -33,7 +32,7 @@ def params(case):
     nu and PiStar are 1 in the cavity, the reduced units the reference works in)."""
     tp = ParsedParameterFile(str(Path(case) / "constant" / "turbulenceProperties"))
     coeffs = tp.content["laminar"]["shearThickeningCoeffs"]
-    return fromCoeffsDict({k: str(v) if isinstance(v, BoolProxy) else v for k, v in coeffs.items()})
+    return fromCoeffsDict(dict(coeffs))
 
 
 def _grid(a, n):
