@@ -95,7 +95,7 @@ def test_steady_pipe_richardson_reaches_the_inversion(tmp_path):
     # -1.02e-4, -2.49e-5, -6.19e-6; with linear 1.18e-4, 3.07e-5, 7.8e-6),
     # observed order ~2, and the Richardson value within 1e-6 (here measured
     # 2.04, -1.6e-7; linear 1.94, -3.2e-7)
-    import steady_richardson
+    from studies.spatial import steady_richardson
     q = []
     for n in (20, 40, 80):
         v, Us, drift = steady_richardson.steady("pipe", tmp_path / f"n{n}", n)

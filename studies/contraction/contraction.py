@@ -21,7 +21,7 @@ from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 from studies import CASES
 
 from shearthickening.foamcase import copyCase, editDictionary, setEntries, runAllrun, runContinued
-from shearthickening.params import COEFFS, checkEntry
+from shearthickening.params import COEFFS
 
 MODELS = ("regularised", "published", "newtonian")
 RAMP = "table ((0 0) (10 1000))"   # the tutorial's pressure drop over time
@@ -178,7 +178,7 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
         if nu is not None:
             setEntries(dest / "constant" / "transportProperties", {"nu": float(nu)})
     if coeffs:
-        setEntries(props, {sub + k: v if v is None else checkEntry(k, v) for k, v in coeffs.items()})
+        setEntries(props, {sub + k: v for k, v in coeffs.items()})   # as given: the library checks them
     if advection is not None:
         setEntries(dest / "system" / "fvSchemes", {f"divSchemes/div(phi,{f})": f"Gauss {advection}" for f in ("nn", "xi")})
     if ends is not None:
