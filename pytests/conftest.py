@@ -1,10 +1,11 @@
 """Markers of the suite and the OpenFOAM environment of the tests that run OpenFOAM.
 
-    pytest -m "not foam"     the Python part (about a minute)
+    pytest -m "not foam"     the Python part, without OpenFOAM
+    pytest -m "not slow"     all but the longest tests
     ./Alltest                everything (builds the library, sources etc/bashrc)
 
-Tests that run OpenFOAM are marked `foam` (a module's `pytestmark` or a test's decorator); long
-ones also `slow`. A foam test run outside ./Alltest gets the checkout's etc/bashrc (the library
+Tests that run OpenFOAM are marked `foam` (a module's `pytestmark` or a test's decorator); the
+longest also `slow`. A foam test run outside ./Alltest gets the checkout's etc/bashrc (the library
 and its driver on the paths) sourced here, as Alltest does, so that `pytest pytests/test_x.py`
 works from a plain shell.
 """
@@ -22,7 +23,7 @@ os.environ.setdefault("STS_DIR", str(ROOT))
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "foam: runs OpenFOAM (the library, a solver or a utility)")
-    config.addinivalue_line("markers", "slow: takes more than about 30 s on one core")
+    config.addinivalue_line("markers", "slow: more than 30 s in ./Alltest on the project's shared 2-core machine")
 
 
 def _sourceBashrc():

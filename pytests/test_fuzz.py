@@ -256,6 +256,7 @@ def templates(tmp_path_factory):
     return base, drv, cou
 
 
+@pytest.mark.slow
 def test_fuzz_inputs(templates, capsys):
     base, drv, cou = templates
     env = foamEnv()

@@ -38,6 +38,7 @@ def test_regularised_box_is_stable_and_gives_the_1d_wall_stress(serial):
     assert r["spread"] < 1e-7 * tau      # uniform over the walls
 
 
+@pytest.mark.slow
 def test_two_ranks_equal_serial(serial, tmp_path):
     """2 ranks, split across the flow (the tutorial's decomposeParDict, simple 2 1 1, so the
     cyclic in x becomes a processorCyclic boundary with flow through it; before nn's coupled

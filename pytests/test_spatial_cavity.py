@@ -43,6 +43,7 @@ def test_regularised_cavity_lid_force_within_mesh_error(tmp_path):
 
 
 @pytest.mark.foam
+@pytest.mark.slow
 def test_regularised_cavity_two_ranks_equal_serial(tmp_path):
     """Both runs end each step's outer loop at initial residuals below 1e-6 and, taking the
     same number of outer iterations, differ by the linear solvers' 1e-10 only (measured

@@ -31,6 +31,7 @@ def test_channel_steady_profile_and_flow_rate(tmp_path, G):
     assert c["errU"] < 6e-3, c["errU"]
 
 
+@pytest.mark.slow
 def test_channel_parallel_matches_serial(tmp_path):
     s, _, _ = runCase("channel", tmp_path / "s", "G=1", "n=20")
     p, _, _ = runCase("channel", tmp_path / "p", "G=1", "n=20", "np=2")

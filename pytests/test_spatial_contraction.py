@@ -129,6 +129,7 @@ def test_contraction_newtonian_second_order(tmp_path):
 
 
 @pytest.mark.foam
+@pytest.mark.slow
 def test_contraction_column_converges_to_reference(tmp_path):
     # the upstream channel (half-width 1, G 26) as a 1D column with the
     # tutorial's model and numerics: in developed shear xi is uniform, so its

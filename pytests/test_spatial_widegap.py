@@ -46,6 +46,7 @@ def torqueDensity(case, patch="torque"):
     return readSeries(case, patch, "moment.dat")[-1, 3] / 0.1   # z-moment per depth
 
 
+@pytest.mark.slow
 def test_widegap_newtonian_twin_torque_and_parallel(tmp_path):
     # Newtonian annulus: torque per depth 4 pi nu Omega R1^2 R2^2 / (R2^2 - R1^2);
     # 20 x 96 cells (polygonal walls), measured 2.6e-3; the 2-rank run gives
