@@ -7,19 +7,19 @@ marching's) and the marching's own steady answer.  Converged iterates change
 by less than 1e-12 per iteration here, so the 1e-6 tolerances are the
 linear solvers' and the residual control's, not the mesh's.
 """
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "spatial"))
-import steady_check  # noqa: E402
+from studies.spatial import steady_check  # noqa: E402
 from shearthickening import casecheck, spatial as ref  # noqa: E402
 from shearthickening.cases import pipeCase, runPipe  # noqa: E402
 from shearthickening.foamcase import (couetteCase, run, wallShearStress, addCoeff, readSeries, readField,  # noqa: E402
                                       latestTime)
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
 
 
 @pytest.mark.parametrize("gr", [0.01, 1.0])
@@ -95,7 +95,7 @@ def test_steady_pipe_richardson_reaches_the_inversion(tmp_path):
     # -1.02e-4, -2.49e-5, -6.19e-6; with linear 1.18e-4, 3.07e-5, 7.8e-6),
     # observed order ~2, and the Richardson value within 1e-6 (here measured
     # 2.04, -1.6e-7; linear 1.94, -3.2e-7)
-    import steady_richardson
+    from studies.spatial import steady_richardson
     q = []
     for n in (20, 40, 80):
         v, Us, drift = steady_richardson.steady("pipe", tmp_path / f"n{n}", n)
