@@ -7,7 +7,7 @@ import re
 import shutil
 from pathlib import Path
 
-from shearthickening.foamcase import ROOT
+from studies import ROOT
 
 TUTORIALS = Path(os.environ.get("FOAM_TUTORIALS") or ROOT / "build" / "openfoam-src" / "tutorials")
 PLANAR_CONTRACTION = TUTORIALS / "incompressible" / "pimpleFoam" / "laminar" / "planarContraction"
