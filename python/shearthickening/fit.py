@@ -6,9 +6,14 @@ friction, fitted or fixed, Pa), so a measured rate gammaDot is the reduced
 rate gammaDot etaS / PiStar and a total viscosity is etaS (1 + eta_r).
 
 Residuals (all dimensionless, one common variance):
-* steady flow curve, reversal transients, wide-gap torque: the log of model
-  over measured (a relative error); at a rate with several steady roots (an
-  S-shaped curve) the root nearest the measured viscosity;
+* steady flow curve under controlled rate, reversal transients, wide-gap
+  torque: the log of model over measured (a relative error); at a rate with
+  several steady roots (an S-shaped curve) the root nearest the measured
+  viscosity in log;
+* steady flow curve under controlled stress: the log of the model's rate at the
+  imposed stress over the measured rate (the residual in the measured variable,
+  so the S's steep part is asked at the right place); of several rates at one
+  stress the nearest in log rate (rateAtStress);
 * normal-stress differences: (model - measured) over the model's shear stress
   at that rate (an error in N/sigma_xy, finite where N changes sign), on the
   lowest root.
@@ -35,6 +40,10 @@ from .pressure import JammingError
 from . import protocols
 
 FITTABLE = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
+# Evaluation limit of each start, per (free parameters + 1); a start that reaches it is
+# either far away or wandering on a jammed plateau; only the best one is continued
+# (to 200 per parameter). Converging starts take 8 to 35 (3 parameters, the tests' data).
+SCREEN = 20
 JAMMED = 10.0   # residual where the trial model is jammed (a factor e^10 in viscosity)
 
 
@@ -148,7 +157,11 @@ class Problem:
 
         def put(name, rm, x, measured):
             out[name] = (rm[0], x, measured, rm[1])
-        if d.flow is not None:
+        if d.flow is not None and d.flow.control == "stress":
+            stress = d.flow.rate * d.flow.viscosity
+            put("flow curve (imposed stress)", _stressControlResiduals(p, d.flow.rate, d.flow.viscosity),
+                stress, d.flow.rate)
+        elif d.flow is not None:
             put("flow curve", _flowResiduals(p, d.flow.rate, d.flow.viscosity), d.flow.rate, d.flow.viscosity)
         if d.reversal is not None:
             res = _reversalResiduals(p, d.reversal)
@@ -211,11 +224,66 @@ def steadyShear(p, gammaDot_r, keys=("eta_r",)):
     return out, np.ones(q.size, int)
 
 
+def rateAtStress(p, stress_r):
+    """Steady shear rates at imposed reduced stresses stress_r = sigma_xy/PiStar (solvent
+    included): ({"gammaDot_r": (N, K)} per root, ascending, NaN-padded; counts (N,)).
+
+    From the same Pi-parametrised table as steadyShear: sigma(u) and gammaDot(u)
+    are explicit in u = Pi/PiStar, so the rates at a stress are the roots u of
+    sigma(u) = stress (on an S-shaped curve the rate at one stress is still one
+    number for this model, sigma growing with u; the roots are searched in general).
+    Where sigma is monotonic in u: a cubic spline of log rate over log stress;
+    below the table (f = 0) and above it (f = 1 - 1e-9) the viscosity is constant.
+    A stress above the largest the model reaches before it jams has no root."""
+    from scipy.interpolate import CubicSpline
+    c = protocols.steadyShearCurve(p, U_TABLE)
+    g, fin = c["gammaDot_r"], np.isfinite(c["eta_r"]) & (c["gammaDot_r"] > 0)
+    t = np.log(np.asarray(stress_r, float))
+    if not fin.any():
+        return {"gammaDot_r": np.full((t.size, 1), np.nan)}, np.zeros(t.size, int)
+    lu = np.log(U_TABLE[fin])
+    lg = np.log(g[fin])
+    ls = lg + np.log1p(c["eta_r"][fin])
+    jammed = not fin[-1]
+    if np.all(np.diff(ls) > 0) and np.all(fin[:np.count_nonzero(fin)]):
+        q = CubicSpline(ls, lg)(np.clip(t, ls[0], ls[-1]))
+        q = np.where(t < ls[0], t - (ls[0] - lg[0]), q)
+        q = np.where(t > ls[-1], t - (ls[-1] - lg[-1]), q)
+        counts = np.where(jammed & (t > ls[-1]), 0, 1)
+        return {"gammaDot_r": np.where(counts > 0, np.exp(q), np.nan)[:, None]}, counts
+    sS, sG = CubicSpline(lu, ls), CubicSpline(lu, lg)
+    roots = []
+    for ti in t:
+        u = sS.solve(ti, extrapolate=False)
+        u = u[np.isfinite(u)]
+        r = list(np.exp(sG(u)))
+        if ti < ls[0]:
+            r.insert(0, math.exp(ti - (ls[0] - lg[0])))
+        if ti > ls[-1] and not jammed:
+            r.append(math.exp(ti - (ls[-1] - lg[-1])))
+        roots.append(r)
+    K = max(1, max(len(r) for r in roots))
+    out = np.full((t.size, K), np.nan)
+    for i, r in enumerate(roots):
+        out[i, :len(r)] = r
+    return {"gammaDot_r": out}, np.array([len(r) for r in roots])
+
+
 def _nearestRoot(logModel, logData):
     """Per rate, the root whose log viscosity is nearest the data; NaN where none."""
     d = np.where(np.isnan(logModel), np.inf, np.abs(logModel - logData[:, None]))
     k = np.argmin(d, axis=1)
     return np.take_along_axis(logModel, k[:, None], axis=1)[:, 0], k
+
+
+def _stressControlResiduals(p, rate, eta):
+    """Imposed stress, measured rate: log(model rate / measured rate) at the imposed
+    stress; of several rates at that stress the nearest in log rate."""
+    obs, counts = rateAtStress(p, rate * eta / p.PiStar)
+    logModel = np.log(obs["gammaDot_r"] * p.PiStar / p.etaS)
+    m, _ = _nearestRoot(logModel, np.log(rate))
+    r = np.where(counts > 0, m - np.log(rate), JAMMED)
+    return r, np.exp(m)
 
 
 def _flowResiduals(p, rate, eta):
@@ -370,14 +438,19 @@ def fit(data, etaS, free, start=None, nStarts=8, seed=0):
             starts.append({"start": None, "cost": None, "status": "no start without jamming found"})
             continue
         sol = least_squares(problem.residuals, x0, bounds=(lo, hi), method="trf", x_scale="jac",
-                            xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=200 * (n + 1))
+                            xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=SCREEN * (n + 1))
         starts.append({"start": {k_: float(v) for k_, v in problem.values(x0).items()},
                        "cost": float(2 * sol.cost), "status": sol.message, "nfev": int(sol.nfev)})
         if best is None or sol.cost < best.cost:
-            best = sol
+            best, bestStart = sol, starts[-1]
     if best is None:
         raise FitError("every start is shear jammed at the data: give starting values (--xiJ1, ...) "
                        "that reproduce the data's low-rate viscosity")
+    if best.status == 0:   # the best start stopped at the screening limit: carry it on
+        best = least_squares(problem.residuals, best.x, bounds=(lo, hi), method="trf", x_scale="jac",
+                             xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=200 * (n + 1))
+        bestStart.update(cost=float(2 * best.cost), status="continued: " + best.message,
+                         nfev=bestStart["nfev"] + int(best.nfev))
     x = best.x
     r = problem.residuals(x)
     J = _jacobian(problem.residuals, x, r, lo, hi)

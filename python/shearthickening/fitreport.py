@@ -93,6 +93,7 @@ def plot(res, path):
     fig, axes = plt.subplots(2, len(names), figsize=(3.6 * len(names), 5.4), squeeze=False,
                              sharex="col", gridspec_kw={"height_ratios": [2, 1]})
     labels = {"flow curve": ("shear rate [1/s]", "viscosity [Pa s]", True),
+              "flow curve (imposed stress)": ("shear stress [Pa]", "shear rate [1/s]", True),
               "N1": ("shear rate [1/s]", "N1 [Pa]", False), "N2": ("shear rate [1/s]", "N2 [Pa]", False),
               "torque": ("Omega [rad/s]", "torque [N m]", True)}
     for j, n in enumerate(names):
@@ -102,7 +103,7 @@ def plot(res, path):
         ax.plot(x, meas, "o", ms=3, label="data")
         ax.plot(x, model, "-", lw=1.2, label="fit")
         ax.set(ylabel=yl, title=n, yscale="log" if logy else "linear",
-               xscale="log" if n in ("flow curve", "N1", "N2", "torque") else "linear")
+               xscale="log" if n in labels else "linear")
         ax.legend(fontsize=7)
         axes[1, j].axhline(0, color="k", lw=0.6)
         axes[1, j].plot(x, r, "o", ms=3)
