@@ -14,7 +14,7 @@ import pytest
 from scipy.stats import chi2
 
 import shearthickening as st
-from shearthickening import fit, protocols, rheodata, spatial, fitreport
+from shearthickening import fit, fitchecks, protocols, rheodata, spatial, fitreport
 from shearthickening.cli import main
 
 ETAS = 1e-3
@@ -74,7 +74,8 @@ def assertRecovered(res, level, joint=True):
         m2 = float(d @ np.linalg.solve(C, d))
         assert m2 < chi2.ppf(0.999, len(free)), m2
     assert 0.6 < math.sqrt(res.s2) / level < 1.4, math.sqrt(res.s2)
-    assert not res.undetermined
+    assert not res.undetermined and not res.atBound
+    assert fitchecks.resultWarnings(res) == ([], []), fitchecks.goodness(res)
 
 
 # --------------------------------------------------------------- fast paths

@@ -5,7 +5,8 @@ with etaS (solvent viscosity, given, Pa s) and PiStar (onset stress of
 friction, fitted or fixed, Pa), so a measured rate gammaDot is the reduced
 rate gammaDot etaS / PiStar and a total viscosity is etaS (1 + eta_r).
 
-Residuals (all dimensionless, one common variance):
+Residuals (all dimensionless; one common variance, or with noise levels per data
+set, Data.noise, each divided by its level: weights, the variance still fitted):
 * steady flow curve under controlled rate, reversal transients, wide-gap
   torque: the log of model over measured (a relative error); at a rate with
   several steady roots (an S-shaped curve) the root nearest the measured
@@ -28,6 +29,9 @@ inside those bounds is a valid Parameters (params.py's ranges), alpha = 0
 excepted. Covariance: s^2 (J^T J)^-1 in the fit variables, with J the
 residuals' Jacobian at the optimum (central differences) and s^2 = RSS/(m - n);
 mapped to the parameters by the delta method, C = D C_x D^T, D = d(param)/dx.
+Undetermined: a direction of J below 1e-8 of the largest singular value, or a
+fit variable whose deviation is a factor e (log variables) or a quarter of its
+range (bounded ones) or more; at bound: within 1e-6 of a bound of its range.
 """
 from dataclasses import dataclass, field
 import math
@@ -39,6 +43,7 @@ from .params import Parameters, ParameterError
 from .pressure import JammingError
 from . import protocols
 
+KINDS = ("flow", "reversal", "normal", "torque")   # data sets, as Data names them (and --noise)
 FITTABLE = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
 # Evaluation limit of each start, per (free parameters + 1); a start that reaches it is
 # either far away or wandering on a jammed plateau; only the best one is continued
@@ -61,6 +66,7 @@ class Data:
     R1: float = None             # wide gap: inner and outer radius [m], height [m]
     R2: float = None
     height: float = None
+    noise: dict = field(default_factory=dict)   # KINDS -> noise level (residual units); weights 1/level
 
 
 # ------------------------------------------------------------ fit variables
@@ -117,6 +123,13 @@ class Problem:
             raise FitError("a torque curve needs the geometry: R1, R2 and height")
         if data.torque is not None and not 0 < data.R1 < data.R2:
             raise FitError(f"R1 = {data.R1}, R2 = {data.R2}: need 0 < R1 < R2")
+        for k, v in data.noise.items():
+            if k not in KINDS:
+                raise FitError(f"noise level for {k!r}: data sets are {', '.join(KINDS)}")
+            if getattr(data, k) is None:
+                raise FitError(f"noise level for {k}: there are no {k} data")
+            if not (math.isfinite(v) and v > 0):
+                raise FitError(f"noise level {k}={v}: must be a number > 0")
         self.data, self.etaS, self.free = data, float(etaS), free
         p0 = Parameters(etaS=etaS, **start)   # checks the starting values
         self.start = {k: getattr(p0, k) for k in ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2")}
@@ -126,6 +139,7 @@ class Problem:
             self.start.pop("xiJ1"), self.start.pop("xiJ2")
         self.enc = _encoders(free, self.start)
         self.nEval = 0
+        self.kinds = {}   # part name -> data set (KINDS), filled by parts()
 
     # -- variables
     def values(self, x):
@@ -157,21 +171,26 @@ class Problem:
 
         def put(name, rm, x, measured):
             out[name] = (rm[0], x, measured, rm[1])
+            self.kinds[name] = kind
+        kind = "flow"
         if d.flow is not None and d.flow.control == "stress":
             stress = d.flow.rate * d.flow.viscosity
             put("flow curve (imposed stress)", _stressControlResiduals(p, d.flow.rate, d.flow.viscosity),
                 stress, d.flow.rate)
         elif d.flow is not None:
             put("flow curve", _flowResiduals(p, d.flow.rate, d.flow.viscosity), d.flow.rate, d.flow.viscosity)
+        kind = "reversal"
         if d.reversal is not None:
             res = _reversalResiduals(p, d.reversal)
             for rate, strain, eta, rm in zip(d.reversal.rate, d.reversal.strain, d.reversal.viscosity, res):
                 put(f"reversal {rate:g}/s", rm, strain, eta)
+        kind = "normal"
         if d.normal is not None:
             for key in ("N1", "N2"):
                 N = getattr(d.normal, key)
                 if N is not None:
                     put(key, _normalResiduals(p, d.normal.rate, N, key), d.normal.rate, N)
+        kind = "torque"
         if d.torque is not None:
             put("torque", _torqueResiduals(p, d), d.torque.Omega, d.torque.torque)
         return out
@@ -184,7 +203,7 @@ class Problem:
                 parts = None
         if parts is None:
             return np.full(self.size, JAMMED)
-        r = np.concatenate([v[0] for v in parts.values()])
+        r = np.concatenate([v[0] / self.data.noise.get(self.kinds[k], 1.0) for k, v in parts.items()])
         return np.where(np.isfinite(r), r, JAMMED)   # e.g. a viscosity <= 0 after a reversal
 
     @property
@@ -343,6 +362,8 @@ class Result:
     starts: list                 # per start: start values, final cost, status
     parts: dict                  # per data set: residuals, x, measured, model
     undetermined: list = field(default_factory=list)   # parameters the data do not fix
+    atBound: list = field(default_factory=list)        # parameters at the edge of their range
+    noise: dict = field(default_factory=dict)          # part name -> stated noise level or None
     nEval: int = 0
     seconds: float = 0.0
 
@@ -460,7 +481,14 @@ def fit(data, etaS, free, start=None, nStarts=8, seed=0):
     tiny = sv < 1e-8 * sv[0]
     inv = np.where(tiny, 0.0, 1.0 / np.where(tiny, 1.0, sv) ** 2)
     Cx = s2 * (Vt.T * inv) @ Vt
-    undetermined = sorted({problem.free[int(np.argmax(np.abs(Vt[i])))] for i in np.nonzero(tiny)[0]})
+    undetermined = {problem.free[int(np.argmax(np.abs(Vt[i])))] for i in np.nonzero(tiny)[0]}
+    # a fit variable whose deviation spans its natural scale is not fixed by the data
+    # either: a factor e for a log variable, a quarter of a bounded range
+    width = np.where(np.isfinite(hi - lo), 0.25 * (hi - lo), 1.0)
+    undetermined |= {k for i, k in enumerate(problem.free) if not math.sqrt(Cx[i, i]) < width[i]}
+    undetermined = [k for k in problem.free if k in undetermined]
+    edge = 1e-6 * np.where(np.isfinite(hi - lo), hi - lo, 1.0)
+    atBound = [k for i, k in enumerate(problem.free) if x[i] - lo[i] < edge[i] or hi[i] - x[i] < edge[i]]
     # delta method: D = d(param)/dx by differencing the decoder
     v0 = problem.values(x)
     D = np.empty((n, n))
@@ -477,4 +505,6 @@ def fit(data, etaS, free, start=None, nStarts=8, seed=0):
     return Result(params=problem.params(x), free=problem.free, values={k: float(v) for k, v in v0.items()},
                   std=std, corr=corr, stdFit={k: float(math.sqrt(Cx[i, i])) for i, k in enumerate(problem.free)},
                   cost=rss, s2=s2, dof=m - n, starts=starts, parts=problem.parts(x),
-                  undetermined=undetermined, nEval=problem.nEval, seconds=time.perf_counter() - t0)
+                  undetermined=undetermined, atBound=atBound,
+                  noise={k: data.noise.get(v) for k, v in problem.kinds.items()},
+                  nEval=problem.nEval, seconds=time.perf_counter() - t0)

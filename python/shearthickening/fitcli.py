@@ -1,7 +1,8 @@
 """`shearthickening fit`: the command line of fit.fit (arguments, reading, writing)."""
 import math
+import sys
 
-from . import fit as _fit, fitreport, rheodata
+from . import fit as _fit, fitchecks, fitreport, rheodata
 
 
 def addParser(sub, modelArgs):
@@ -29,6 +30,16 @@ def addParser(sub, modelArgs):
                    help=f"parameters to fit, from {', '.join(_fit.FITTABLE)}")
     g.add_argument("--starts", type=int, default=8, help="number of starts (the given values and random ones)")
     g.add_argument("--seed", type=int, default=0, help="seed of the random starts")
+    g.add_argument("--noise", nargs="+", metavar="DATA=LEVEL", default=[],
+                   help=f"noise level per data set ({', '.join(_fit.KINDS)}), in the residual's units "
+                        "(relative: 0.01 for 1 %%; normal stresses: of N/sigma): weights of the joint fit, "
+                        "and the goodness check becomes a chi^2 test when every data set has one")
+    g.add_argument("--tolerance", type=float, default=fitchecks.TOLERANCE,
+                   help="largest residual rms of a good fit without --noise (relative; default %(default)g)")
+    g.add_argument("--accept-poor-fit", action="store_true",
+                   help="write the block/case and exit 0 despite a poor fit or a likely unit mistake")
+    g.add_argument("--write-undetermined", action="store_true",
+                   help="write the block/case even with parameters the data do not fix or at a bound")
     o = f.add_argument_group("output")
     o.add_argument("--json", default=None, help="fitted parameters, uncertainties, correlations (JSON; '-': stdout)")
     o.add_argument("--coeffs", default=None, help="shearThickeningCoeffs block for OpenFOAM (needs --density)")
@@ -49,6 +60,11 @@ def run(a):
         raise ValueError(f"--density {a.density}: must be > 0")
     if a.starts < 1:
         raise ValueError(f"--starts {a.starts}: must be >= 1")
+    if not (math.isfinite(a.tolerance) and a.tolerance > 0):
+        raise ValueError(f"--tolerance {a.tolerance}: must be > 0")
+    bad = fitchecks.geometryErrors(a.R1, a.R2, a.height)
+    if bad:
+        raise ValueError(bad)
     cols = rheodata.parseMapping(a.columns)
     scale = rheodata.parseScale(a.units)
     data = _fit.Data(R1=a.R1, R2=a.R2, height=a.height)
@@ -70,13 +86,46 @@ def run(a):
     start = {k: v for k, v in start.items() if v is not None}
     start["PiStar"] = a.PiStar if a.PiStar is not None else _fit.stressScale(data)
     free = [w.strip() for w in a.fit.split(",") if w.strip()]
+    data.noise = parseNoise(a.noise)
+    warnings = fitchecks.dataWarnings(data, a.etaS)
     res = _fit.fit(data, a.etaS, free, start, nStarts=a.starts, seed=a.seed)
-    print(fitreport.summary(res))
+    print(fitreport.summary(res, a.tolerance))
+    poor, undetermined = fitchecks.resultWarnings(res, a.tolerance)
+    warnings += poor
+    for w in warnings + undetermined:
+        print(f"shearthickening fit: warning: {w}", file=sys.stderr)
     if a.json:
-        fitreport.writeJson(res, a.json, a.etaS, a.density, sources)
+        fitreport.writeJson(res, a.json, a.etaS, a.density, sources, warnings + undetermined, a.tolerance)
+    if a.png:
+        fitreport.plot(res, a.png)
+    refused = (warnings and not a.accept_poor_fit) or (undetermined and not a.write_undetermined)
+    if refused:
+        why = []
+        if warnings and not a.accept_poor_fit:
+            why.append("--accept-poor-fit")
+        if undetermined and not a.write_undetermined:
+            why.append("--write-undetermined")
+        print(f"shearthickening fit: the fit is not trusted (warnings above): no OpenFOAM block or case "
+              f"written, exit 3 ({' and '.join(why)} to write them anyway)", file=sys.stderr)
+        return 3
     if a.coeffs:
         with open(a.coeffs, "w") as fh:
             fh.write(fitreport.coeffsBlock(res, a.etaS, a.density))
-    if a.png:
-        fitreport.plot(res, a.png)
     return 0
+
+
+def parseNoise(items):
+    """['flow=0.01', ...] -> {'flow': 0.01}; unknown data sets and non-positive levels are errors."""
+    out = {}
+    for it in items or []:
+        k, sep, v = it.partition("=")
+        k = k.strip()
+        if not sep or k not in _fit.KINDS:
+            raise ValueError(f"--noise {it!r}: expected DATA=LEVEL with DATA one of {', '.join(_fit.KINDS)}")
+        try:
+            out[k] = float(v)
+        except ValueError:
+            out[k] = math.nan
+        if not (math.isfinite(out[k]) and out[k] > 0):
+            raise ValueError(f"--noise {it}: the level must be a number > 0")
+    return out

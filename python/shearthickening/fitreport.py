@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 
+from . import fitchecks
+
 ORDER = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
 
 
@@ -11,7 +13,7 @@ def _num(x):
     return f"{x:.10g}"
 
 
-def summary(res):
+def summary(res, tolerance=fitchecks.TOLERANCE):
     lines = [f"{'parameter':<10} {'value':>14} {'std':>12} {'rel':>8}"]
     for n in ORDER:
         if n not in res.values:
@@ -26,8 +28,11 @@ def summary(res):
     lines.append(f"residual rms {math.sqrt(res.s2):.4g} (relative), {res.dof} degrees of freedom, "
                  f"{sum(1 for s in res.starts if s['cost'] is not None and s['cost'] <= res.cost * (1 + 1e-6))}"
                  f" of {len(res.starts)} starts reached the best cost, {res.seconds:.2f} s")
+    lines.append(fitchecks.goodness(res, tolerance)["text"])
     if res.undetermined:
         lines.append("not determined by these data (fix them): " + ", ".join(res.undetermined))
+    if res.atBound:
+        lines.append("at the edge of their range: " + ", ".join(res.atBound))
     strong = [(a, b, res.corr[i, j]) for i, a in enumerate(res.free) for j, b in enumerate(res.free)
               if j > i and abs(res.corr[i, j]) > 0.95]
     for a, b, c in strong:
@@ -35,7 +40,7 @@ def summary(res):
     return "\n".join(lines)
 
 
-def toDict(res, etaS, density=None, sources=None):
+def toDict(res, etaS, density=None, sources=None, warnings=None, tolerance=fitchecks.TOLERANCE):
     free = res.free
     out = {
         "parameters": {n: res.values[n] for n in ORDER if n in res.values},
@@ -48,7 +53,10 @@ def toDict(res, etaS, density=None, sources=None):
         "etaS_Pa_s": etaS,
         "PiStar_Pa": res.values["PiStar"],
         "rss": res.cost, "residual_rms": math.sqrt(res.s2), "dof": res.dof,
-        "undetermined": res.undetermined,
+        "undetermined": res.undetermined, "at_bound": res.atBound,
+        "noise": res.noise,
+        "goodness": fitchecks.goodness(res, tolerance),
+        "warnings": list(warnings or []),
         "starts": res.starts, "evaluations": res.nEval, "seconds": res.seconds,
         "data": sources or [],
     }
@@ -57,8 +65,8 @@ def toDict(res, etaS, density=None, sources=None):
     return out
 
 
-def writeJson(res, path, etaS, density=None, sources=None):
-    text = json.dumps(toDict(res, etaS, density, sources), indent=2, default=float)
+def writeJson(res, path, etaS, density=None, sources=None, warnings=None, tolerance=fitchecks.TOLERANCE):
+    text = json.dumps(toDict(res, etaS, density, sources, warnings, tolerance), indent=2, default=float)
     if path == "-":
         print(text)
     else:
