@@ -11,10 +11,17 @@ def addParser(sub, modelArgs):
                                    "transients, normal-stress differences and/or a wide-gap torque "
                                    "curve; the other parameters stay at their given values "
                                    "(also the first start of the fit).")
-    d = f.add_argument_group("data (CSV with a header row; SI units: 1/s, Pa, Pa s, rad/s, N m)")
+    d = f.add_argument_group(
+        "data", "text files as rheometers export them: a header row (after any free-text preamble), "
+                "separated by tab, ';' or ',' (decimal comma with tab or ';'), UTF-8/UTF-16/Windows-1252; "
+                "units from the header ('Viscosity [mPa·s]') or a units row under it, converted to SI "
+                "(1/s, Pa, Pa s, rad/s, N m); no unit: SI. Column names recognised (any case; "
+                "NAME: aliases [units]): " + rheodata.aliasHelp())
     d.add_argument("--flow-curve", metavar="CSV", help="steady shear: two of rate, stress, viscosity")
     d.add_argument("--control", choices=("rate", "stress"), default=None,
-                   help="imposed quantity of the flow curve (default: stress if it has no rate column)")
+                   help="imposed quantity of the flow curve (default: stress if it has no rate column, "
+                        "else rate). Under stress the fit "
+                        "compares the model's rate at each imposed stress with the measured rate")
     d.add_argument("--reversal", metavar="CSV", help="after a reversal: rate, strain, viscosity (or stress)")
     d.add_argument("--normal-stress", metavar="CSV", help="rate with N1 and/or N2")
     d.add_argument("--torque", metavar="CSV", help="wide-gap Couette: Omega [rad/s], torque [N m] on the inner cylinder")
@@ -22,9 +29,11 @@ def addParser(sub, modelArgs):
     d.add_argument("--R2", type=float, help="outer radius [m] (with --torque)")
     d.add_argument("--height", type=float, help="immersed height [m] (with --torque; 1 for torque per unit length)")
     d.add_argument("--columns", nargs="+", metavar="NAME=HEADER", default=[],
-                   help=f"column names to use (NAME: {', '.join(rheodata.ALIASES)})")
+                   help=f"the header of a column, where its name is none of the aliases "
+                        f"(NAME: {', '.join(rheodata.ALIASES)})")
     d.add_argument("--units", nargs="+", metavar="NAME=FACTOR", default=[],
-                   help="factor that turns a column into SI, e.g. viscosity=1e-3 for mPa s, torque=1e-3 for mN m")
+                   help="factor that turns a column into SI, e.g. viscosity=1e-3 for mPa s, torque=1e-3 for "
+                        "mN m; replaces the unit the file gives")
     g = f.add_argument_group("fit")
     g.add_argument("--fit", required=True, metavar="P1,P2,...",
                    help=f"parameters to fit, from {', '.join(_fit.FITTABLE)}")
