@@ -250,7 +250,8 @@ def test_cli_fit_writes_json_and_openfoam_block(tmp_path):
         assert out["std"][k] == pytest.approx(api.std[k], rel=1e-3)
     block = dict(ln.split(None, 1) for ln in cf.read_text().splitlines()
                  if ln.startswith("    ") and not ln.strip().startswith("//"))
-    val = {k: float(v.split(";")[0]) for k, v in block.items()}
+    assert block["jamming"].startswith("stop;") and block["regularisation"].startswith("none;")
+    val = {k: float(v.split(";")[0]) for k, v in block.items() if k not in ("jamming", "regularisation")}
     assert val["PiStar"] == pytest.approx(out["parameters"]["PiStar"] / 1200, rel=1e-9)
     assert val["xiJ1"] == pytest.approx(out["parameters"]["xiJ1"], rel=1e-9)
     assert val["alpha"] == 100 and val["phi"] == 0.56

@@ -5,13 +5,21 @@ fit`, pasted into a case, reproduces what the fit predicts.
   solution; the wedge (cases/wideGapCouette) with the fitted block gives the
   fitted torque within its own time error;
 * plane Couette (cases/couette): the worked example of the README, from the
-  CSV in docs/fit_example/ to the steady wall stress.
+  CSV in docs/fit_example/ to the steady wall stress;
+* `--case`: the cases the fit writes (plane Couette with the regularised model
+  and jamming limit; wide gap at the data's radii), run by their own Allrun.
 """
+import json
 import math
+import re
+from pathlib import Path
 
 import numpy as np
+import pytest
 
-from shearthickening import fit, fitreport, rheodata, spatial, foamcase, casecheck
+from shearthickening import fit, fitcase, fitreport, rheodata, spatial, foamcase, casecheck
+from shearthickening.cli import main
+from shearthickening.params import fromCoeffsDict
 from shearthickening import fitexample as ex
 from shearthickening.cases import runCase
 import shearthickening as st
@@ -73,3 +81,64 @@ def test_worked_example_csv_to_couette(tmp_path):
     data = rheodata.readFlowCurve(ex.CSV, {"rate": "Shear Rate [1/s]", "viscosity": "Viscosity [Pa.s]"})
     near = np.interp(np.log(ex.RATE), np.log(data.rate), np.log(data.viscosity))
     assert abs(np.log(tau["top"] / ex.RATE) - near) < 3 * 0.02
+
+
+def _runShipped(case):
+    r = foamcase.run("./Allrun > log.Allrun 2>&1", case, check=False)
+    assert r.returncode == 0, (Path(case) / "log.Allrun").read_text()[-3000:]
+
+
+def test_fit_case_with_regularisation_and_jamming_limit_runs_the_fitted_stress(tmp_path):
+    # issue 24 item 3: fit with the regularised model (gammaXi, ell) and jamming
+    # limit (chiMax) from a file as an instrument writes it (';', decimal comma,
+    # mPa·s); --case writes plane Couette with every entry of the fitted model
+    # (toCoeffsDict) and nu; the shipped Allrun runs it at a thickened rate
+    # (gammaDot_r 0.06). Plane Couette's steady state is uniform on the mesh, so the
+    # wall stress is the fitted model's to the start-up's decay (measured 3.4e-9).
+    true = dict(phi=0.56, alpha=100.0, chi0=3.0, beta=40.0, xiJ1=0.9, xiJ2=0.77, PiStar=50.0)
+    p = st.Parameters(etaS=1e-3, gammaXi=0.005, ell=1e-5, chiMax=1e4, **true)
+    rates = np.logspace(-1, 4.5, 30)
+    eta = 1e-3 * (1 + fit.steadyShear(p, rates * 1e-3 / 50.0)[0]["eta_r"][:, 0])
+    eta *= np.exp(0.01 * np.random.default_rng(31).standard_normal(rates.size))
+    csv = tmp_path / "fc.csv"
+    csv.write_text("Shear Rate [1/s];Viscosity [mPa·s]\n" + "".join(
+        f"{g:.6g};{1e3 * e:.6g}\n".replace(".", ",") for g, e in zip(rates, eta)))
+    case, cf = tmp_path / "case", tmp_path / "coeffs"
+    rc = main(["fit", "--flow-curve", str(csv), "--etaS", "1e-3", "--alpha", "100", "--chi0", "3", "--beta", "40",
+               "--gammaXi", "0.005", "--ell", "1e-5", "--chiMax", "1e4", "--fit", "PiStar,xiJ1,xiJ2", "--starts", "2",
+               "--density", "1000", "--coeffs", str(cf), "--case", str(case), "--case-at", "3000", "--gap", "1e-4"])
+    assert rc == 0
+    block = dict(re.findall(r"^\s+(\w+)\s+([^;]+);", cf.read_text(), flags=re.M))
+    kin = fromCoeffsDict(block, etaS=1e-6)
+    assert (block["jamming"], block["regularisation"]) == ("limit", "xiRelaxation")
+    assert (kin.chiMax, kin.gammaXi, kin.ell) == (1e4, 0.005, 1e-5)
+    info = json.loads((case / "case.json").read_text())
+    _runShipped(case)
+    ws = foamcase.wallShearStress(case)
+    for wall, (t, v) in ws.items():
+        tau = 1000.0 * abs(v[-1][0])
+        assert abs(tau / info["wall_shear_stress_Pa"] - 1) < 1e-6, (wall, tau, info)
+
+
+def test_fit_case_wide_gap_runs_as_shipped(tmp_path):
+    # torque in mN·m against speed in rpm (units from the headers), a glycerol-like
+    # solvent (1 Pa s, 1260 kg/m^3); --case writes the wedge at the data's radii with
+    # the fitted steady state as initial fields; at the data's first point (Reynolds
+    # number 1e-4) the shipped run's torque is the fitted model's to the mesh error of
+    # 20 cells (measured -1.0e-3 on the same model in reduced units)
+    true = dict(phi=0.56, alpha=100.0, chi0=3.0, beta=50.0, xiJ1=0.9, xiJ2=0.785, PiStar=50.0)
+    p = st.Parameters(etaS=1.0, **true)
+    Om = np.logspace(-3, 1, 20)
+    T = spatial.wideGapTorque(p, Om, 0.01, 0.02, 0.03) * np.exp(0.01 * np.random.default_rng(32).standard_normal(20))
+    csv = tmp_path / "T.txt"
+    csv.write_text("Speed [rpm]\tTorque [mN·m]\n" + "".join(
+        f"{w * 30 / math.pi:.7g}\t{1e3 * t:.7g}\n" for w, t in zip(Om, T)))
+    case = tmp_path / "case"
+    rc = main(["fit", "--torque", str(csv), "--R1", "0.01", "--R2", "0.02", "--height", "0.03", "--etaS", "1",
+               "--alpha", "100", "--chi0", "3", "--beta", "50", "--fit", "PiStar,xiJ1,xiJ2", "--starts", "2",
+               "--density", "1260", "--case", str(case)])
+    assert rc == 0
+    info = json.loads((case / "case.json").read_text())
+    assert info["Omega_rad_s"] == pytest.approx(Om[0], rel=1e-6) and not info["warnings"]
+    _runShipped(case)
+    assert abs(fitcase.torqueOf(case) / info["torque_Nm"] - 1) < 3e-3

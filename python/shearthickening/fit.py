@@ -133,7 +133,7 @@ class Problem:
         self.data, self.etaS, self.free = data, float(etaS), free
         p0 = Parameters(etaS=etaS, **start)   # checks the starting values
         self.start = {k: getattr(p0, k) for k in ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2")}
-        self.options = {k: getattr(p0, k) for k in ("chiMax", "gammaXi") if getattr(p0, k, None) is not None}
+        self.options = {k: getattr(p0, k) for k in ("chiMax", "gammaXi", "ell") if getattr(p0, k, None) is not None}
         if byPhi or (p0.phiJ1 is not None and not byXi):   # xiJ re-derived from phiJ (and beta)
             self.start.update(phiJ1=p0.phiJ1, phiJ2=p0.phiJ2)
             self.start.pop("xiJ1"), self.start.pop("xiJ2")

@@ -1,6 +1,7 @@
 """`shearthickening fit`: the command line of fit.fit (arguments, reading, writing)."""
 import math
 import sys
+from pathlib import Path
 
 from . import fit as _fit, fitchecks, fitreport, rheodata
 
@@ -55,6 +56,17 @@ def addParser(sub, modelArgs):
     o.add_argument("--density", type=float, default=None,
                    help="suspension density [kg/m^3]: OpenFOAM's nu = etaS/density, PiStar = PiStar[Pa]/density")
     o.add_argument("--png", default=None, help="data, fit and residuals")
+    o.add_argument("--case", metavar="DIR", default=None,
+                   help="write a ready OpenFOAM case (needs --density): wide-gap Couette at the torque data's "
+                        "radii (its mesh and initial fields made here: needs OpenFOAM's environment), else plane "
+                        "Couette; the fitted model's every entry, nu; run it with DIR/Allrun; DIR/case.json: "
+                        "what the fitted model predicts there")
+    o.add_argument("--case-at", type=float, default=None, metavar="RATE",
+                   help="shear rate [1/s] (Couette) or Omega [rad/s] (wide gap) of the case "
+                        "(default: the data's first point)")
+    o.add_argument("--gap", type=float, default=1e-3, help="gap of the plane Couette case [m] (default 1 mm)")
+    f.add_argument("--ell", type=float, default=None,
+                   help="regularised model (with --gammaXi): length of the gradient term of xi [m]")
     modelArgs(f)
     f.set_defaults(etaS=None, PiStar=None)   # etaS must be given; PiStar starts from the data
 
@@ -62,9 +74,14 @@ def addParser(sub, modelArgs):
 def run(a):
     if a.etaS is None:
         raise ValueError("--etaS: the solvent viscosity [Pa s] is required for dimensional data")
-    if a.coeffs and a.density is None:
-        raise ValueError("--coeffs needs --density [kg/m^3]: OpenFOAM works in kinematic units "
-                         "(nu = etaS/density, PiStar/density)")
+    for opt, v in (("--coeffs", a.coeffs), ("--case", a.case)):
+        if v and a.density is None:
+            raise ValueError(f"{opt} needs --density [kg/m^3]: OpenFOAM works in kinematic units "
+                             "(nu = etaS/density, PiStar/density)")
+    if a.case and Path(a.case).exists() and any(Path(a.case).iterdir()):
+        raise ValueError(f"--case {a.case}: exists and is not empty; give a new directory")
+    if not (math.isfinite(a.gap) and 0 < a.gap <= fitchecks.MAX_RADIUS):
+        raise ValueError(f"--gap {a.gap}: must be > 0 and at most {fitchecks.MAX_RADIUS:g} m (metres)")
     if a.density is not None and not (math.isfinite(a.density) and a.density > 0):
         raise ValueError(f"--density {a.density}: must be > 0")
     if a.starts < 1:
@@ -91,7 +108,7 @@ def run(a):
         data.torque = rheodata.readTorque(a.torque, cols, scale=scale)
         sources.append(a.torque)
     start = {k: getattr(a, k) for k in ("phi", "alpha", "chi0", "beta", "xiJ1", "xiJ2", "phiJ1", "phiJ2", "chiMax",
-                                      "gammaXi")}
+                                      "gammaXi", "ell")}
     start = {k: v for k, v in start.items() if v is not None}
     start["PiStar"] = a.PiStar if a.PiStar is not None else _fit.stressScale(data)
     free = [w.strip() for w in a.fit.split(",") if w.strip()]
@@ -120,6 +137,13 @@ def run(a):
     if a.coeffs:
         with open(a.coeffs, "w") as fh:
             fh.write(fitreport.coeffsBlock(res, a.etaS, a.density))
+    if a.case:
+        from . import fitcase
+        case, info = fitcase.write(res, data, a.density, a.case, at=a.case_at, gap=a.gap)
+        for w in info.get("warnings", []):
+            print(f"shearthickening fit: warning: {w}", file=sys.stderr)
+        print(f"OpenFOAM case {case}: {case}/Allrun runs it; the fitted model predicts "
+              + ", ".join(f"{k} {v:.6g}" for k, v in info.items() if k in ("wall_shear_stress_Pa", "torque_Nm")))
     return 0
 
 

@@ -5,6 +5,7 @@ import math
 import numpy as np
 
 from . import fitchecks
+from .params import Parameters, toCoeffsDict
 
 ORDER = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
 
@@ -74,20 +75,27 @@ def writeJson(res, path, etaS, density=None, sources=None, warnings=None, tolera
             f.write(text + "\n")
 
 
+def kinematic(p, density):
+    """The Parameters OpenFOAM runs: etaS -> nu = etaS/density, PiStar -> PiStar/density."""
+    kw = {k: getattr(p, k) for k in ("phi", "alpha", "chi0", "beta", "chiMax", "gammaXi", "ell")}
+    jam = dict(phiJ1=p.phiJ1, phiJ2=p.phiJ2) if p.phiJ1 is not None else dict(xiJ1=p.xiJ1, xiJ2=p.xiJ2)
+    return Parameters(etaS=p.etaS / density, PiStar=p.PiStar / density, **kw, **jam)
+
+
 def coeffsBlock(res, etaS, density):
-    """shearThickeningCoeffs for constant/turbulenceProperties, in OpenFOAM's kinematic units."""
-    v = res.values
-    jam = ([("phiJ1", v["phiJ1"]), ("phiJ2", v["phiJ2"])] if "phiJ1" in v
-           else [("xiJ1", v["xiJ1"]), ("xiJ2", v["xiJ2"])])
-    body = [("phi", v["phi"]), ("alpha", v["alpha"]), ("chi0", v["chi0"]), ("beta", v["beta"])] + jam
+    """shearThickeningCoeffs for constant/turbulenceProperties, in OpenFOAM's kinematic units:
+    every entry of the fitted model (params.toCoeffsDict: the jamming points as fitted,
+    jamming stop/limit and chiMax, regularisation and gammaXi, ell)."""
+    d = toCoeffsDict(kinematic(res.params, density))
     lines = [f"// shearthickening fit: etaS {_num(etaS)} Pa s, density {_num(density)} kg/m^3, "
              f"fitted {' '.join(res.free)}",
              f"// constant/transportProperties:  nu {_num(etaS / density)};   // etaS/density [m^2/s]",
              "shearThickeningCoeffs",
              "{"]
-    lines += [f"    {n:<8}{_num(x)};" for n, x in body]
-    lines.append(f"    {'PiStar':<8}{_num(v['PiStar'] / density)};   // kinematic [m^2/s^2]: "
-                 f"{_num(v['PiStar'])} Pa / density")
+    for k, v in d.items():
+        text = _num(v) if isinstance(v, float) else str(v)
+        note = f"   // kinematic [m^2/s^2]: {_num(res.values['PiStar'])} Pa / density" if k == "PiStar" else ""
+        lines.append(f"    {k:<15}{text};{note}")
     lines += ["}", ""]
     return "\n".join(lines)
 
