@@ -12,7 +12,9 @@ Residuals (median CPU time of one evaluation, variants interleaved):
   profile inversion wideGapSteady (bisection per Omega; its time for one Omega x 25).
 Fits (median over repeats; synthetic data with 1 % noise, the tests' truth):
 flow curve (PiStar, xiJ1, xiJ2; 8 starts), flow curve + N1 + reversals (six
-parameters; 4 starts), wide-gap torque (PiStar, xiJ1, xiJ2; 8 starts).
+parameters; 4 starts), wide-gap torque (PiStar, xiJ1, xiJ2; 8 starts), the
+stress-controlled DST flow curve of shearthickening.fitsynthetic (PiStar, xiJ1,
+xiJ2; 8 starts; the model's rate at each imposed stress, fit.rateAtStress).
 Writes output/bench_fit.csv.
 """
 import csv
@@ -24,6 +26,7 @@ import numpy as np
 
 import shearthickening as st
 from shearthickening import fit, protocols, rheodata, spatial
+from shearthickening import fitsynthetic as fs
 
 OUT = Path(__file__).resolve().parents[1] / "output"
 ETAS = 1e-3
@@ -88,14 +91,16 @@ def main(repeat=5):
              ["alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2"], 4),
         "fit: wide-gap torque, 3 parameters, 8 starts":
             (fit.Data(torque=torque, R1=0.01, R2=0.02, height=0.03), ["PiStar", "xiJ1", "xiJ2"], 8),
+        "fit: stress-controlled DST flow curve, 3 parameters, 8 starts":
+            (fit.Data(flow=fs.dstFlowCurve(0.01, rng)), list(fs.DST_FREE), 8, fs.DST_ETAS, fs.DST_START),
     }
     nEval = {}
 
-    def run(d, free, n, key):
-        r = fit.fit(d, ETAS, free, dict(TRUE, PiStar=10.0, **{k: PAPER[k] for k in free if k in PAPER}),
-                    nStarts=n)
+    def run(d, free, n, key, etaS=ETAS, start=None):
+        start = start or dict(TRUE, PiStar=10.0, **{k: PAPER[k] for k in free if k in PAPER})
+        r = fit.fit(d, etaS, free, start, nStarts=n)
         nEval[key] = r.nEval
-    res = timeInterleaved({k: (lambda k=k, v=v: run(*v, k)) for k, v in fits.items()}, repeat)
+    res = timeInterleaved({k: (lambda k=k, v=v: run(*v[:3], k, *v[3:])) for k, v in fits.items()}, repeat)
     rows += [{"what": k, "seconds": v, "evaluations": nEval[k]} for k, v in res.items()]
     with open(OUT / "bench_fit.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=["what", "seconds", "evaluations"])

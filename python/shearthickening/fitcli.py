@@ -7,11 +7,15 @@ from . import fit as _fit, fitchecks, fitreport, rheodata
 
 
 def addParser(sub, modelArgs):
-    f = sub.add_parser("fit", help="fit parameters to rheometer data (CSV, SI units)",
+    f = sub.add_parser("fit", help="fit parameters to rheometer data (instrument exports)",
                        description="Fit any subset of the parameters to a steady flow curve, reversal "
                                    "transients, normal-stress differences and/or a wide-gap torque "
                                    "curve; the other parameters stay at their given values "
-                                   "(also the first start of the fit).")
+                                   "(also the first start of the fit). Guide: docs/fitting.md.",
+                       epilog="exit status: 0 a trusted fit (outputs written); 2 bad input (one line naming "
+                              "it); 3 the fit is not trusted (poor fit, likely unit mistake, undetermined "
+                              "parameters: warnings on stderr, --json and --png written, no --coeffs or "
+                              "--case)")
     d = f.add_argument_group(
         "data", "text files as rheometers export them: a header row (after any free-text preamble), "
                 "separated by tab, ';' or ',' (decimal comma with tab or ';'), UTF-8/UTF-16/Windows-1252; "
@@ -139,7 +143,11 @@ def run(a):
             fh.write(fitreport.coeffsBlock(res, a.etaS, a.density))
     if a.case:
         from . import fitcase
-        case, info = fitcase.write(res, data, a.density, a.case, at=a.case_at, gap=a.gap)
+        try:
+            case, info = fitcase.write(res, data, a.density, a.case, at=a.case_at, gap=a.gap)
+        except RuntimeError as e:   # blockMesh or postProcess failed (no OpenFOAM environment?)
+            raise ValueError(f"--case {a.case}: {str(e).splitlines()[0]} (source etc/bashrc; "
+                             f"its log is in {a.case})") from None
         for w in info.get("warnings", []):
             print(f"shearthickening fit: warning: {w}", file=sys.stderr)
         print(f"OpenFOAM case {case}: {case}/Allrun runs it; the fitted model predicts "
