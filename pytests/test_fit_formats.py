@@ -13,7 +13,7 @@ import re
 import numpy as np
 import pytest
 
-from shearthickening import fit, rheodata
+from shearthickening import rheodata
 from shearthickening import fitsynthetic as fs
 from shearthickening.cli import main
 
@@ -136,3 +136,11 @@ def test_aliases_are_in_the_help(capsys):
     for name, aliases in rheodata.ALIASES.items():
         for a in aliases:
             assert a in text, a
+
+
+def test_aliases_are_in_the_guide():
+    # docs/fitting.md's table of names, so that it cannot drift from the code
+    from shearthickening.foamcase import ROOT
+    text = (ROOT / "docs" / "fitting.md").read_text()
+    for name, aliases in rheodata.ALIASES.items():
+        assert f"| {name} | {', '.join(aliases)} |" in text, name

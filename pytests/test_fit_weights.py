@@ -8,7 +8,7 @@ case, is scripts/fit_covariance.py (figures in docs/fitting.md); here a few.
 import numpy as np
 import pytest
 
-from shearthickening import fit, fitchecks
+from shearthickening import fit
 from shearthickening import fitsynthetic as fs
 
 MIXED = {"flow": 0.01, "normal": 0.02, "reversal": 0.05}
