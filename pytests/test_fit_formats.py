@@ -140,7 +140,7 @@ def test_aliases_are_in_the_help(capsys):
 
 def test_aliases_are_in_the_guide():
     # docs/fitting.md's table of names, so that it cannot drift from the code
-    from shearthickening.foamcase import ROOT
-    text = (ROOT / "docs" / "fitting.md").read_text()
+    from pathlib import Path
+    text = (Path(__file__).resolve().parents[1] / "docs" / "fitting.md").read_text()
     for name, aliases in rheodata.ALIASES.items():
         assert f"| {name} | {', '.join(aliases)} |" in text, name

@@ -15,8 +15,10 @@ chiMax, regularisation with gammaXi and ell).
 * otherwise: cases/couette, plane Couette over a gap (default 1 mm, 20 cells),
   top wall at rate x gap, from rest, to strain 10.
 
-The rate (Omega) is the data's first point unless given. `Allrun` in the case
-runs it (with this project's etc/bashrc); case.json holds what the fitted model
+The rate (Omega) is the data's first point unless given. Writing the case
+needs the checkout's environment (`. etc/bashrc`: the tutorials, and blockMesh
+for the wide gap); `Allrun` in the case runs it, sourcing that checkout's
+etc/bashrc unless STS_DIR is set; case.json holds what the fitted model
 predicts there (wall shear stress [Pa], torque [N m]) and how to read it from
 the case's output.
 """
@@ -72,7 +74,8 @@ def _setModel(case, p, density):
 
 def _writeAllrun(case, what, expect, end, report):
     f = Path(case) / "Allrun"
-    f.write_text(ALLRUN.format(what=what, expect=expect, root=foamcase.ROOT, end=end, report=report))
+    root = foamcase.tutorials().parent   # the checkout whose etc/bashrc is sourced now
+    f.write_text(ALLRUN.format(what=what, expect=expect, root=root, end=end, report=report))
     f.chmod(0o755)
     (Path(case) / "Allclean").unlink(missing_ok=True)   # the tutorial's would remove the shipped mesh
 
@@ -117,7 +120,7 @@ def wideGap(p, density, dest, Omega, R1, R2, height, nCells=20, stepsPerUnit=200
     scale = p.PiStar / p.etaS            # reduced rate -> 1/s
     sol = spatial.wideGapSteady(_reduced(p), Omega / scale, R1, R2)
     t1 = 5.0 / (sol["gdot"][-1] * scale)   # strain 5 at the outer wall [s]
-    case = foamcase.copyCase(foamcase.CASES / "wideGapCouette", dest)
+    case = foamcase.copyCase(foamcase.tutorials() / "wideGapCouette", dest)
     s = cases.settings("wideGapCouette", *(f"{k}={float(v)!r}" for k, v in (
         ("Omega", Omega), ("R1", R1), ("R2", R2), ("t1", t1 * Omega), ("stepsPerUnit", stepsPerUnit),
         ("nu", p.etaS / density))), f"n={int(nCells)}")

@@ -69,8 +69,6 @@ def addParser(sub, modelArgs):
                    help="shear rate [1/s] (Couette) or Omega [rad/s] (wide gap) of the case "
                         "(default: the data's first point)")
     o.add_argument("--gap", type=float, default=1e-3, help="gap of the plane Couette case [m] (default 1 mm)")
-    f.add_argument("--ell", type=float, default=None,
-                   help="regularised model (with --gammaXi): length of the gradient term of xi [m]")
     modelArgs(f)
     f.set_defaults(etaS=None, PiStar=None)   # etaS must be given; PiStar starts from the data
 
@@ -84,6 +82,12 @@ def run(a):
                              "(nu = etaS/density, PiStar/density)")
     if a.case and Path(a.case).exists() and any(Path(a.case).iterdir()):
         raise ValueError(f"--case {a.case}: exists and is not empty; give a new directory")
+    if a.case:
+        from .foamcase import tutorials
+        try:
+            tutorials()
+        except RuntimeError as e:   # the case is made from the checkout's tutorials
+            raise ValueError(f"--case {a.case}: {e}") from None
     if not (math.isfinite(a.gap) and 0 < a.gap <= fitchecks.MAX_RADIUS):
         raise ValueError(f"--gap {a.gap}: must be > 0 and at most {fitchecks.MAX_RADIUS:g} m (metres)")
     if a.density is not None and not (math.isfinite(a.density) and a.density > 0):
@@ -146,8 +150,7 @@ def run(a):
         try:
             case, info = fitcase.write(res, data, a.density, a.case, at=a.case_at, gap=a.gap)
         except RuntimeError as e:   # blockMesh or postProcess failed (no OpenFOAM environment?)
-            raise ValueError(f"--case {a.case}: {str(e).splitlines()[0]} (source etc/bashrc; "
-                             f"its log is in {a.case})") from None
+            raise ValueError(f"--case {a.case}: {str(e).splitlines()[0]} (its logs are in {a.case})") from None
         for w in info.get("warnings", []):
             print(f"shearthickening fit: warning: {w}", file=sys.stderr)
         print(f"OpenFOAM case {case}: {case}/Allrun runs it; the fitted model predicts "
