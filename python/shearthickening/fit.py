@@ -5,10 +5,16 @@ with etaS (solvent viscosity, given, Pa s) and PiStar (onset stress of
 friction, fitted or fixed, Pa), so a measured rate gammaDot is the reduced
 rate gammaDot etaS / PiStar and a total viscosity is etaS (1 + eta_r).
 
-Residuals (all dimensionless, one common variance):
-* steady flow curve, reversal transients, wide-gap torque: the log of model
-  over measured (a relative error); at a rate with several steady roots (an
-  S-shaped curve) the root nearest the measured viscosity;
+Residuals (all dimensionless; one common variance, or with noise levels per data
+set, Data.noise, each divided by its level: weights, the variance still fitted):
+* steady flow curve under controlled rate, reversal transients, wide-gap
+  torque: the log of model over measured (a relative error); at a rate with
+  several steady roots (an S-shaped curve) the root nearest the measured
+  viscosity in log;
+* steady flow curve under controlled stress: the log of the model's rate at the
+  imposed stress over the measured rate (the residual in the measured variable,
+  so the S's steep part is asked at the right place); of several rates at one
+  stress the nearest in log rate (rateAtStress);
 * normal-stress differences: (model - measured) over the model's shear stress
   at that rate (an error in N/sigma_xy, finite where N changes sign), on the
   lowest root.
@@ -23,6 +29,9 @@ inside those bounds is a valid Parameters (params.py's ranges), alpha = 0
 excepted. Covariance: s^2 (J^T J)^-1 in the fit variables, with J the
 residuals' Jacobian at the optimum (central differences) and s^2 = RSS/(m - n);
 mapped to the parameters by the delta method, C = D C_x D^T, D = d(param)/dx.
+Undetermined: a direction of J below 1e-8 of the largest singular value, or a
+fit variable whose deviation is a factor e (log variables) or a quarter of its
+range (bounded ones) or more; at bound: within 1e-6 of a bound of its range.
 """
 from dataclasses import dataclass, field
 import math
@@ -34,7 +43,12 @@ from .params import Parameters, ParameterError
 from .pressure import JammingError
 from . import protocols
 
+KINDS = ("flow", "reversal", "normal", "torque")   # data sets, as Data names them (and --noise)
 FITTABLE = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
+# Evaluation limit of each start, per (free parameters + 1); a start that reaches it is
+# either far away or wandering on a jammed plateau; only the best one is continued
+# (to 200 per parameter). Converging starts take 8 to 35 (3 parameters, the tests' data).
+SCREEN = 20
 JAMMED = 10.0   # residual where the trial model is jammed (a factor e^10 in viscosity)
 
 
@@ -52,6 +66,7 @@ class Data:
     R1: float = None             # wide gap: inner and outer radius [m], height [m]
     R2: float = None
     height: float = None
+    noise: dict = field(default_factory=dict)   # KINDS -> noise level (residual units); weights 1/level
 
 
 # ------------------------------------------------------------ fit variables
@@ -108,15 +123,23 @@ class Problem:
             raise FitError("a torque curve needs the geometry: R1, R2 and height")
         if data.torque is not None and not 0 < data.R1 < data.R2:
             raise FitError(f"R1 = {data.R1}, R2 = {data.R2}: need 0 < R1 < R2")
+        for k, v in data.noise.items():
+            if k not in KINDS:
+                raise FitError(f"noise level for {k!r}: data sets are {', '.join(KINDS)}")
+            if getattr(data, k) is None:
+                raise FitError(f"noise level for {k}: there are no {k} data")
+            if not (math.isfinite(v) and v > 0):
+                raise FitError(f"noise level {k}={v}: must be a number > 0")
         self.data, self.etaS, self.free = data, float(etaS), free
         p0 = Parameters(etaS=etaS, **start)   # checks the starting values
         self.start = {k: getattr(p0, k) for k in ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2")}
-        self.options = {k: getattr(p0, k) for k in ("chiMax", "gammaXi") if getattr(p0, k, None) is not None}
+        self.options = {k: getattr(p0, k) for k in ("chiMax", "gammaXi", "ell") if getattr(p0, k, None) is not None}
         if byPhi or (p0.phiJ1 is not None and not byXi):   # xiJ re-derived from phiJ (and beta)
             self.start.update(phiJ1=p0.phiJ1, phiJ2=p0.phiJ2)
             self.start.pop("xiJ1"), self.start.pop("xiJ2")
         self.enc = _encoders(free, self.start)
         self.nEval = 0
+        self.kinds = {}   # part name -> data set (KINDS), filled by parts()
 
     # -- variables
     def values(self, x):
@@ -148,17 +171,26 @@ class Problem:
 
         def put(name, rm, x, measured):
             out[name] = (rm[0], x, measured, rm[1])
-        if d.flow is not None:
+            self.kinds[name] = kind
+        kind = "flow"
+        if d.flow is not None and d.flow.control == "stress":
+            stress = d.flow.rate * d.flow.viscosity
+            put("flow curve (imposed stress)", _stressControlResiduals(p, d.flow.rate, d.flow.viscosity),
+                stress, d.flow.rate)
+        elif d.flow is not None:
             put("flow curve", _flowResiduals(p, d.flow.rate, d.flow.viscosity), d.flow.rate, d.flow.viscosity)
+        kind = "reversal"
         if d.reversal is not None:
             res = _reversalResiduals(p, d.reversal)
             for rate, strain, eta, rm in zip(d.reversal.rate, d.reversal.strain, d.reversal.viscosity, res):
                 put(f"reversal {rate:g}/s", rm, strain, eta)
+        kind = "normal"
         if d.normal is not None:
             for key in ("N1", "N2"):
                 N = getattr(d.normal, key)
                 if N is not None:
                     put(key, _normalResiduals(p, d.normal.rate, N, key), d.normal.rate, N)
+        kind = "torque"
         if d.torque is not None:
             put("torque", _torqueResiduals(p, d), d.torque.Omega, d.torque.torque)
         return out
@@ -171,7 +203,7 @@ class Problem:
                 parts = None
         if parts is None:
             return np.full(self.size, JAMMED)
-        r = np.concatenate([v[0] for v in parts.values()])
+        r = np.concatenate([v[0] / self.data.noise.get(self.kinds[k], 1.0) for k, v in parts.items()])
         return np.where(np.isfinite(r), r, JAMMED)   # e.g. a viscosity <= 0 after a reversal
 
     @property
@@ -211,11 +243,66 @@ def steadyShear(p, gammaDot_r, keys=("eta_r",)):
     return out, np.ones(q.size, int)
 
 
+def rateAtStress(p, stress_r):
+    """Steady shear rates at imposed reduced stresses stress_r = sigma_xy/PiStar (solvent
+    included): ({"gammaDot_r": (N, K)} per root, ascending, NaN-padded; counts (N,)).
+
+    From the same Pi-parametrised table as steadyShear: sigma(u) and gammaDot(u)
+    are explicit in u = Pi/PiStar, so the rates at a stress are the roots u of
+    sigma(u) = stress (on an S-shaped curve the rate at one stress is still one
+    number for this model, sigma growing with u; the roots are searched in general).
+    Where sigma is monotonic in u: a cubic spline of log rate over log stress;
+    below the table (f = 0) and above it (f = 1 - 1e-9) the viscosity is constant.
+    A stress above the largest the model reaches before it jams has no root."""
+    from scipy.interpolate import CubicSpline
+    c = protocols.steadyShearCurve(p, U_TABLE)
+    g, fin = c["gammaDot_r"], np.isfinite(c["eta_r"]) & (c["gammaDot_r"] > 0)
+    t = np.log(np.asarray(stress_r, float))
+    if not fin.any():
+        return {"gammaDot_r": np.full((t.size, 1), np.nan)}, np.zeros(t.size, int)
+    lu = np.log(U_TABLE[fin])
+    lg = np.log(g[fin])
+    ls = lg + np.log1p(c["eta_r"][fin])
+    jammed = not fin[-1]
+    if np.all(np.diff(ls) > 0) and np.all(fin[:np.count_nonzero(fin)]):
+        q = CubicSpline(ls, lg)(np.clip(t, ls[0], ls[-1]))
+        q = np.where(t < ls[0], t - (ls[0] - lg[0]), q)
+        q = np.where(t > ls[-1], t - (ls[-1] - lg[-1]), q)
+        counts = np.where(jammed & (t > ls[-1]), 0, 1)
+        return {"gammaDot_r": np.where(counts > 0, np.exp(q), np.nan)[:, None]}, counts
+    sS, sG = CubicSpline(lu, ls), CubicSpline(lu, lg)
+    roots = []
+    for ti in t:
+        u = sS.solve(ti, extrapolate=False)
+        u = u[np.isfinite(u)]
+        r = list(np.exp(sG(u)))
+        if ti < ls[0]:
+            r.insert(0, math.exp(ti - (ls[0] - lg[0])))
+        if ti > ls[-1] and not jammed:
+            r.append(math.exp(ti - (ls[-1] - lg[-1])))
+        roots.append(r)
+    K = max(1, max(len(r) for r in roots))
+    out = np.full((t.size, K), np.nan)
+    for i, r in enumerate(roots):
+        out[i, :len(r)] = r
+    return {"gammaDot_r": out}, np.array([len(r) for r in roots])
+
+
 def _nearestRoot(logModel, logData):
     """Per rate, the root whose log viscosity is nearest the data; NaN where none."""
     d = np.where(np.isnan(logModel), np.inf, np.abs(logModel - logData[:, None]))
     k = np.argmin(d, axis=1)
     return np.take_along_axis(logModel, k[:, None], axis=1)[:, 0], k
+
+
+def _stressControlResiduals(p, rate, eta):
+    """Imposed stress, measured rate: log(model rate / measured rate) at the imposed
+    stress; of several rates at that stress the nearest in log rate."""
+    obs, counts = rateAtStress(p, rate * eta / p.PiStar)
+    logModel = np.log(obs["gammaDot_r"] * p.PiStar / p.etaS)
+    m, _ = _nearestRoot(logModel, np.log(rate))
+    r = np.where(counts > 0, m - np.log(rate), JAMMED)
+    return r, np.exp(m)
 
 
 def _flowResiduals(p, rate, eta):
@@ -275,6 +362,8 @@ class Result:
     starts: list                 # per start: start values, final cost, status
     parts: dict                  # per data set: residuals, x, measured, model
     undetermined: list = field(default_factory=list)   # parameters the data do not fix
+    atBound: list = field(default_factory=list)        # parameters at the edge of their range
+    noise: dict = field(default_factory=dict)          # part name -> stated noise level or None
     nEval: int = 0
     seconds: float = 0.0
 
@@ -370,14 +459,19 @@ def fit(data, etaS, free, start=None, nStarts=8, seed=0):
             starts.append({"start": None, "cost": None, "status": "no start without jamming found"})
             continue
         sol = least_squares(problem.residuals, x0, bounds=(lo, hi), method="trf", x_scale="jac",
-                            xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=200 * (n + 1))
+                            xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=SCREEN * (n + 1))
         starts.append({"start": {k_: float(v) for k_, v in problem.values(x0).items()},
                        "cost": float(2 * sol.cost), "status": sol.message, "nfev": int(sol.nfev)})
         if best is None or sol.cost < best.cost:
-            best = sol
+            best, bestStart = sol, starts[-1]
     if best is None:
         raise FitError("every start is shear jammed at the data: give starting values (--xiJ1, ...) "
                        "that reproduce the data's low-rate viscosity")
+    if best.status == 0:   # the best start stopped at the screening limit: carry it on
+        best = least_squares(problem.residuals, best.x, bounds=(lo, hi), method="trf", x_scale="jac",
+                             xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=200 * (n + 1))
+        bestStart.update(cost=float(2 * best.cost), status="continued: " + best.message,
+                         nfev=bestStart["nfev"] + int(best.nfev))
     x = best.x
     r = problem.residuals(x)
     J = _jacobian(problem.residuals, x, r, lo, hi)
@@ -387,7 +481,14 @@ def fit(data, etaS, free, start=None, nStarts=8, seed=0):
     tiny = sv < 1e-8 * sv[0]
     inv = np.where(tiny, 0.0, 1.0 / np.where(tiny, 1.0, sv) ** 2)
     Cx = s2 * (Vt.T * inv) @ Vt
-    undetermined = sorted({problem.free[int(np.argmax(np.abs(Vt[i])))] for i in np.nonzero(tiny)[0]})
+    undetermined = {problem.free[int(np.argmax(np.abs(Vt[i])))] for i in np.nonzero(tiny)[0]}
+    # a fit variable whose deviation spans its natural scale is not fixed by the data
+    # either: a factor e for a log variable, a quarter of a bounded range
+    width = np.where(np.isfinite(hi - lo), 0.25 * (hi - lo), 1.0)
+    undetermined |= {k for i, k in enumerate(problem.free) if not math.sqrt(Cx[i, i]) < width[i]}
+    undetermined = [k for k in problem.free if k in undetermined]
+    edge = 1e-6 * np.where(np.isfinite(hi - lo), hi - lo, 1.0)
+    atBound = [k for i, k in enumerate(problem.free) if x[i] - lo[i] < edge[i] or hi[i] - x[i] < edge[i]]
     # delta method: D = d(param)/dx by differencing the decoder
     v0 = problem.values(x)
     D = np.empty((n, n))
@@ -404,4 +505,6 @@ def fit(data, etaS, free, start=None, nStarts=8, seed=0):
     return Result(params=problem.params(x), free=problem.free, values={k: float(v) for k, v in v0.items()},
                   std=std, corr=corr, stdFit={k: float(math.sqrt(Cx[i, i])) for i, k in enumerate(problem.free)},
                   cost=rss, s2=s2, dof=m - n, starts=starts, parts=problem.parts(x),
-                  undetermined=undetermined, nEval=problem.nEval, seconds=time.perf_counter() - t0)
+                  undetermined=undetermined, atBound=atBound,
+                  noise={k: data.noise.get(v) for k, v in problem.kinds.items()},
+                  nEval=problem.nEval, seconds=time.perf_counter() - t0)

@@ -4,6 +4,9 @@ import math
 
 import numpy as np
 
+from . import fitchecks
+from .params import Parameters, toCoeffsDict
+
 ORDER = ("phi", "alpha", "chi0", "beta", "PiStar", "xiJ1", "xiJ2", "phiJ1", "phiJ2")
 
 
@@ -11,7 +14,7 @@ def _num(x):
     return f"{x:.10g}"
 
 
-def summary(res):
+def summary(res, tolerance=fitchecks.TOLERANCE):
     lines = [f"{'parameter':<10} {'value':>14} {'std':>12} {'rel':>8}"]
     for n in ORDER:
         if n not in res.values:
@@ -26,8 +29,11 @@ def summary(res):
     lines.append(f"residual rms {math.sqrt(res.s2):.4g} (relative), {res.dof} degrees of freedom, "
                  f"{sum(1 for s in res.starts if s['cost'] is not None and s['cost'] <= res.cost * (1 + 1e-6))}"
                  f" of {len(res.starts)} starts reached the best cost, {res.seconds:.2f} s")
+    lines.append(fitchecks.goodness(res, tolerance)["text"])
     if res.undetermined:
         lines.append("not determined by these data (fix them): " + ", ".join(res.undetermined))
+    if res.atBound:
+        lines.append("at the edge of their range: " + ", ".join(res.atBound))
     strong = [(a, b, res.corr[i, j]) for i, a in enumerate(res.free) for j, b in enumerate(res.free)
               if j > i and abs(res.corr[i, j]) > 0.95]
     for a, b, c in strong:
@@ -35,7 +41,7 @@ def summary(res):
     return "\n".join(lines)
 
 
-def toDict(res, etaS, density=None, sources=None):
+def toDict(res, etaS, density=None, sources=None, warnings=None, tolerance=fitchecks.TOLERANCE):
     free = res.free
     out = {
         "parameters": {n: res.values[n] for n in ORDER if n in res.values},
@@ -48,7 +54,10 @@ def toDict(res, etaS, density=None, sources=None):
         "etaS_Pa_s": etaS,
         "PiStar_Pa": res.values["PiStar"],
         "rss": res.cost, "residual_rms": math.sqrt(res.s2), "dof": res.dof,
-        "undetermined": res.undetermined,
+        "undetermined": res.undetermined, "at_bound": res.atBound,
+        "noise": res.noise,
+        "goodness": fitchecks.goodness(res, tolerance),
+        "warnings": list(warnings or []),
         "starts": res.starts, "evaluations": res.nEval, "seconds": res.seconds,
         "data": sources or [],
     }
@@ -57,8 +66,8 @@ def toDict(res, etaS, density=None, sources=None):
     return out
 
 
-def writeJson(res, path, etaS, density=None, sources=None):
-    text = json.dumps(toDict(res, etaS, density, sources), indent=2, default=float)
+def writeJson(res, path, etaS, density=None, sources=None, warnings=None, tolerance=fitchecks.TOLERANCE):
+    text = json.dumps(toDict(res, etaS, density, sources, warnings, tolerance), indent=2, default=float)
     if path == "-":
         print(text)
     else:
@@ -66,20 +75,27 @@ def writeJson(res, path, etaS, density=None, sources=None):
             f.write(text + "\n")
 
 
+def kinematic(p, density):
+    """The Parameters OpenFOAM runs: etaS -> nu = etaS/density, PiStar -> PiStar/density."""
+    kw = {k: getattr(p, k) for k in ("phi", "alpha", "chi0", "beta", "chiMax", "gammaXi", "ell")}
+    jam = dict(phiJ1=p.phiJ1, phiJ2=p.phiJ2) if p.phiJ1 is not None else dict(xiJ1=p.xiJ1, xiJ2=p.xiJ2)
+    return Parameters(etaS=p.etaS / density, PiStar=p.PiStar / density, **kw, **jam)
+
+
 def coeffsBlock(res, etaS, density):
-    """shearThickeningCoeffs for constant/turbulenceProperties, in OpenFOAM's kinematic units."""
-    v = res.values
-    jam = ([("phiJ1", v["phiJ1"]), ("phiJ2", v["phiJ2"])] if "phiJ1" in v
-           else [("xiJ1", v["xiJ1"]), ("xiJ2", v["xiJ2"])])
-    body = [("phi", v["phi"]), ("alpha", v["alpha"]), ("chi0", v["chi0"]), ("beta", v["beta"])] + jam
+    """shearThickeningCoeffs for constant/turbulenceProperties, in OpenFOAM's kinematic units:
+    every entry of the fitted model (params.toCoeffsDict: the jamming points as fitted,
+    jamming stop/limit and chiMax, regularisation and gammaXi, ell)."""
+    d = toCoeffsDict(kinematic(res.params, density))
     lines = [f"// shearthickening fit: etaS {_num(etaS)} Pa s, density {_num(density)} kg/m^3, "
              f"fitted {' '.join(res.free)}",
              f"// constant/transportProperties:  nu {_num(etaS / density)};   // etaS/density [m^2/s]",
              "shearThickeningCoeffs",
              "{"]
-    lines += [f"    {n:<8}{_num(x)};" for n, x in body]
-    lines.append(f"    {'PiStar':<8}{_num(v['PiStar'] / density)};   // kinematic [m^2/s^2]: "
-                 f"{_num(v['PiStar'])} Pa / density")
+    for k, v in d.items():
+        text = _num(v) if isinstance(v, float) else str(v)
+        note = f"   // kinematic [m^2/s^2]: {_num(res.values['PiStar'])} Pa / density" if k == "PiStar" else ""
+        lines.append(f"    {k:<15}{text};{note}")
     lines += ["}", ""]
     return "\n".join(lines)
 
@@ -93,6 +109,7 @@ def plot(res, path):
     fig, axes = plt.subplots(2, len(names), figsize=(3.6 * len(names), 5.4), squeeze=False,
                              sharex="col", gridspec_kw={"height_ratios": [2, 1]})
     labels = {"flow curve": ("shear rate [1/s]", "viscosity [Pa s]", True),
+              "flow curve (imposed stress)": ("shear stress [Pa]", "shear rate [1/s]", True),
               "N1": ("shear rate [1/s]", "N1 [Pa]", False), "N2": ("shear rate [1/s]", "N2 [Pa]", False),
               "torque": ("Omega [rad/s]", "torque [N m]", True)}
     for j, n in enumerate(names):
@@ -102,7 +119,7 @@ def plot(res, path):
         ax.plot(x, meas, "o", ms=3, label="data")
         ax.plot(x, model, "-", lw=1.2, label="fit")
         ax.set(ylabel=yl, title=n, yscale="log" if logy else "linear",
-               xscale="log" if n in ("flow curve", "N1", "N2", "torque") else "linear")
+               xscale="log" if n in labels else "linear")
         ax.legend(fontsize=7)
         axes[1, j].axhline(0, color="k", lw=0.6)
         axes[1, j].plot(x, r, "o", ms=3)
