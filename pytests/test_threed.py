@@ -108,3 +108,30 @@ def test_bad_variant_is_named():
         T.Variant(split="smooth")
     with pytest.raises(ValueError, match="xi = 'L3'"):
         T.Variant(xi="L3")
+
+
+def test_narrow_ramp_loses_ellipticity_off_the_kink():
+    """The smooth g is not monotone (slope about -0.1 inside the ramp for lambda > 0), so with a
+    thickened chi a narrow ramp gives Q < 0 in a nearly simple shear (vorticity eigenvalue
+    0.03 gammaDot, rate 1): -0.17 at width 0.03, against +2.7 at the chosen 0.1 (the minimiser
+    and the differences are good to 1e-6, far below either margin)."""
+    p1 = st.Parameters(phi=0.56)
+    q = {}
+    for w in (0.03, 0.1):
+        v = T.CHOSEN.with_(width=w)
+        b = T.baseState(p1, v, 1.0, eps=0.03)
+        q[w] = T.minQ(T.tangentFD(b, p1, v, 0))[0]
+    assert q[0.03] < -0.1 and q[0.1] > 2
+
+
+def test_stokes_growth_is_unbounded_where_q_changes_sign():
+    """Published, rate 0.001, branch -: Q_min < 0 while other directions have Q > 0, so some
+    direction has Q = 0, where the quasi-static momentum row vanishes and the growth rate has no
+    bound; the refined search climbs towards it (1e16 found; bounded rates here are below 1e3).
+    Without the xiV term the rate is bounded and negative (-2.5)."""
+    b = T.baseState(P, T.PUBLISHED, 0.001)
+    C = T.termTangents(b, P, T.PUBLISHED, -1)
+    J = T.jacobians(b, P, T.PUBLISHED, -1, C=sum(C.values()))
+    assert T.maxGrowth3D(J, T.PUBLISHED, [0.0])[0][0] > 1e6
+    s = T.maxGrowth3D(dict(J, C=J["C"] - C["xi_vorticity"]), T.PUBLISHED, [0.0])[0][0]
+    assert -3 < s < -2

@@ -37,8 +37,9 @@ def mechanism():
             print(f"{phi:.2f} {r:6g} | {d['Q']:8.4g} {qp:8.4g} | {s['solvent']:4.2f} {s['lubrication']:5.1f} "
                   f"{s['contact']:6.1f} {s['xi_vorticity']:8.4g} {s['xi_rest']:7.3g} {fsum:8.4g} | "
                   f"{d['knockout']['xi_vorticity']:8.4g}")
-    print("\n## 1b. Largest Stokes growth rate s/gammaDot (k ell 0, branch -), whole model and with one term removed")
-    print("phi   rate   |      all  -xiV      -xiR      -f(all three)")
+    print("\n## 1b. Published, branch -: Q_min and largest Stokes growth rate s/gammaDot (k ell 0), whole model and"
+          " with one term removed (inf: unbounded, Q_min < 0)")
+    print("phi   rate   |  all: Q_min, s      | without xiV        | without xiR        | without f_xi")
     for phi in PHIS:
         p = st.Parameters(phi=phi)
         for r in RATES:
@@ -47,8 +48,8 @@ def mechanism():
             except T.Jammed:
                 print(f"{phi:.2f} {r:6g} | shear jammed")
                 continue
-            print(f"{phi:.2f} {r:6g} | {g['all']:8.4g} {g['xi_vorticity']:8.4g} {g['xi_rest']:8.4g} "
-                  f"{min(g.get(t, np.inf) for t in ('f_lubrication', 'f_contact', 'f_xi')):8.4g}")
+            print(f"{phi:.2f} {r:6g} | " + " | ".join(f"{g[t][0]:8.4g} {g[t][1]:8.3g}"
+                                                     for t in ("all", "xi_vorticity", "xi_rest", "f_xi")))
 
 
 def widthSweep():
@@ -103,6 +104,10 @@ def chosen():
             cells.append("jammed" if a is None else
                          f"{a['Q']:7.3g} {a['s'][0]:8.3g} {a['s'][2]:8.3g} {T.marginalKEll(KE, a['s']):5g}")
         print(f"phi {phi:.2f} | " + " | ".join(cells))
+    p = st.Parameters(phi=0.56)
+    for r in (0.1, 1.0):
+        J = T.jacobians(T.baseState(p, v, r), p, v, 0)
+        print(f"phi 0.56, rate {r:g}: every 3D mode decays beyond k ell = {T.marginalKEllExact(J, v):.3f} (bisection)")
     print("\n## 2c. Nearly simple shear: the vorticity eigenvalue eps*rate, eps in +-[0.003, 0.3] and 0, phi 0.56."
           "\nPer rate: smallest Q_min over eps; largest s/gammaDot at k ell 0 over eps; largest marginal k ell over eps"
           " (jammed eps skipped, counted)")

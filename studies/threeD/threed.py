@@ -29,7 +29,7 @@ non-elliptic, which with inertia is a growth rate -Q k^2/rho without bound in k.
 from dataclasses import dataclass, replace
 import numpy as np
 import scipy.linalg
-from scipy.optimize import minimize
+from scipy.optimize import minimize, brentq
 from shearthickening.local import closureContract, contactStiffness, jammingPoint, frictionFraction
 from shearthickening.microstructure import operator
 from shearthickening.pressure import solvePi, selectBranch
@@ -355,24 +355,32 @@ def growth3D(J, v, k, kEll):
     return np.array(out)
 
 
-def maxGrowth3D(J, v, kEll, nGrid=12):
-    """Largest growth rate over wavevector directions (hemisphere grid), per k ell, and the
-    direction of the worst one at each k ell."""
+def maxGrowth3D(J, v, kEll, nGrid=36):
+    """Largest growth rate over wavevector directions, per k ell, and the worst direction at each:
+    a hemisphere grid, then Nelder-Mead from the grid's best direction (a 7 x 12 grid missed the
+    maximum by 5 % at k ell 0 and by 1.2 in s/gammaDot near the marginal k ell; 19 x 36 agrees with
+    48 x 96 to 0.02 there, checked by marginalKEllExact's callers)."""
     kEll = np.atleast_1d(kEll)
     best = np.full(len(kEll), -np.inf)
-    kb = np.zeros((len(kEll), 3))
+    start = [None] * len(kEll)
     for t in np.linspace(0, np.pi / 2, nGrid // 2 + 1):
         for ph in np.linspace(0, np.pi, nGrid, endpoint=False):
-            k = _kOf(t, ph)
-            s = growth3D(J, v, k, kEll)
-            better = s > best
-            best[better], kb[better] = s[better], k
+            s = growth3D(J, v, _kOf(t, ph), kEll)
+            for i in np.nonzero(s > best)[0]:
+                best[i], start[i] = s[i], (t, ph)
+    kb = np.zeros((len(kEll), 3))
+    for i, ke in enumerate(kEll):
+        res = minimize(lambda x: -growth3D(J, v, _kOf(*x), [ke])[0], start[i], method="Nelder-Mead",
+                       options=dict(xatol=1e-4, fatol=1e-6))
+        if -res.fun > best[i]:
+            best[i], start[i] = -res.fun, tuple(res.x)
+        kb[i] = _kOf(*start[i])
     return best, kb
 
 
 def assess(p, v, rate, kEll, branches=None, eps=0.0):
     """Per branch (kink: -1 and +1; smooth: 0): Q_min at frozen state and the largest Stokes
-    growth rate per k ell; the worst over branches. None where the steady state is shear jammed."""
+    growth rate per k ell (inf where Q_min < 0, see knockoutGrowth); the worst over branches. None where the steady state is shear jammed."""
     branches = branches or ((-1, 1) if v.split == "kink" and eps == 0 else (0,))
     try:
         base = baseState(p, v, rate, eps)
@@ -384,7 +392,7 @@ def assess(p, v, rate, kEll, branches=None, eps=0.0):
         q = minQ(J["C"])[0]
         s = maxGrowth3D(J, v, kEll)[0]
         res["Q"] = min(res["Q"], q)
-        res["s"] = np.maximum(res["s"], s)
+        res["s"] = np.maximum(res["s"], s if q > 0 else np.inf)  # Q < 0: unbounded (knockoutGrowth)
         res[f"Q{b:+d}"] = q
     return res
 
@@ -399,6 +407,15 @@ def marginalKEll(kEll, s):
     return float(kEll[grow[-1] + 1])
 
 
+def marginalKEllExact(J, v, lo=0.3, hi=20.0, nGrid=36):
+    """The k ell at which the largest growth rate crosses 0 (bisection; the rate falls with k ell
+    past its long-wave maximum). None if every mode already decays at lo."""
+    g = lambda ke: maxGrowth3D(J, v, [ke], nGrid)[0][0]  # noqa: E731
+    if g(lo) < 0:
+        return None
+    return float(brentq(g, lo, hi, xtol=1e-3))
+
+
 def etaR(p, v, rate):
     """Steady reduced viscosity Sigma_xy/(etaS gammaDot) of the variant (particle part)."""
     b = baseState(p, v, rate)
@@ -407,15 +424,20 @@ def etaR(p, v, rate):
 
 
 def knockoutGrowth(p, v, rate, branch=-1, kEll=(0.0,)):
-    """Largest Stokes growth rate (over directions, at kEll[0]) of the whole model and with each
-    term of the instantaneous tangent removed (the state's Jacobians kept): which term drives it."""
+    """Per term of the instantaneous tangent: Q_min and the largest Stokes growth rate (at kEll[0])
+    with that term removed (the state's Jacobians kept); key "all": nothing removed. The growth
+    is inf where Q_min < 0: Q then changes sign between directions, and where it is 0 the
+    quasi-static momentum balance gives no bound on the rate."""
     base = baseState(p, v, rate)
     C = termTangents(base, p, v, branch)
     J = jacobians(base, p, v, branch, C=sum(C.values()))
-    out = dict(all=float(maxGrowth3D(J, v, kEll)[0][0]))
-    for t in TERMS:
-        if np.any(C[t]):
-            out[t] = float(maxGrowth3D(dict(J, C=J["C"] - C[t]), v, kEll)[0][0])
+    out = {}
+    for t in ("all",) + TERMS:
+        if t != "all" and not np.any(C[t]):
+            continue
+        Jt = J if t == "all" else dict(J, C=J["C"] - C[t])
+        q = minQ(Jt["C"])[0]
+        out[t] = (q, float(maxGrowth3D(Jt, v, kEll)[0][0]) if q > 0 else np.inf)
     return out
 
 
