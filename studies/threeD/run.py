@@ -112,7 +112,7 @@ def chosen():
           "\nPer rate: smallest Q_min over eps; largest s/gammaDot at k ell 0 over eps; largest marginal k ell over eps"
           " (jammed eps skipped, counted)")
     p = st.Parameters(phi=0.56)
-    rows = [(f"{v.name}, width {w:g}", v.with_(width=w)) for w in (0.03, 0.1, 0.15)]
+    rows = [(f"{v.name}, width {w:g}", v.with_(width=w)) for w in (0.03, 0.1, 0.12, 0.15)]
     rows.append(("lag xi (project's)", T.CANDIDATES["lag xi (project's)"]))
     for label, vw in rows:
         cells = []

@@ -24,7 +24,8 @@ alpha dE:Q(A), contact chi dEc:Q(A) at fixed chi, the dchi/dxi term (split into 
 that comes from the vorticity eigen-direction of dEc and the rest) and the df/dPi term (split by
 the source of dPi). Growth rates (growth3D) are those of Stokes flow: the two momentum rows are
 quasi-static, the state (A, xi, G) evolves; Q < 0 for some mode makes the momentum operator
-non-elliptic, which with inertia is a growth rate -Q k^2/rho without bound in k.
+non-elliptic, which with inertia is a growth rate -Q k^2/rho without bound in k; in Stokes flow
+the rate goes like 1/Q(k) and has no bound either where Q changes sign between directions.
 """
 from dataclasses import dataclass, replace
 import numpy as np
@@ -358,8 +359,8 @@ def growth3D(J, v, k, kEll):
 def maxGrowth3D(J, v, kEll, nGrid=36):
     """Largest growth rate over wavevector directions, per k ell, and the worst direction at each:
     a hemisphere grid, then Nelder-Mead from the grid's best direction (a 7 x 12 grid missed the
-    maximum by 5 % at k ell 0 and by 1.2 in s/gammaDot near the marginal k ell; 19 x 36 agrees with
-    48 x 96 to 0.02 there, checked by marginalKEllExact's callers)."""
+    maximum by 5 % at k ell 0 and by 1.2 in s/gammaDot near the marginal k ell; this 19 x 36 grid
+    agrees with 49 x 96 to 1e-3 there, and gives the same marginal k ell as 37 x 72)."""
     kEll = np.atleast_1d(kEll)
     best = np.full(len(kEll), -np.inf)
     start = [None] * len(kEll)
