@@ -1,17 +1,12 @@
 """The 3D well-posedness study (studies/threeD/threed.py): the term-by-term tangent sums to the
 whole one, and the sign results docs/threeD.md reports."""
-import importlib.util
-from pathlib import Path
 import numpy as np
 import pytest
 import shearthickening as st
 from shearthickening import tangent
 from shearthickening.tensors import rotation
 
-_spec = importlib.util.spec_from_file_location(
-    "threed", Path(__file__).resolve().parents[1] / "studies" / "threeD" / "threed.py")
-T = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(T)
+from studies.threeD import threed as T
 
 P = st.Parameters(phi=0.56)
 QUAD_SMOOTH = T.Variant(xi="quad", split="smooth", width=0.1)
