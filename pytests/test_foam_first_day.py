@@ -145,7 +145,7 @@ def test_diverging_coupling_stops_early(tmp_path):
                   r"(\S+) -> (\S+) -> (\S+)", text)
     assert m, text[-3000:]
     assert float(m.group(3)) < 1e3  # stopped while the numbers still say why
-    assert "Velocity gradient diverging" not in text and "PIMPLE settings of the README" in text
+    assert "Velocity gradient diverging" not in text and "PIMPLE settings of docs/spatial.md" in text
 
 
 def test_parallel_messages_name_the_undecomposed_cell(tmp_path):

@@ -117,7 +117,7 @@ def test_one_dimensional_couette_is_not_flagged(tmp_path):
 def test_cavity_warns_long_before_it_blows_up(tmp_path):
     """cases/cavity (published model, 40 x 40, deltaT 0.2): the corner cells turn ill-posed at the
     second step (t = 0.4), where the largest velocity is still the lid's; run on, the case stops
-    at t = 3 with the shear-jamming message (README, Well-posedness). Five steps here."""
+    at t = 3 with the shear-jamming message (docs/wellposedness.md). Five steps here."""
     c = tmp_path / "cavity"
     shutil.copytree(ROOT / "cases" / "cavity", c)
     setEntry(c / "system" / "controlDict", "endTime", 1.0)

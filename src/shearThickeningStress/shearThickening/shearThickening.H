@@ -136,7 +136,7 @@ Usage (constant/turbulenceProperties)
     state a velocity mode u exp(i k.x) is damped only if its mode stiffness
     Q = dE:dSigma/dE:dE (dE = sym(u k^T)) is positive; where some mode the
     mesh can carry has Q < 0 the equations have lost ellipticity there and
-    grid-scale modes grow (README, Well-posedness).  At steps 1, 2, 4, 8 ...
+    grid-scale modes grow (docs/wellposedness.md).  At steps 1, 2, 4, 8 ...
     below illPosedCheck, then every illPosedCheck steps, the smallest Q of
     each cell is evaluated
     (shearThickeningLocal::minModeStiffness) and the count logged; warn

@@ -58,7 +58,7 @@ void shearThickening<BasicTurbulenceModel>::checkGrowth
             << " over the last three steps (largest at cell " << at << ")"
             << nl << "    The pressure-velocity coupling is not converging:"
             << " use a smaller deltaT (Courant number below 1), more"
-            << " correctors, or the PIMPLE settings of the README"
+            << " correctors, or the PIMPLE settings of docs/spatial.md"
             << " (Pressure-velocity coupling: outer correctors with"
             << " consistent yes and residualControl)"
             << (params_.limit ? ".  A capped chi (jamming limit) makes the"

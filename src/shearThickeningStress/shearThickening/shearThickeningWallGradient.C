@@ -5,7 +5,7 @@
     linear (default): OpenFOAM's one-sided snGrad (u_w - u_P)/d1 on every
     patch, first order at the face: with the wall force fixed by the
     momentum balance the wall cell's velocity is off by u'' d1^2/2, and the
-    whole profile inside is built on it (README, Pipe).
+    whole profile inside is built on it (docs/spatial.md, Pipe).
 
     quadratic: on wall patches whose U fixes the value, the derivative at
     the wall of the parabola through the wall value u_w (s = 0), the wall

@@ -3,7 +3,7 @@
     steps the smallest frozen-state mode stiffness of each cell
     (shearThickeningLocal::minModeStiffness) over the modes this mesh can
     carry; a negative one means the equations have lost ellipticity there
-    (README, Well-posedness).  warn | stop | off.
+    (docs/wellposedness.md).  warn | stop | off.
     Included by shearThickening.C (template class).
 \*---------------------------------------------------------------------------*/
 
@@ -146,7 +146,7 @@ void shearThickening<BasicTurbulenceModel>::checkWellPosedness
             << runTime.timeName() << "; smallest " << worst << " [m2/s]"
             << " at cell " << worstGlobal
             << nl << "    The published model loses ellipticity in thickened"
-            << " 2D and 3D flows (README, Well-posedness): grid-scale modes"
+            << " 2D and 3D flows (docs/wellposedness.md): grid-scale modes"
             << " grow.  Use the regularised model, or 'illPosed warn;' to"
             << " go on" << exit(FatalError);
     }
@@ -156,7 +156,7 @@ void shearThickening<BasicTurbulenceModel>::checkWellPosedness
             << "Ill-posed: the frozen-state mode stiffness is negative in "
             << nBad << " cells at time " << runTime.timeName()
             << ": the model has lost ellipticity there and grid-scale"
-            << " modes grow (README, Well-posedness).  Checked every "
+            << " modes grow (docs/wellposedness.md).  Checked every "
             << illPosedCheck_ << " steps ('illPosed stop;' stops)" << endl;
         illPosedWarned_ = true;
     }
