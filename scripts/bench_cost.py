@@ -38,7 +38,7 @@ Writes output/bench_cost.csv and prints a table.
 
     .venv/bin/python scripts/bench_cost.py [--cells 20 20 20] [--steps 40]
                                            [--repeat 3] [--callgrind STEPS]
-                                           [--build OTHER_TREE]
+                                           [--build OTHER_TREE] [--work DIR]
 
 --callgrind STEPS runs only the default variant (ST exact; or each of
 --variants), once, for STEPS steps under valgrind's callgrind and prints
@@ -285,6 +285,8 @@ def main():
     ap.add_argument("-o", "--output", default=str(ROOT / "output" / "bench_cost.csv"))
     ap.add_argument("--callgrind", type=int, metavar="STEPS",
                     help="instruction count of ST exact (or each of --variants) over STEPS steps")
+    ap.add_argument("--work", type=Path, default=ROOT / "output" / "bench_cost",
+                    help="folder for the cases (one per concurrent run)")
     ap.add_argument("--build", type=Path, default=ROOT,
                     help="project tree whose platforms/lib to run (another "
                     "checkout's build, to compare two commits with this script)")
@@ -296,7 +298,7 @@ def main():
     if not lib.exists():
         sys.exit("bench_cost: build the library first (./Allwmake)")
     ncell = args.cells[0]*args.cells[1]*args.cells[2]
-    work = ROOT / "output" / "bench_cost"
+    work = args.work.resolve()
     cases = {}
     for name, model, coeffs in VARIANTS:
         if args.variants and name not in args.variants + ["Newtonian", "Maxwell"]:

@@ -166,6 +166,70 @@ void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
     }
 }
 
+
+// exp([[X, x], [0, 0]]) [a0; 1]: the new state without forming the
+// exponential where that is cheaper (norm <= maxVectorNorm, denseI.H):
+// m Horner steps w <- a + (Y w + y)/k on the 6-vector, Y = X/m, y = x/m
+// (the augmented last component stays 1).  A strain step of order one
+// takes one step of degree <= 18, 36 multiply-adds each, against 12
+// products of 6x6 matrices for expmAugmented6; larger norms use it
+void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
+{
+    constexpr label n = 6;
+    scalar nrm = 0;
+    for (label j = 0; j < n; ++j)
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(X[i][j]);
+        nrm = max(nrm, c);
+    }
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(x[i]);
+        nrm = max(nrm, c);
+    }
+    label m, degree;
+    if (!substepsAndDegree(nrm, m, degree))
+    {
+        Mat6 R;
+        Vec6 r;
+        expmAugmented6(X, x, R, r);
+        for (label i = 0; i < n; ++i)
+        {
+            scalar sum = r[i];
+            for (label j = 0; j < n; ++j) sum += R[i][j]*a0[j];
+            a[i] = sum;
+        }
+        return;
+    }
+
+    const scalar h = 1.0/m;
+    scalar Y[n][n], y[n], v[n], w[n], t[n];
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) Y[i][j] = X[i][j]*h;
+        y[i] = x[i]*h;
+        v[i] = a0[i];
+    }
+    for (label step = 0; step < m; ++step)
+    {
+        for (label i = 0; i < n; ++i) w[i] = v[i];
+        for (label k = degree; k >= 1; --k)
+        {
+            const scalar rk = 1.0/k;
+            for (label i = 0; i < n; ++i)
+            {
+                scalar sum = y[i];
+                for (label j = 0; j < n; ++j) sum += Y[i][j]*w[j];
+                t[i] = v[i] + sum*rk;
+            }
+            for (label i = 0; i < n; ++i) w[i] = t[i];
+        }
+        for (label i = 0; i < n; ++i) v[i] = w[i];
+    }
+    for (label i = 0; i < n; ++i) a[i] = v[i];
+}
+
 } // End anonymous namespace
 
 
@@ -184,22 +248,18 @@ symmTensor advanceExact
     microstructureSystem(L, p, M, s);
 
     // [[M s+source],[0 0]] dt: its exponential carries the forced response too
-    Mat6 X, R;
-    Vec6 x, r;
+    Mat6 X;
+    Vec6 x, a0, a;
     for (label i = 0; i < 6; ++i)
     {
         for (label j = 0; j < 6; ++j) X[i][j] = M[i][j]*dt;
         x[i] = (s[i] + source.component(i))*dt;
+        a0[i] = A0.component(i);
     }
-    expmAugmented6(X, x, R, r);
+    expmAugmented6Apply(X, x, a0, a);
 
-    symmTensor A(Zero);
-    for (direction i = 0; i < 6; ++i)
-    {
-        scalar sum = r[i];
-        for (direction j = 0; j < 6; ++j) sum += R[i][j]*A0.component(j);
-        A.component(i) = sum;
-    }
+    symmTensor A;
+    for (direction i = 0; i < 6; ++i) A.component(i) = a[i];
     if (dAds)
     {
         // d/ds exp(s X) = X exp(s X): dt (M A + s) at the new state, plus

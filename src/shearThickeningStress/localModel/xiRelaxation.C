@@ -19,61 +19,29 @@ scalar xiRelaxationRate(const symmTensor& E, const parameters& p)
 }
 
 
-symmTensor advanceExactXi
+namespace
+{
+
+// The exponential of the augmented 8x8 matrix by scaling and squaring on
+// its blocks (the algorithm of expm()), applied to [A0, xi0, 1]: for norms
+// where substeps on the vector cost more (advanceExactXi)
+void propagateXiSquaring
 (
+    const Mat6& M,
+    const Vec6& s,
+    const symmTensor& sourceA,
+    const Vec6& wv,
+    const scalar rho,
+    const scalar sx,
+    const scalar dt,
+    const scalar nrm,
     const symmTensor& A0,
     const scalar xi0,
-    const tensor& L,
-    const scalar dt,
-    const parameters& p,
-    scalar& xi,
-    symmTensor* dAds,
-    const symmTensor& sourceA,
-    const scalar sourceXi
+    symmTensor& A,
+    scalar& xi
 )
 {
-    Mat6 M;
-    Vec6 s;
-    microstructureSystem(L, p, M, s);
-
-    const symmTensor E(symm(L));
-    symmTensor Ec, Ee;
-    splitE(E, p.emptyAxis, Ec, Ee);
-    const scalar magEc = Foam::sqrt(Ec && Ec);
-    const scalar r = xiRelaxationRate(E, p);
-
-    // G = [[M, 0, s + sA], [r c, -r, sXi], [0, 0, 0]] dt on [a, xi, 1], with
-    // c.a = -A:Ec/|Ec| (off-diagonal components count twice; 0 for Ec = 0)
-    // and the constant sources sA, sXi (zero sources change no bit).
-    // Its exponential has the same block form [[E, 0, e], [z, q, y], [0, 0, 1]]
-    // (xi does not act on A): the algorithm of expm() (norm, degree,
-    // Horner, squaring) on the blocks, so the xi row costs a 6-vector per
-    // product on top of the 6x6 of the published update
-    static const scalar w6[6] = {1, 2, 2, 1, 2, 1};
-    Vec6 wv = {0, 0, 0, 0, 0, 0};
-    if (magEc > VSMALL)
-    {
-        for (label j = 0; j < 6; ++j)
-        {
-            wv[j] = -r*dt*w6[j]*Ec.component(j)/magEc;
-        }
-    }
-    const scalar rho = -r*dt;
-    const scalar sx = sourceXi*dt;
-
     constexpr label n = 6;
-    scalar nrm = mag(rho);
-    for (label j = 0; j < n; ++j)
-    {
-        scalar c = mag(wv[j]);
-        for (label i = 0; i < n; ++i) c += mag(M[i][j]*dt);
-        nrm = max(nrm, c);
-    }
-    {
-        scalar c = mag(sx);
-        for (label i = 0; i < n; ++i) c += mag((s[i] + sourceA.component(i))*dt);
-        nrm = max(nrm, c);
-    }
     label sq, degree;
     scalar scale;
     scalingAndDegree(nrm, sq, scale, degree);
@@ -161,7 +129,6 @@ symmTensor advanceExactXi
         }
     }
 
-    symmTensor A(Zero);
     xi = r22*xi0 + r23;
     for (direction i = 0; i < 6; ++i)
     {
@@ -169,6 +136,118 @@ symmTensor advanceExactXi
         for (direction j = 0; j < 6; ++j) sum += R11[i][j]*A0.component(j);
         A.component(i) = sum;
         xi += r2[i]*A0.component(i);
+    }
+}
+
+} // End anonymous namespace
+
+
+symmTensor advanceExactXi
+(
+    const symmTensor& A0,
+    const scalar xi0,
+    const tensor& L,
+    const scalar dt,
+    const parameters& p,
+    scalar& xi,
+    symmTensor* dAds,
+    const symmTensor& sourceA,
+    const scalar sourceXi
+)
+{
+    Mat6 M;
+    Vec6 s;
+    microstructureSystem(L, p, M, s);
+
+    const symmTensor E(symm(L));
+    symmTensor Ec, Ee;
+    splitE(E, p.emptyAxis, Ec, Ee);
+    const scalar magEc = Foam::sqrt(Ec && Ec);
+    const scalar r = xiRelaxationRate(E, p);
+
+    // G = [[M, 0, s + sA], [r c, -r, sXi], [0, 0, 0]] dt on [a, xi, 1], with
+    // c.a = -A:Ec/|Ec| (off-diagonal components count twice; 0 for Ec = 0)
+    // and the constant sources sA, sXi (zero sources change no bit).
+    // Its exponential has the same block form [[E, 0, e], [z, q, y], [0, 0, 1]]
+    // (xi does not act on A).  Applied to [A0, xi0, 1] by substeps on the
+    // vector where they are cheaper (denseI.H), else by the algorithm of
+    // expm() (norm, degree, Horner, squaring) on the blocks; either way the
+    // xi row costs a 6-vector per product on top of the published update's
+    static const scalar w6[6] = {1, 2, 2, 1, 2, 1};
+    Vec6 wv = {0, 0, 0, 0, 0, 0};
+    if (magEc > VSMALL)
+    {
+        for (label j = 0; j < 6; ++j)
+        {
+            wv[j] = -r*dt*w6[j]*Ec.component(j)/magEc;
+        }
+    }
+    const scalar rho = -r*dt;
+    const scalar sx = sourceXi*dt;
+
+    constexpr label n = 6;
+    scalar nrm = mag(rho);
+    for (label j = 0; j < n; ++j)
+    {
+        scalar c = mag(wv[j]);
+        for (label i = 0; i < n; ++i) c += mag(M[i][j]*dt);
+        nrm = max(nrm, c);
+    }
+    {
+        scalar c = mag(sx);
+        for (label i = 0; i < n; ++i) c += mag((s[i] + sourceA.component(i))*dt);
+        nrm = max(nrm, c);
+    }
+    symmTensor A(Zero);
+    label m, degree;
+    if (substepsAndDegree(nrm, m, degree))
+    {
+        // [a, xi] without forming the exponential (as advanceExact, see
+        // expmAugmented6Apply): m Horner steps on the 7-vector, each
+        // w <- v + G w/k with G = [[Y, 0, y], [yw, yq, ys]] / m applied to
+        // [w, 1]
+        const scalar h = 1.0/m;
+        scalar Y[n][n], y[n], yw[n], v[n], w[n], t[n];
+        const scalar yq = rho*h;
+        const scalar ys = sx*h;
+        for (label i = 0; i < n; ++i)
+        {
+            for (label j = 0; j < n; ++j) Y[i][j] = M[i][j]*dt*h;
+            y[i] = (s[i] + sourceA.component(i))*dt*h;
+            yw[i] = wv[i]*h;
+            v[i] = A0.component(i);
+        }
+        scalar vx = xi0;
+        for (label step = 0; step < m; ++step)
+        {
+            for (label i = 0; i < n; ++i) w[i] = v[i];
+            scalar wx = vx;
+            for (label k = degree; k >= 1; --k)
+            {
+                const scalar rk = 1.0/k;
+                scalar sumx = yq*wx + ys;
+                for (label j = 0; j < n; ++j) sumx += yw[j]*w[j];
+                for (label i = 0; i < n; ++i)
+                {
+                    scalar sum = y[i];
+                    for (label j = 0; j < n; ++j) sum += Y[i][j]*w[j];
+                    t[i] = v[i] + sum*rk;
+                }
+                for (label i = 0; i < n; ++i) w[i] = t[i];
+                wx = vx + sumx*rk;
+            }
+            for (label i = 0; i < n; ++i) v[i] = w[i];
+            vx = wx;
+        }
+        for (direction i = 0; i < 6; ++i) A.component(i) = v[i];
+        xi = vx;
+    }
+    else
+    {
+        propagateXiSquaring
+        (
+            M, s, sourceA, wv, rho, sx, dt, nrm, A0, xi0, A, xi
+        );
     }
 
     if (dAds)
