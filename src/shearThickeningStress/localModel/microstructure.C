@@ -50,14 +50,50 @@ void microstructureSystem
     symmTensor Ec, Ee;
     splitE(E, p.emptyAxis, Ec, Ee);
 
-    for (direction j = 0; j < 6; ++j)
+    // Column j is linearRate of the unit symmTensor e_j, written out: with
+    // B = 2E + beta Ee the two closure terms are one, -B:Q(A), and for
+    // A = e_j (components (pj, qj), weight w = 1/2 on the diagonal)
+    //   (L.A + A.L^T)_ab = w (L_ap d_bq + L_aq d_bp + d_ap L_bq + d_aq L_bp)
+    //   (B.A + A.B)_ab   likewise with B,  A:B = 2w B_pq,  trA = d_pq
+    // (the generic contraction on e_j cost 4 times the products)
+    const symmTensor Bs(2*E + p.beta*Ee);
+    const scalar Lf[3][3] =
     {
-        symmTensor ej(Zero);
-        ej.component(j) = 1;
-        const symmTensor col(linearRate(ej, L, E, Ee, p.beta));
-        for (direction i = 0; i < 6; ++i)
+        {L.xx(), L.xy(), L.xz()},
+        {L.yx(), L.yy(), L.yz()},
+        {L.zx(), L.zy(), L.zz()}
+    };
+    const scalar Bf[3][3] =
+    {
+        {Bs.xx(), Bs.xy(), Bs.xz()},
+        {Bs.xy(), Bs.yy(), Bs.yz()},
+        {Bs.xz(), Bs.yz(), Bs.zz()}
+    };
+    const scalar trB = tr(Bs);
+    static const label row[6] = {0, 0, 0, 1, 1, 2};
+    static const label col[6] = {0, 1, 2, 1, 2, 2};
+    for (label j = 0; j < 6; ++j)
+    {
+        const label pj = row[j], qj = col[j];
+        const bool diagJ = (pj == qj);
+        const scalar w = diagJ ? 0.5 : 1;
+        const scalar trA = diagJ ? 1 : 0;
+        const scalar AB = 2*w*Bf[pj][qj];
+        for (label i = 0; i < 6; ++i)
         {
-            M[i][j] = col.component(i);
+            const label a = row[i], b = col[i];
+            const scalar dab = (a == b) ? 1 : 0;
+            const scalar dbq = (b == qj) ? 1 : 0, dbp = (b == pj) ? 1 : 0;
+            const scalar dap = (a == pj) ? 1 : 0, daq = (a == qj) ? 1 : 0;
+            const scalar LA =
+                w*(Lf[a][pj]*dbq + Lf[a][qj]*dbp + dap*Lf[b][qj] + daq*Lf[b][pj]);
+            const scalar BA =
+                w*(Bf[a][pj]*dbq + Bf[a][qj]*dbp + dap*Bf[b][qj] + daq*Bf[b][pj]);
+            const scalar Aab = w*(dap*dbq + daq*dbp);
+            const scalar BQ =
+                -(trA/35.0)*(trB*dab + 2*Bf[a][b])
+              + (1.0/7.0)*(trB*Aab + 2*BA + AB*dab);
+            M[i][j] = LA - BQ;
         }
     }
     const symmTensor src(sourceRate(Ec, p));
