@@ -29,12 +29,20 @@ struct pressureFunction
         return jammed ? -1 : Pi - c0 - c1*chi;
     }
 
-    // dG/du with u = ln Pi (Pi > 0)
-    scalar dGdu(const scalar Pi) const
+    // G and, where not jammed, dG/du with u = ln Pi (Pi > 0) from one
+    // evaluation of f, xiJ and chi (the same values G and a separate
+    // derivative would compute: the Newton step's bits do not change)
+    scalar Gd(const scalar Pi, bool& jammed, scalar& dGdu) const
     {
         const scalar f = frictionFraction(Pi, p.PiStar);
         const scalar xiJ = jammingPoint(f, p);
         const scalar chi = contactStiffness(xi, xiJ, p.chi0);
+        const scalar capped = p.limit ? min(chi, p.chiMax) : chi;
+        jammed = (capped >= jammedChi);
+        if (jammed)
+        {
+            return -1;
+        }
         scalar dPmdPi = 0;
         if (chi < jammedChi && !(p.limit && chi > p.chiMax))
         {
@@ -43,7 +51,8 @@ struct pressureFunction
             const scalar dfdPi = f > 0 ? f*p.PiStar/sqr(Pi) : 0;     // 0/0 at a tiny Pi
             dPmdPi = c1*dchidxiJ*(p.xiJ2 - p.xiJ1)*dfdPi;
         }
-        return Pi*(1 - dPmdPi);
+        dGdu = Pi*(1 - dPmdPi);
+        return Pi - c0 - c1*capped;
     }
 
     // signed test value at u (jammed counts as negative)
@@ -60,8 +69,9 @@ struct pressureFunction
         for (label iter = 0; iter < 200; ++iter)
         {
             bool jam;
+            scalar d = 0;
             const scalar Pi = Foam::exp(u);
-            const scalar g = G(Pi, jam);
+            const scalar g = Gd(Pi, jam, d);
             if (g == 0)
             {
                 return u;
@@ -82,7 +92,6 @@ struct pressureFunction
             scalar uNew = 0.5*(ua + ub);
             if (!jam)
             {
-                const scalar d = dGdu(Pi);
                 if (d != 0)
                 {
                     const scalar uN = u - g/d;

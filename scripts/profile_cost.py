@@ -1,0 +1,214 @@
+#!/usr/bin/env python3
+"""Where the model's time goes: callgrind instruction counts per function.
+
+Instruction counts do not move with the load of the machine (wall times on
+a shared machine do).  Two profiles:
+
+  box          pimpleFoam on bench_cost.py's box (20^3 cells, gammaDot_r
+               0.01, strain 0.005 per step), STEPS steps, for Newtonian,
+               Maxwell, the published default (ST exact) and the regularised
+               model with ell (ST regularised ell): the model's parts per
+               cell and step, beside the run's total against Newtonian's
+  homogeneous  the driver on cases/homogeneous (one cell, 3000 steps): the
+               local model alone, per step
+
+Each part is the inclusive count of its functions (callgrind_annotate
+--inclusive), so a part contains what it calls; "rest of correct()" is
+correct() less the parts listed under it (field copies, the advection
+source fvc::div, boundary updates).  Beside each part an estimate of its
+floating-point operations (flop) per cell and step for the box's state,
+from the algorithm (see docs/cost.md for how each is counted).
+
+    .venv/bin/python scripts/profile_cost.py [--steps 20] [--build TREE]
+                                             [--keep DIR] [--reuse]
+
+Needs valgrind.  Takes about 4 minutes per box variant on an idle core.
+"""
+
+import argparse
+import collections
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import bench_cost
+from shearthickening.microstructure import operator, operatorXi
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# part name -> regular expression on the function's name (inclusive counts)
+PARTS = [
+    ("correct() of the model", r"shearThickening<.*>::correct\(\)$"),
+    ("  local update (advanceLocal)", r"shearThickening<.*>::advanceLocal\("),
+    ("    M(L), s(L) and their split", r"shearThickeningLocal::microstructureSystem\("),
+    ("  stress, Pi, tangent (evaluateStress)", r"shearThickening<.*>::evaluateStress\("),
+    ("    pressure root (solvePressure)", r"shearThickeningLocal::solvePressure\("),
+    ("    tangent viscosity", r"shearThickeningLocal::tangentViscosity\("),
+    ("    particle stress", r"shearThickeningLocal::particleStress\("),
+    ("  ill-posedness diagnostic", r"shearThickening<.*>::checkWellPosedness\("),
+    ("  nn transport solve", r"Foam::fvMatrix<Foam::SymmTensor<double> >::solve\(\)$"),
+    ("  xi transport (regularised)", r"shearThickening<.*>::transportXi\("),
+    ("  velocity gradient", r"shearThickening<.*>::velocityGradient\(\) const$"),
+    ("  input checks", r"shearThickening<.*>::checkInputs\("),
+    ("split of E, all callers", r"shearThickeningLocal::splitE\(Foam::SymmTensor<double> const&, int,"),
+    ("momentum terms (divDevRhoReff)", r"::divDevRhoReff\(Foam::GeometricField<Foam::Vector"),
+]
+UNDER_CORRECT = [p for p, _ in PARTS[1:] if p.startswith("  ") and not p.startswith("    ")]
+
+
+def inclusive(out_file):
+    """{function name: inclusive instructions}, summed over the files it was inlined from."""
+    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--threshold=100",
+                           str(out_file)], capture_output=True, text=True, check=True).stdout
+    total = int(re.search(r"([\d,]+) \(100.0%\)  PROGRAM TOTALS", text).group(1).replace(",", ""))
+    counts = collections.Counter()
+    for line in text.splitlines():
+        m = re.match(r"\s*([\d,]+) \([ \d.]+%\)  .*?:(.*) \[.*\]$", line)
+        if m:
+            counts[m.group(2)] += int(m.group(1).replace(",", ""))
+    return total, counts
+
+
+def parts(counts):
+    got = {}
+    for name, rx in PARTS:
+        got[name] = sum(n for f, n in counts.items() if re.search(rx, f))
+    exact = sum(n for f, n in counts.items()
+                if re.search(r"shearThickeningLocal::advanceExact(Xi)?\(", f))
+    got["    exponential (update less M, s)"] = exact - got["    M(L), s(L) and their split"]
+    got["  rest of correct()"] = got["correct() of the model"] - sum(got[p] for p in UNDER_CORRECT)
+    return got
+
+
+def taylor(nrm):
+    """(substeps, degree) of the vector exponential (denseI.H substepsAndDegree)."""
+    m = max(1, int(np.ceil(nrm)))
+    th, d = nrm/m, 1
+    term = th*th/2
+    while term > 1e-16 and d < 18:
+        d += 1
+        term *= th/(d + 1)
+    return m, d
+
+
+def flops(rate, dt, gammaXi):
+    """Estimated flop per cell and step for homogeneous shear at rate, step dt."""
+    L = np.zeros((3, 3))
+    L[0, 1] = rate
+    M, s = operator(L, 0.56, 50)
+    nrm = max(np.abs(M*dt).sum(0).max(), np.abs(s*dt).sum())
+    m, d = taylor(nrm)
+    Mx, sx = operatorXi(L, 0.56, 50, gammaXi)
+    nrmx = max(np.abs(Mx*dt).sum(0).max(), np.abs(sx*dt).sum())
+    mx, dx = taylor(nrmx)
+    return {
+        # m*d Horner steps, each a 6x6 (7x7) matrix-vector product plus 6 (7) adds
+        "    exponential (update less M, s)":
+            f"{2*m*d*(36 + 6):d} (m {m}, degree {d}); regularised {2*mx*dx*(42 + 7):d}"
+            f" (m {mx}, degree {dx})",
+        # 36 entries of about 12 multiply-adds, plus the split (below)
+        "    M(L), s(L) and their split": "about 900",
+        # Jacobi: about 3 sweeps of 3 rotations of 3x3 rows, columns, vectors
+        "split of E, all callers": "about 500 per split (3D Jacobi)",
+        # about 10 evaluations of G (two exponentials of about 20 flop, 10 more)
+        "    pressure root (solvePressure)": "about 500 (10 evaluations of f, chi)",
+        # four closure contractions of about 60 flop, dot products
+        "    tangent viscosity": "about 300",
+        "    particle stress": "about 130",
+    }
+
+
+def run_box(args, work, variants):
+    results = {}
+    for name, model, coeffs in bench_cost.VARIANTS:
+        if name not in variants:
+            continue
+        case = work / name.replace(" ", "_")
+        if args.reuse and (case / "callgrind.out").exists():
+            results[name] = inclusive(case / "callgrind.out")
+            continue
+        bench_cost.make_case(case, model, coeffs, [20, 20, 20], args.steps, 0.5, 0.01,
+                             write_end=False)
+        total, steps = bench_cost.instructions(case)
+        if steps != args.steps:
+            sys.exit(f"profile_cost: {name} ran {steps} of {args.steps} steps")
+        results[name] = inclusive(case / "callgrind.out")
+        print(f"  {name}: {total} instructions", file=sys.stderr)
+    return results
+
+
+def run_homogeneous(work, reuse):
+    case = work / "homogeneous"
+    if reuse and (case / "callgrind.out").exists():
+        return inclusive(case / "callgrind.out")
+    if case.exists():
+        shutil.rmtree(case)
+    shutil.copytree(ROOT / "cases" / "homogeneous", case,
+                    ignore=shutil.ignore_patterns("postProcessing", "log.*", "[1-9]*"))
+    env = bench_cost.foam_env()
+    env["PATH"] = str(bench_cost.BUILD / "platforms" / "bin") + ":" + env["PATH"]
+    subprocess.run(["blockMesh"], cwd=case, env=env, check=True, capture_output=True)
+    with open(case / "log.run", "w") as log:
+        subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=callgrind.out",
+                        "shearThickeningHomogeneousFoam"], cwd=case, env=env, stdout=log,
+                       stderr=subprocess.STDOUT, check=True)
+    return inclusive(case / "callgrind.out")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--build", type=Path, default=ROOT,
+                    help="project tree whose platforms/ to profile")
+    ap.add_argument("--keep", type=Path, default=ROOT / "output" / "profile_cost",
+                    help="folder for the cases and callgrind files")
+    ap.add_argument("--reuse", action="store_true",
+                    help="read the callgrind.out files already in --keep instead of running")
+    ap.add_argument("--variants", nargs="+",
+                    default=["Newtonian", "Maxwell", "ST exact", "ST regularised ell"])
+    args = ap.parse_args()
+    bench_cost.BUILD = args.build.resolve()
+    work = args.keep.resolve()
+    work.mkdir(parents=True, exist_ok=True)
+
+    box = run_box(args, work, args.variants)
+    hom_total, hom = run_homogeneous(work, args.reuse)
+    cellSteps = 8000*args.steps
+    est = flops(0.01, 0.5, 0.005)
+
+    print(f"box 20^3, {args.steps} steps (start-up included in the totals); "
+          f"instructions per cell and step ({cellSteps} cell-steps)")
+    if "Newtonian" in box:
+        ref = box["Newtonian"][0]
+        for name, (total, _) in box.items():
+            print(f"  {name:22s} whole run {total:>15,d}  {total/ref:5.3f}x Newtonian"
+                  f"  ({total/cellSteps:8.0f} per cell-step)")
+    models = [n for n in box if n.startswith("ST")]
+    head = "".join(f"{n:>20s}" for n in models)
+    print(f"{'part (inclusive)':40s}{head}   flop estimate (published)")
+    got = {n: parts(box[n][1]) for n in models}
+    order = [p for p, _ in PARTS[:3]] + ["    exponential (update less M, s)"] \
+        + [p for p, _ in PARTS[3:]] + ["  rest of correct()"]
+    for p in order:
+        row = "".join(f"{got[n][p]/cellSteps:20.0f}" for n in models)
+        print(f"{p:40s}{row}   {est.get(p, '')}")
+    print("the diagnostic runs at steps 1, 2, 4, 8, 10, 20, ...: "
+          + ", ".join(f"{n} {got[n]['  ill-posedness diagnostic']/8000/6 if args.steps == 20 else float('nan'):.0f}"
+                      for n in models) + " instructions per cell and check (20 steps: 6 checks)")
+
+    steps = 3000
+    hp = parts(hom)
+    print(f"homogeneous driver, 1 cell, {steps} steps: {hom_total} instructions in all")
+    for p in ("  local update (advanceLocal)", "    M(L), s(L) and their split",
+              "    exponential (update less M, s)", "  stress, Pi, tangent (evaluateStress)",
+              "    pressure root (solvePressure)", "    tangent viscosity",
+              "  ill-posedness diagnostic", "correct() of the model"):
+        print(f"  {p.strip():40s}{hp[p]/steps:12.0f} per step")
+
+
+if __name__ == "__main__":
+    main()
