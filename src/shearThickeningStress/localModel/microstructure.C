@@ -46,9 +46,23 @@ void microstructureSystem
     Vec6& s
 )
 {
-    const symmTensor E(symm(L));
     symmTensor Ec, Ee;
-    splitE(E, p.emptyAxis, Ec, Ee);
+    splitE(symm(L), p.emptyAxis, Ec, Ee);
+    microstructureSystem(L, Ec, Ee, p, M, s);
+}
+
+
+void microstructureSystem
+(
+    const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
+    const parameters& p,
+    Mat6& M,
+    Vec6& s
+)
+{
+    const symmTensor E(symm(L));
 
     // Column j is linearRate of the unit symmTensor e_j, written out: with
     // B = 2E + beta Ee the two closure terms are one, -B:Q(A), and for

@@ -296,6 +296,17 @@ void microstructureSystem
     Vec6& s
 );
 
+//- The same from the split Ec, Ee of E = symm(L) the caller already has
+void microstructureSystem
+(
+    const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
+    const parameters& p,
+    Mat6& M,
+    Vec6& s
+);
+
 //- dA/dt for given A and L (direct evaluation of the right-hand side)
 symmTensor microstructureRate
 (

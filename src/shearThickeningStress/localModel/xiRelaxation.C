@@ -160,13 +160,13 @@ symmTensor advanceExactXi
     const scalar sourceXi
 )
 {
-    Mat6 M;
-    Vec6 s;
-    microstructureSystem(L, p, M, s);
-
+    // one split of E for M, s and xi's direction
     const symmTensor E(symm(L));
     symmTensor Ec, Ee;
     splitE(E, p.emptyAxis, Ec, Ee);
+    Mat6 M;
+    Vec6 s;
+    microstructureSystem(L, Ec, Ee, p, M, s);
     // the direction of Ec, from its exactly scaled copy (any finite Ec)
     const symmTensor Ecs(scaled(Ec));
     const scalar magEcs = Foam::sqrt(Ecs && Ecs);
