@@ -86,10 +86,10 @@ def parts(counts):
 
 def taylor(nrm):
     """(substeps, degree) of the vector exponential (denseI.H substepsAndDegree)."""
-    m = max(1, int(np.ceil(nrm)))
+    m = max(1, int(np.ceil(nrm/1.5)))
     th, d = nrm/m, 1
     term = th*th/2
-    while term > 1e-16 and d < 18:
+    while term > 1e-16 and d < 20:
         d += 1
         term *= th/(d + 1)
     return m, d

@@ -48,11 +48,13 @@ inline void scalingAndDegree(scalar nrm, label& sq, scalar& scale, label& degree
 // The exponential applied to one vector, exp(X) v, as m steps of the
 // Taylor polynomial of exp(X/m) applied to the vector (Horner; a product
 // costs n^2 multiply-adds on a vector against n^3 on a matrix).  m =
-// ceil(nrm) keeps each step's norm <= 1; the degree is the smallest d whose
-// first neglected term (nrm/m)^(d+1)/(d+1)! is below 1e-16 (18 at norm 1).
-// Returns false where m steps would cost more than scaling and squaring
-// the matrix (nrm > maxVectorNorm): the caller then forms the exponential
-static const scalar maxVectorNorm = 4;
+// ceil(nrm/1.5) keeps each step's norm theta <= 1.5 (the sum's largest term
+// is then below e^1.5 = 4.5 times the result's, a round-off of a few eps);
+// the degree is the smallest d whose first neglected term
+// theta^(d+1)/(d+1)! is below 1e-16 (20 at theta 1.5).  Returns false where
+// m steps would cost more than scaling and squaring the matrix (nrm >
+// maxVectorNorm): the caller then forms the exponential
+static const scalar maxVectorNorm = 4.5;
 
 inline bool substepsAndDegree(const scalar nrm, label& m, label& degree)
 {
@@ -61,14 +63,14 @@ inline bool substepsAndDegree(const scalar nrm, label& m, label& degree)
         return false;
     }
     m = 1;
-    while (m < nrm)
+    while (1.5*m < nrm)
     {
         ++m;
     }
     const scalar theta = nrm/m;
     degree = 1;
     scalar term = theta*theta/2;
-    while (term > 1e-16 && degree < 18)
+    while (term > 1e-16 && degree < 20)
     {
         ++degree;
         term *= theta/(degree + 1);

@@ -221,7 +221,7 @@ void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
 // exponential where that is cheaper (norm <= maxVectorNorm, denseI.H):
 // m Horner steps w <- a + (Y w + y)/k on the 6-vector, Y = X/m, y = x/m
 // (the augmented last component stays 1).  A strain step of order one
-// takes one step of degree <= 18, 36 multiply-adds each, against 12
+// takes one step of degree <= 20, 36 multiply-adds each, against 12
 // products of 6x6 matrices for expmAugmented6; larger norms use it
 void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
 {
