@@ -39,6 +39,7 @@ Writes output/bench_cost.csv and prints a table.
     .venv/bin/python scripts/bench_cost.py [--cells 20 20 20] [--steps 40]
                                            [--repeat 3] [--callgrind STEPS]
                                            [--build OTHER_TREE] [--work DIR]
+                                           [--compare OTHER_TREE]
 
 --callgrind STEPS runs only the default variant (ST exact; or each of
 --variants), once, for STEPS steps under valgrind's callgrind and prints
@@ -102,12 +103,12 @@ VARIANTS = [
 BUILD = ROOT      # the tree whose library runs (--build)
 
 
-def foam_env():
+def foam_env(tree=None):
     env = dict(os.environ)
     env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
     if not Path(env["WM_PROJECT_DIR"], "etc").is_dir():
         env["WM_PROJECT_DIR"] = "/usr/share/openfoam"
-    lib = str(BUILD / "platforms" / "lib")
+    lib = str((tree or BUILD) / "platforms" / "lib")
     env["LD_LIBRARY_PATH"] = lib + (":" + env["LD_LIBRARY_PATH"]
                                     if env.get("LD_LIBRARY_PATH") else "")
     return env
@@ -224,8 +225,8 @@ boundaryField
                        stderr=subprocess.STDOUT, check=True, env=env)
 
 
-def run_case(case):
-    env = foam_env()
+def run_case(case, tree=None):
+    env = foam_env(tree)
     t0 = time.perf_counter()
     with open(case / "log.pimpleFoam", "w") as log:
         r = subprocess.run(["pimpleFoam", "-case", str(case)], stdout=log,
@@ -287,6 +288,9 @@ def main():
                     help="instruction count of ST exact (or each of --variants) over STEPS steps")
     ap.add_argument("--work", type=Path, default=ROOT / "output" / "bench_cost",
                     help="folder for the cases (one per concurrent run)")
+    ap.add_argument("--compare", type=Path, metavar="OTHER_TREE",
+                    help="also run each shearThickening variant with OTHER_TREE's "
+                    "library, interleaved with this one's (rows marked [other])")
     ap.add_argument("--build", type=Path, default=ROOT,
                     help="project tree whose platforms/lib to run (another "
                     "checkout's build, to compare two commits with this script)")
@@ -308,6 +312,14 @@ def main():
                   args.strain_step/args.rate, args.rate,
                   write_end="writeFields all" in name, correctors=args.correctors)
         cases[name] = case
+        if args.compare and model == "shearThickening":
+            twin = work / (name.replace(" ", "_") + "_other")
+            make_case(twin, model, coeffs, args.cells, args.steps,
+                      args.strain_step/args.rate, args.rate,
+                      write_end="writeFields all" in name, correctors=args.correctors)
+            cases[name + " [other]"] = twin
+    trees = {name: (args.compare.resolve() if name.endswith("[other]") else None)
+             for name in cases}
 
     if args.callgrind:
         for name in args.variants or ["ST exact"]:
@@ -320,7 +332,7 @@ def main():
             for t in case.glob("[0-9]*"):
                 if t.name != "0":
                     shutil.rmtree(t)
-            samples[name].append(run_case(case))
+            samples[name].append(run_case(case, trees[name]))
             print(f"  run {rep + 1}/{args.repeat} {name:20s} "
                   f"cpu {samples[name][-1][1]:.3f} s", file=sys.stderr)
 
@@ -348,10 +360,10 @@ def main():
           f"{ncell} cells, {rows[0]['steps']} steps, gammaDot_r {args.rate}, "
           f"strain/step {args.strain_step}, nCorrectors {args.correctors}, "
           f"median of {args.repeat}")
-    print(f"{'variant':20s} {'solver CPU s':>12s} {'wall s':>8s} "
+    print(f"{'variant':28s} {'solver CPU s':>12s} {'wall s':>8s} "
           f"{'us/cell/step':>13s} {'/Maxwell':>9s} {'/Newtonian':>10s}")
     for r in rows:
-        print(f"{r['variant']:20s} {r['solver_cpu_s']:12.3f} {r['wall_s']:8.3f} "
+        print(f"{r['variant']:28s} {r['solver_cpu_s']:12.3f} {r['wall_s']:8.3f} "
               f"{r['us_per_cell_step']:13.3f} {r['ratio_vs_Maxwell']:9.2f} "
               f"{r['ratio_vs_Newtonian']:10.2f}")
     if "ST exact" in ref:
@@ -368,6 +380,13 @@ def main():
             r = ref[name]["solver_cpu_s"]/ref["ST exact"]["solver_cpu_s"]
             print(f"{name}: {r:.3f}x the published model per step, both with the default diagnostic "
                   f"(goal <= 1.15x: {'met' if r <= 1.15 else 'NOT met'})")
+    # issue 28's goals, per build
+    for tag in ("", " [other]"):
+        for name, goal in (("ST exact", 1.25), ("ST regularised ell", 1.35)):
+            if name + tag in ref:
+                x = ref[name + tag]["ratio_vs_Newtonian"]
+                print(f"goal: {name + tag} <= {goal}x Newtonian: {x:.2f}x "
+                      f"({'met' if x <= goal else 'NOT met'})")
     print(f"CSV: {out}")
 
 

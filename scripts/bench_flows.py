@@ -9,12 +9,12 @@ ratios   the tutorials cases/contraction (2D, regularised model, 1296 cells,
          lambda 0.02): pimpleFoam's CPU seconds (ExecutionTime), the median
          of --repeat interleaved rounds, as ratios to Newtonian and Maxwell
 tts      time to solution on cases/couetteTransient (start-up from rest at
-         gammaDot_r 0.01, 20 cells, to strain 3): the top wall's stress at
-         every step of deltaT 0.4 ... 0.025 against a reference run at deltaT
-         0.00625 (strain 6.25e-5 per step); the error is the largest
-         difference over the coarse run's steps relative to the largest
-         reference stress; the time to solution is the CPU seconds of the
-         coarsest step within --tol.  The published model (the tutorial's
+         gammaDot_r 0.1, gap 0.1, 20 cells, to strain 3): the top wall's stress
+         of runs at deltaT 1.2 ... 0.0375 (strain 0.12 ... 0.00375 per step)
+         against a reference run at deltaT 0.00625 (strain 6.25e-4 per step) at
+         the times all runs share (every 1.2, strain 0.12); the error is the
+         largest difference there relative to the largest reference stress; the time to solution is the CPU seconds of the
+         coarsest step within each --tol.  The published model (the tutorial's
          coefficients) and the regularised one (gammaXi 0.005, ell 0)
 
 Every run must end ("End" in the log); the script stops otherwise.  CSVs go
@@ -23,7 +23,7 @@ checkout after ./Allwmake, or a copy of its platforms/ folder).
 
     .venv/bin/python scripts/bench_flows.py ratios [--flows contraction box3d]
                                                    [--repeat 3] [--build TREE]
-    .venv/bin/python scripts/bench_flows.py tts [--tol 1e-3] [--build TREE]
+    .venv/bin/python scripts/bench_flows.py tts [--tol 1e-3 1e-4 ...] [--build TREE]
 """
 
 import argparse
@@ -73,6 +73,16 @@ def set_model(case, model):
         sigma = re.sub(r"dimensions\s+\[[^\]]*\];", "dimensions [0 2 -2 0 0 0 0];", sigma)
         sigma = re.sub(r"uniform\s+\([^)]*\)", "uniform (0 0 0 0 0 0)", sigma)
         (case / "0" / "sigma").write_text(sigma)
+        # Maxwell's own terms: Gauss linear, sigma advected as nn is, solved as U is
+        sch = case / "system" / "fvSchemes"
+        text_s = sch.read_text()
+        nnScheme = re.search(r"div\(phi,nn\)\s+([^;]+);", text_s).group(1)
+        text_s = re.sub(r"(divSchemes\s*\{\s*)default\s+none;",
+                        lambda m: m.group(1) + f"default Gauss linear;\n    div(phi,sigma) {nnScheme};",
+                        text_s, count=1)
+        sch.write_text(text_s)
+        sol = case / "system" / "fvSolution"
+        sol.write_text(sol.read_text().replace("(U|nn|xi)", "(U|sigma|nn|xi)"))
     tp.write_text(text)
 
 
@@ -131,6 +141,12 @@ def couette(model, dt, work):
     if model == "regularised":
         text = text.replace("jamming     stop;",
                             "jamming     stop;\n        regularisation xiRelaxation; gammaXi 0.005; ell 0;")
+        # xi is transported as nn is
+        sch = case / "system" / "fvSchemes"
+        sch.write_text(sch.read_text().replace("div(phi,nn)     Gauss upwind;",
+                                               "div(phi,nn)     Gauss upwind;\n    div(phi,xi) Gauss upwind;"))
+        sol = case / "system" / "fvSolution"
+        sol.write_text(sol.read_text().replace("(U|nn)", "(U|nn|xi)"))
     tp.write_text(text)
     foam("blockMesh > log.blockMesh 2>&1 && pimpleFoam > log.pimpleFoam 2>&1", case)
     d = readDat(case / "postProcessing" / "tauTop" / "0" / "surfaceFieldValue.dat")
@@ -139,25 +155,28 @@ def couette(model, dt, work):
 
 def tts(args):
     work = ROOT / "output" / "bench_flows_tts"
-    dts = [0.4, 0.2, 0.1, 0.05, 0.025]
+    dts = [1.2, 0.6, 0.3, 0.15, 0.075, 0.0375]
     ref_dt = 0.00625
+    common = 1.2*np.arange(1, 26)       # every run has a step at these times
     rows = []
+
+    def at(t, s, times):
+        idx = np.searchsorted(t, times - 1e-9)
+        if not np.allclose(t[idx], times, rtol=1e-9, atol=1e-12):
+            sys.exit("bench_flows: a run has no step at a comparison time")
+        return s[idx]
+
     for model in ("published", "regularised"):
         tr, sr, cr = couette(model, ref_dt, work)
         scale = sr.max()
-        best = None
+        ref = at(tr, sr, common)
         for dt in dts:
             t, s, c = couette(model, dt, work)
-            idx = np.searchsorted(tr, t - 1e-9*dt)
-            if not np.allclose(tr[idx], t, rtol=1e-9, atol=1e-12):
-                sys.exit("bench_flows: the reference run has no step at a coarse run's time")
-            err = np.abs(s - sr[idx]).max()/scale
-            rows.append(dict(model=model, deltaT=dt, strain_per_step=0.01*dt, steps=len(t),
+            err = np.abs(at(t, s, common) - ref).max()/scale
+            rows.append(dict(model=model, deltaT=dt, strain_per_step=0.1*dt, steps=len(t),
                              error=err, cpu_s=c))
-            if err <= args.tol and best is None:
-                best = rows[-1]
             print(f"  {model} deltaT {dt}: error {err:.2e}, {c:.2f} s", file=sys.stderr)
-        rows.append(dict(model=model, deltaT=ref_dt, strain_per_step=0.01*ref_dt,
+        rows.append(dict(model=model, deltaT=ref_dt, strain_per_step=0.1*ref_dt,
                          steps=len(tr), error=0.0, cpu_s=cr))
         rows[-1]["reference"] = True
     out = ROOT / "output" / "bench_flows_tts.csv"
@@ -173,14 +192,16 @@ def tts(args):
         tag = "  (reference)" if r.get("reference") else ""
         print(f"{r['model']:12s} {r['deltaT']:8g} {r['steps']:6d} {r['error']:10.2e} "
               f"{r['cpu_s']:7.2f}{tag}")
-    for model in ("published", "regularised"):
-        ok = [r for r in rows if r["model"] == model and not r.get("reference") and r["error"] <= args.tol]
-        if ok:
-            r = max(ok, key=lambda r: r["deltaT"])
-            print(f"time to solution ({model}, error <= {args.tol:g}): {r['cpu_s']:.2f} CPU s "
-                  f"at deltaT {r['deltaT']:g} ({r['steps']} steps)")
-        else:
-            print(f"time to solution ({model}): no step within {args.tol:g}")
+    for tol in args.tol:
+        for model in ("published", "regularised"):
+            ok = [r for r in rows
+                  if r["model"] == model and not r.get("reference") and r["error"] <= tol]
+            if ok:
+                r = max(ok, key=lambda r: r["deltaT"])
+                print(f"time to solution ({model}, error <= {tol:g}): {r['cpu_s']:.2f} CPU s "
+                      f"at deltaT {r['deltaT']:g} ({r['steps']} steps)")
+            else:
+                print(f"time to solution ({model}, error <= {tol:g}): no step within it")
     print(f"CSV: {out}")
 
 
@@ -193,7 +214,7 @@ def main():
                    choices=["contraction", "box3d"])
     a.add_argument("--repeat", type=int, default=3)
     b = sub.add_parser("tts")
-    b.add_argument("--tol", type=float, default=1e-3)
+    b.add_argument("--tol", type=float, nargs="+", default=[1e-3, 1e-4, 1e-5, 1e-6])
     for p in (a, b):
         p.add_argument("--build", type=Path, default=ROOT)
     args = ap.parse_args()
