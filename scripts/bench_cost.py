@@ -380,6 +380,22 @@ def main():
             r = ref[name]["solver_cpu_s"]/ref["ST exact"]["solver_cpu_s"]
             print(f"{name}: {r:.3f}x the published model per step, both with the default diagnostic "
                   f"(goal <= 1.15x: {'met' if r <= 1.15 else 'NOT met'})")
+    # per round (each round runs every variant once): the ratios of that
+    # round, their median over rounds; the model's own cost is its excess
+    # over Newtonian, after against before
+    if args.compare:
+        for name in cases:
+            if name.endswith("[other]") or name + " [other]" not in cases:
+                continue
+            cpu = lambda v, i: samples[v][i][1]
+            rounds = range(args.repeat)
+            after = statistics.median(cpu(name, i)/cpu("Newtonian", i) for i in rounds)
+            before = statistics.median(cpu(name + " [other]", i)/cpu("Newtonian", i) for i in rounds)
+            own = statistics.median((cpu(name, i) - cpu("Newtonian", i))
+                                    / (cpu(name + " [other]", i) - cpu("Newtonian", i))
+                                    for i in rounds)
+            print(f"{name}: per-round median {after:.3f}x Newtonian, [other] {before:.3f}x; "
+                  f"its own cost (excess over Newtonian) {own:.3f} of [other]'s")
     # issue 28's goals, per build
     for tag in ("", " [other]"):
         for name, goal in (("ST exact", 1.25), ("ST regularised ell", 1.35)):
