@@ -431,11 +431,6 @@ void shearThickening<BasicTurbulenceModel>::correct()
             nnEqn -= tadv0();   // onto the right-hand side
         }
         nnEqn.relax();
-        // Start the solver from the local update, not from the old state:
-        // the transport step moves nn from nnLocal by the change of the
-        // advection over the step only (nothing at a steady state), so
-        // fewer iterations reach the tolerance (the matrix is assembled)
-        nn_.primitiveFieldRef() = nnLocal;
         nnEqn.solve();
     }
     else
