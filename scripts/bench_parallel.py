@@ -3,8 +3,9 @@
 
 The box of bench_cost.py at 40^3 = 64000 cells (gammaDot_r 0.01, strain
 0.005 per step), the published default (ST exact) and the regularised model
-with ell (ST regularised ell), each run serially and decomposed into two
-(scotch) with mpirun -np 2, interleaved, --repeat rounds.  Reports the
+with ell (ST regularised ell), each run serially and decomposed into two (simple,
+across the gap: each wall on one rank) with mpirun -np 2, interleaved,
+--repeat rounds.  Reports the
 median wall seconds of each and the speed-up serial/parallel, with the load
 average of the machine at the start and the end (on a shared machine the
 speed-up says as much about the other jobs as about the code).
@@ -27,7 +28,8 @@ ROOT = Path(__file__).resolve().parent.parent
 
 DECOMPOSE = """FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }
 numberOfSubdomains 2;
-method scotch;
+method simple;
+simpleCoeffs { n (1 2 1); delta 0.001; }
 """
 
 

@@ -44,7 +44,7 @@ ROOT = Path(__file__).resolve().parent.parent
 PARTS = [
     ("correct() of the model", r"shearThickening<.*>::correct\(\)$"),
     ("  local update (advanceLocal)", r"shearThickening<.*>::advanceLocal\("),
-    ("    M(L), s(L) and their split", r"shearThickeningLocal::microstructureSystem\("),
+    ("    M(L), s(L) [a]", r"shearThickeningLocal::microstructureSystem\(Foam::Tensor<double> const&, Foam::shearThickeningLocal::parameters"),
     ("  stress, Pi, tangent (evaluateStress)", r"shearThickening<.*>::evaluateStress\("),
     ("    pressure root (solvePressure)", r"shearThickeningLocal::solvePressure\("),
     ("    tangent viscosity", r"shearThickeningLocal::tangentViscosity\("),
@@ -77,9 +77,17 @@ def parts(counts):
     got = {}
     for name, rx in PARTS:
         got[name] = sum(n for f, n in counts.items() if re.search(rx, f))
+    # from de0650c M(L), s(L) is built by an overload given the split (the
+    # other one splits and calls it): count that one alone, the split then
+    # stays with the update; before, the only one, split included
+    given = sum(n for f, n in counts.items()
+                if re.search(r"shearThickeningLocal::microstructureSystem\(Foam::Tensor<double> "
+                             r"const&, Foam::SymmTensor", f))
+    if given:
+        got["    M(L), s(L) [a]"] = given
     exact = sum(n for f, n in counts.items()
                 if re.search(r"shearThickeningLocal::advanceExact(Xi)?\(", f))
-    got["    exponential (update less M, s)"] = exact - got["    M(L), s(L) and their split"]
+    got["    exponential, rest of update [a]"] = exact - got["    M(L), s(L) [a]"]
     got["  rest of correct()"] = got["correct() of the model"] - sum(got[p] for p in UNDER_CORRECT)
     return got
 
@@ -107,11 +115,11 @@ def flops(rate, dt, gammaXi):
     mx, dx = taylor(nrmx)
     return {
         # m*d Horner steps, each a 6x6 (7x7) matrix-vector product plus 6 (7) adds
-        "    exponential (update less M, s)":
+        "    exponential, rest of update [a]":
             f"{2*m*d*(36 + 6):d} (m {m}, degree {d}); regularised {2*mx*dx*(42 + 7):d}"
             f" (m {mx}, degree {dx})",
         # 36 entries of about 12 multiply-adds, plus the split (below)
-        "    M(L), s(L) and their split": "about 900",
+        "    M(L), s(L) [a]": "about 900",
         # Jacobi: about 3 sweeps of 3 rotations of 3x3 rows, columns, vectors
         "split of E, all callers": "about 500 per split (3D Jacobi)",
         # about 10 evaluations of G (two exponentials of about 20 flop, 10 more)
@@ -191,11 +199,13 @@ def main():
     head = "".join(f"{n:>20s}" for n in models)
     print(f"{'part (inclusive)':40s}{head}   flop estimate (published)")
     got = {n: parts(box[n][1]) for n in models}
-    order = [p for p, _ in PARTS[:3]] + ["    exponential (update less M, s)"] \
+    order = [p for p, _ in PARTS[:3]] + ["    exponential, rest of update [a]"] \
         + [p for p, _ in PARTS[3:]] + ["  rest of correct()"]
     for p in order:
         row = "".join(f"{got[n][p]/cellSteps:20.0f}" for n in models)
         print(f"{p:40s}{row}   {est.get(p, '')}")
+    print("[a] from commit de0650c M(L), s(L) without the split of E, which the update "
+          "then counts; before, with it")
     print("the diagnostic runs at steps 1, 2, 4, 8, 10, 20, ...: "
           + ", ".join(f"{n} {got[n]['  ill-posedness diagnostic']/8000/6 if args.steps == 20 else float('nan'):.0f}"
                       for n in models) + " instructions per cell and check (20 steps: 6 checks)")
@@ -203,8 +213,8 @@ def main():
     steps = 3000
     hp = parts(hom)
     print(f"homogeneous driver, 1 cell, {steps} steps: {hom_total} instructions in all")
-    for p in ("  local update (advanceLocal)", "    M(L), s(L) and their split",
-              "    exponential (update less M, s)", "  stress, Pi, tangent (evaluateStress)",
+    for p in ("  local update (advanceLocal)", "    M(L), s(L) [a]",
+              "    exponential, rest of update [a]", "  stress, Pi, tangent (evaluateStress)",
               "    pressure root (solvePressure)", "    tangent viscosity",
               "  ill-posedness diagnostic", "correct() of the model"):
         print(f"  {p.strip():40s}{hp[p]/steps:12.0f} per step")
