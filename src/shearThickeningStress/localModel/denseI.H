@@ -44,6 +44,40 @@ inline void scalingAndDegree(scalar nrm, label& sq, scalar& scale, label& degree
     }
 }
 
+
+// The exponential applied to one vector, exp(X) v, as m steps of the
+// Taylor polynomial of exp(X/m) applied to the vector (Horner; a product
+// costs n^2 multiply-adds on a vector against n^3 on a matrix).  m =
+// ceil(nrm/1.5) keeps each step's norm theta <= 1.5 (the sum's largest term
+// is then below e^1.5 = 4.5 times the result's, a round-off of a few eps);
+// the degree is the smallest d whose first neglected term
+// theta^(d+1)/(d+1)! is below 1e-16 (20 at theta 1.5).  Returns false where
+// m steps would cost more than scaling and squaring the matrix (nrm >
+// maxVectorNorm): the caller then forms the exponential
+static const scalar maxVectorNorm = 4.5;
+
+inline bool substepsAndDegree(const scalar nrm, label& m, label& degree)
+{
+    if (!(nrm <= maxVectorNorm))
+    {
+        return false;
+    }
+    m = 1;
+    while (1.5*m < nrm)
+    {
+        ++m;
+    }
+    const scalar theta = nrm/m;
+    degree = 1;
+    scalar term = theta*theta/2;
+    while (term > 1e-16 && degree < 20)
+    {
+        ++degree;
+        term *= theta/(degree + 1);
+    }
+    return true;
+}
+
 } // End namespace shearThickeningLocal
 } // End namespace Foam
 

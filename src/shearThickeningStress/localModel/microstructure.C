@@ -46,18 +46,68 @@ void microstructureSystem
     Vec6& s
 )
 {
-    const symmTensor E(symm(L));
     symmTensor Ec, Ee;
-    splitE(E, p.emptyAxis, Ec, Ee);
+    splitE(symm(L), p.emptyAxis, Ec, Ee);
+    microstructureSystem(L, Ec, Ee, p, M, s);
+}
 
-    for (direction j = 0; j < 6; ++j)
+
+void microstructureSystem
+(
+    const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
+    const parameters& p,
+    Mat6& M,
+    Vec6& s
+)
+{
+    const symmTensor E(symm(L));
+
+    // Column j is linearRate of the unit symmTensor e_j, written out: with
+    // B = 2E + beta Ee the two closure terms are one, -B:Q(A), and for
+    // A = e_j (components (pj, qj), weight w = 1/2 on the diagonal)
+    //   (L.A + A.L^T)_ab = w (L_ap d_bq + L_aq d_bp + d_ap L_bq + d_aq L_bp)
+    //   (B.A + A.B)_ab   likewise with B,  A:B = 2w B_pq,  trA = d_pq
+    // (the generic contraction on e_j cost 4 times the products)
+    const symmTensor Bs(2*E + p.beta*Ee);
+    const scalar Lf[3][3] =
     {
-        symmTensor ej(Zero);
-        ej.component(j) = 1;
-        const symmTensor col(linearRate(ej, L, E, Ee, p.beta));
-        for (direction i = 0; i < 6; ++i)
+        {L.xx(), L.xy(), L.xz()},
+        {L.yx(), L.yy(), L.yz()},
+        {L.zx(), L.zy(), L.zz()}
+    };
+    const scalar Bf[3][3] =
+    {
+        {Bs.xx(), Bs.xy(), Bs.xz()},
+        {Bs.xy(), Bs.yy(), Bs.yz()},
+        {Bs.xz(), Bs.yz(), Bs.zz()}
+    };
+    const scalar trB = tr(Bs);
+    static const label row[6] = {0, 0, 0, 1, 1, 2};
+    static const label col[6] = {0, 1, 2, 1, 2, 2};
+    for (label j = 0; j < 6; ++j)
+    {
+        const label pj = row[j], qj = col[j];
+        const bool diagJ = (pj == qj);
+        const scalar w = diagJ ? 0.5 : 1;
+        const scalar trA = diagJ ? 1 : 0;
+        const scalar AB = 2*w*Bf[pj][qj];
+        for (label i = 0; i < 6; ++i)
         {
-            M[i][j] = col.component(i);
+            const label a = row[i], b = col[i];
+            const scalar dab = (a == b) ? 1 : 0;
+            const scalar dbq = (b == qj) ? 1 : 0, dbp = (b == pj) ? 1 : 0;
+            const scalar dap = (a == pj) ? 1 : 0, daq = (a == qj) ? 1 : 0;
+            const scalar LA =
+                w*(Lf[a][pj]*dbq + Lf[a][qj]*dbp + dap*Lf[b][qj] + daq*Lf[b][pj]);
+            const scalar BA =
+                w*(Bf[a][pj]*dbq + Bf[a][qj]*dbp + dap*Bf[b][qj] + daq*Bf[b][pj]);
+            const scalar Aab = w*(dap*dbq + daq*dbp);
+            const scalar BQ =
+                -(trA/35.0)*(trB*dab + 2*Bf[a][b])
+              + (1.0/7.0)*(trB*Aab + 2*BA + AB*dab);
+            M[i][j] = LA - BQ;
         }
     }
     const symmTensor src(sourceRate(Ec, p));
@@ -166,6 +216,70 @@ void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
     }
 }
 
+
+// exp([[X, x], [0, 0]]) [a0; 1]: the new state without forming the
+// exponential where that is cheaper (norm <= maxVectorNorm, denseI.H):
+// m Horner steps w <- a + (Y w + y)/k on the 6-vector, Y = X/m, y = x/m
+// (the augmented last component stays 1).  A strain step of order one
+// takes one step of degree <= 20, 36 multiply-adds each, against 12
+// products of 6x6 matrices for expmAugmented6; larger norms use it
+void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
+{
+    constexpr label n = 6;
+    scalar nrm = 0;
+    for (label j = 0; j < n; ++j)
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(X[i][j]);
+        nrm = max(nrm, c);
+    }
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(x[i]);
+        nrm = max(nrm, c);
+    }
+    label m, degree;
+    if (!substepsAndDegree(nrm, m, degree))
+    {
+        Mat6 R;
+        Vec6 r;
+        expmAugmented6(X, x, R, r);
+        for (label i = 0; i < n; ++i)
+        {
+            scalar sum = r[i];
+            for (label j = 0; j < n; ++j) sum += R[i][j]*a0[j];
+            a[i] = sum;
+        }
+        return;
+    }
+
+    const scalar h = 1.0/m;
+    scalar Y[n][n], y[n], v[n], w[n], t[n];
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) Y[i][j] = X[i][j]*h;
+        y[i] = x[i]*h;
+        v[i] = a0[i];
+    }
+    for (label step = 0; step < m; ++step)
+    {
+        for (label i = 0; i < n; ++i) w[i] = v[i];
+        for (label k = degree; k >= 1; --k)
+        {
+            const scalar rk = 1.0/k;
+            for (label i = 0; i < n; ++i)
+            {
+                scalar sum = y[i];
+                for (label j = 0; j < n; ++j) sum += Y[i][j]*w[j];
+                t[i] = v[i] + sum*rk;
+            }
+            for (label i = 0; i < n; ++i) w[i] = t[i];
+        }
+        for (label i = 0; i < n; ++i) v[i] = w[i];
+    }
+    for (label i = 0; i < n; ++i) a[i] = v[i];
+}
+
 } // End anonymous namespace
 
 
@@ -184,22 +298,18 @@ symmTensor advanceExact
     microstructureSystem(L, p, M, s);
 
     // [[M s+source],[0 0]] dt: its exponential carries the forced response too
-    Mat6 X, R;
-    Vec6 x, r;
+    Mat6 X;
+    Vec6 x, a0, a;
     for (label i = 0; i < 6; ++i)
     {
         for (label j = 0; j < 6; ++j) X[i][j] = M[i][j]*dt;
         x[i] = (s[i] + source.component(i))*dt;
+        a0[i] = A0.component(i);
     }
-    expmAugmented6(X, x, R, r);
+    expmAugmented6Apply(X, x, a0, a);
 
-    symmTensor A(Zero);
-    for (direction i = 0; i < 6; ++i)
-    {
-        scalar sum = r[i];
-        for (direction j = 0; j < 6; ++j) sum += R[i][j]*A0.component(j);
-        A.component(i) = sum;
-    }
+    symmTensor A;
+    for (direction i = 0; i < 6; ++i) A.component(i) = a[i];
     if (dAds)
     {
         // d/ds exp(s X) = X exp(s X): dt (M A + s) at the new state, plus
