@@ -92,7 +92,7 @@ def prepare(flow, model, work):
         set_model(case, model)
     foam("blockMesh > log.blockMesh 2>&1", case)
     if flow == "box3d":
-        foam(f"'{ROOT}/.venv/bin/python' -c \"from shearthickening.box import writePerturbedShear; "
+        foam(f"'{ROOT}/.venv/bin/python' -c \"from studies.box3d.box import writePerturbedShear; "
              "writePerturbedShear('.')\" > log.perturb 2>&1", case)
     return case
 
