@@ -135,11 +135,8 @@ symmTensor microstructureRate
 namespace
 {
 
-// exp([[X, x], [0, 0]]) = [[R, r], [0, 1]] for a 6x6 X: the 7x7 algorithm
-// of expm() (same norm, degree, Horner and squaring, same summation order)
-// on the blocks, skipping the zero last row; results are identical to
-// expm(.., 7) bit for bit at about 60% of its products
-void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
+// 1-norm of [[X, x], [0, 0]] (largest column sum): it sets the degree
+scalar augmentedNorm(const Mat6& X, const Vec6& x)
 {
     constexpr label n = 6;
     scalar nrm = 0;
@@ -149,11 +146,20 @@ void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
         for (label i = 0; i < n; ++i) c += mag(X[i][j]);
         nrm = max(nrm, c);
     }
-    {
-        scalar c = 0;
-        for (label i = 0; i < n; ++i) c += mag(x[i]);
-        nrm = max(nrm, c);
-    }
+    scalar c = 0;
+    for (label i = 0; i < n; ++i) c += mag(x[i]);
+    return max(nrm, c);
+}
+
+
+// exp([[X, x], [0, 0]]) = [[R, r], [0, 1]] for a 6x6 X: the 7x7 algorithm
+// of expm() (same norm, degree, Horner and squaring, same summation order)
+// on the blocks, skipping the zero last row; results are identical to
+// expm(.., 7) bit for bit at about 60% of its products
+void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
+{
+    constexpr label n = 6;
+    const scalar nrm = augmentedNorm(X, x);
     label sq, degree;
     scalar scale;
     scalingAndDegree(nrm, sq, scale, degree);
@@ -226,18 +232,7 @@ void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
 void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
 {
     constexpr label n = 6;
-    scalar nrm = 0;
-    for (label j = 0; j < n; ++j)
-    {
-        scalar c = 0;
-        for (label i = 0; i < n; ++i) c += mag(X[i][j]);
-        nrm = max(nrm, c);
-    }
-    {
-        scalar c = 0;
-        for (label i = 0; i < n; ++i) c += mag(x[i]);
-        nrm = max(nrm, c);
-    }
+    const scalar nrm = augmentedNorm(X, x);
     label m, degree;
     if (!substepsAndDegree(nrm, m, degree))
     {
