@@ -162,6 +162,7 @@ def test_fit_uncertainties_are_calibrated_over_seeds():
     assert 0.4 < np.mean(z2) < 1.8, np.mean(z2)
 
 
+@pytest.mark.slow  # about a minute each on the shared 2-core machine
 @pytest.mark.parametrize("level", [0.01, 0.05])
 def test_fit_six_parameters_from_flow_reversal_and_normal_stress(level):
     # the flow curve alone does not separate alpha, chi0 and the jamming points
