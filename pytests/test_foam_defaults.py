@@ -48,7 +48,9 @@ def test_table_defaults_are_printed_and_used(tmp_path):
     _, a = runHomogeneous(full)
     _, b = runHomogeneous(bare)
     printed = printedDefaults((bare / "log.run").read_text())
-    expected = {e.name: str(e.default) for e in COEFFS if e.default is not None and not e.alternative}
+    # entries read only in a mode (splitWidth) are not defaulted in an empty dictionary
+    expected = {e.name: str(e.default) for e in COEFFS
+                if e.default is not None and not e.alternative and not e.needs}
     assert set(PAPER) <= set(printed)
     missing = {k: v for k, v in expected.items() if k not in printed or not same(printed[k], v)}
     assert not missing, f"table default not what the library prints: {missing}, printed {printed}"

@@ -31,9 +31,11 @@ def test_the_fitted_options_reach_the_dictionary():
 
 
 def test_every_parameter_has_an_entry_with_its_default():
-    """Each Parameters field but etaS (OpenFOAM's nu) is a table entry; a field's default is the
-    table's (None: derived or required)."""
-    assert set(FIELDS) - {"etaS"} == {e.field for e in COEFFS if e.field}
+    """Each Parameters field but etaS (OpenFOAM's nu) and threeD (the word xiRelaxation3D of the
+    entry regularisation) is a table entry; a field's default is the table's (None: derived or
+    required)."""
+    assert set(FIELDS) - {"etaS", "threeD"} == {e.field for e in COEFFS if e.field}
+    assert "xiRelaxation3D" in ENTRIES["regularisation"].words
     for e in COEFFS:
         if e.field and e.default is not None and not e.name[:4] in ("xiJ1", "xiJ2", "phiJ"):
             assert FIELDS[e.field].default == e.default, e.name
@@ -103,8 +105,9 @@ def test_bad_dictionaries_are_named():
 def test_table_is_consistent():
     for e in COEFFS:
         assert e.meaning and e.unit
-        if e.needs:
-            assert e.default is None and e.needs[1] in ENTRIES[e.needs[0]].words, e.name
+        if e.needs:   # read only in that mode; required there unless it has a default
+            assert e.needs[1] in ENTRIES[e.needs[0]].words, e.name
+            assert e.default is None or e.inRange(e.default), e.name
         elif e.kind in ("scalar", "integer"):
             assert e.inRange(e.default), e.name
         elif e.kind == "word":

@@ -25,6 +25,8 @@ def _modelArgs(ap):
         if e.field:
             g.add_argument(f"--{e.field}", type=float, default=defaults[e.field],
                            help=f"{e.meaning}; {e.allowed}" + (f" [{e.unit}]" if e.unit != "-" else ""))
+    g.add_argument("--threeD", action="store_true",
+                   help="with --gammaXi: the 3D option (regularisation xiRelaxation3D, docs/threeD.md)")
     g.add_argument("--etaS", type=float, default=defaults["etaS"],
                    help="solvent viscosity (OpenFOAM: the transport model's nu); > 0")
 

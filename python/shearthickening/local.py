@@ -18,20 +18,46 @@ def closureContract(B, A):
             + (trB * A + 2.0 * (B @ A + A @ B) + AB * I3) / 7.0)
 
 
-def splitE(E):
-    """Compressive and extensional parts of a symmetric strain rate: E = Ec + Ee."""
+def splitE(E, width=0.0):
+    """Compressive and extensional parts of a symmetric strain rate: E = Ec + Ee.
+
+    width 0: the published split, min(lambda, 0). width > 0: the 3D option's smooth split,
+    Ec = sum g(lambda) e e, g = lambda (1 - tanh(lambda/delta))/2, delta = width |E|."""
     lam, V = np.linalg.eigh(E)
     Vt = np.swapaxes(V, -1, -2)
+    if width > 0:
+        delta = width * np.sqrt(ddot(E, E))[..., None]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            g = np.where(delta > 0, 0.5 * lam * (1.0 - np.tanh(lam / np.where(delta > 0, delta, 1.0))), 0.0)
+        Ec = (V * g[..., None, :]) @ Vt
+        return Ec, E - Ec
     Ec = (V * np.minimum(lam, 0.0)[..., None, :]) @ Vt
     Ee = (V * np.maximum(lam, 0.0)[..., None, :]) @ Vt
     return Ec, Ee
 
 
-def jammingCoordinate(A, Ec):
-    """xi = -A:Ec / |Ec| (eq. 40); 0 where Ec = 0 (no flow: the contact term vanishes)."""
+def jammingCoordinate(A, Ec, quadratic=False):
+    """xi = -A:Ec / |Ec| (eq. 40); 0 where Ec = 0 (no flow: the contact term vanishes).
+
+    quadratic (the 3D option): xi = A:(Ec.Ec)/(Ec:Ec), the mean of A over the compressive
+    directions weighted by lambda^2; the same as eq. 40 where one eigenvalue is compressive."""
+    if quadratic:
+        den = ddot(Ec, Ec)
+        num = ddot(A, Ec @ Ec)
+        return np.divide(num, den, out=np.zeros_like(num), where=den > 0)
     nEc = np.sqrt(ddot(Ec, Ec))
     num = -ddot(A, Ec)
     return np.divide(num, nEc, out=np.zeros_like(num), where=nEc > 0)
+
+
+def modelSplit(E, p):
+    """splitE as the model of p splits (the 3D option's smooth split, else the published one)."""
+    return splitE(E, p.splitWidth if p.threeD else 0.0)
+
+
+def modelXi(A, Ec, p):
+    """The instantaneous xi of the model of p."""
+    return jammingCoordinate(A, Ec, p.threeD)
 
 
 def frictionFraction(Pi, PiStar):

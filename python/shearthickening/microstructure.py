@@ -39,24 +39,32 @@ def operator(L, phi, beta, split=splitE):
     return M, s
 
 
-def operatorXi(L, phi, beta, gammaXi):
-    """(M, s) of d[a, xi]/dt = M [a, xi] + s for the regularised model (7 components)."""
-    M6, s6 = operator(L, phi, beta)
+def operatorXi(L, phi, beta, gammaXi, width=0.0, quadratic=False):
+    """(M, s) of d[a, xi]/dt = M [a, xi] + s for the regularised model (7 components);
+    width, quadratic: the 3D option's smooth split and quadratic xi (local.splitE,
+    local.jammingCoordinate)."""
+    M6, s6 = operator(L, phi, beta, lambda Ex: splitE(Ex, width))
     E = 0.5 * (np.asarray(L, float) + np.asarray(L, float).T)
-    Ec, _ = splitE(E)
-    nEc = np.sqrt(ddot(Ec, Ec))
+    Ec, _ = splitE(E, width)
     r = np.sqrt(2.0 * ddot(E, E)) / gammaXi
     M = np.zeros((7, 7))
     M[:6, :6] = M6
-    if nEc > 0:  # xi_inst = 0 where Ec = 0, as jammingCoordinate
-        M[6, :6] = -r * _W6 * vec(Ec) / nEc
+    if quadratic:  # xi_inst = A:W, W = Ec.Ec/(Ec:Ec)
+        den = ddot(Ec, Ec)
+        if den > 0:
+            M[6, :6] = r * _W6 * vec(Ec @ Ec) / den
+    else:
+        nEc = np.sqrt(ddot(Ec, Ec))
+        if nEc > 0:  # xi_inst = 0 where Ec = 0, as jammingCoordinate
+            M[6, :6] = -r * _W6 * vec(Ec) / nEc
     M[6, 6] = -r
     return M, np.append(s6, 0.0)
 
 
-def steadyState(L, phi, beta):
-    """Steady A under a constant L; error if the flow has no attracting steady state."""
-    M, s = operator(L, phi, beta)
+def steadyState(L, phi, beta, width=0.0):
+    """Steady A under a constant L; error if the flow has no attracting steady state
+    (width: the 3D option's smooth split, local.splitE)."""
+    M, s = operator(L, phi, beta, lambda Ex: splitE(Ex, width))
     ev = np.linalg.eigvals(M)
     if not np.all(ev.real < 0):
         raise ValueError(
@@ -140,9 +148,10 @@ def propagate(L, A0, times, phi, beta):
     return mat(propagateLinear(*operator(L, phi, beta), vec(A0), times))
 
 
-def propagateXi(L, A0, xi0, times, phi, beta, gammaXi):
+def propagateXi(L, A0, xi0, times, phi, beta, gammaXi, width=0.0, quadratic=False):
     """Regularised model: exact (A(t), xi(t)) under constant L from (A0, xi0)."""
-    x = propagateLinear(*operatorXi(L, phi, beta, gammaXi), np.append(vec(A0), xi0), times)
+    x = propagateLinear(*operatorXi(L, phi, beta, gammaXi, width, quadratic), np.append(vec(A0), xi0),
+                        times)
     return mat(x[:, :6]), x[:, 6]
 
 

@@ -28,7 +28,9 @@ class Parameters:
     relaxes to its instantaneous value -A:Ec/|Ec| over the strain gammaXi,
     Dxi/Dt = (gammaDot/gammaXi)(xi_inst - xi + ell^2 lap xi); ell is the length
     of the gradient term (used by spatial flows and the tangent analysis only:
-    a homogeneous state has lap xi = 0).
+    a homogeneous state has lap xi = 0). threeD (option "xiRelaxation3D", with
+    gammaXi) adds the 3D changes of docs/threeD.md: xi = A:(Ec.Ec)/(Ec:Ec) and the
+    eigen-split ramped smoothly over splitWidth |E|.
     """
     phi: float = 0.56
     alpha: float = 120.0
@@ -43,6 +45,8 @@ class Parameters:
     chiMax: float | None = None
     gammaXi: float | None = None
     ell: float = 0.0
+    threeD: bool = False
+    splitWidth: float = 0.1
 
     @property
     def regularised(self):
@@ -65,6 +69,10 @@ class Parameters:
         if self.gammaXi is not None:
             _positive("gammaXi", self.gammaXi)
         _positive("ell", self.ell, strict=False)
+        if self.threeD and self.gammaXi is None:
+            raise ParameterError("threeD: the 3D option is a regularised model (set gammaXi)")
+        if not (self.splitWidth is not None and 0 < self.splitWidth <= 0.2):
+            raise ParameterError(f"splitWidth = {self.splitWidth!r}: must lie in (0, 0.2]")
         if self.ell > 0 and self.gammaXi is None:
             raise ParameterError(f"ell = {self.ell}: the gradient length needs the regularised model (set gammaXi)")
         byXi = self.xiJ1 is not None or self.xiJ2 is not None
@@ -192,13 +200,19 @@ COEFFS = (
        "exceed chi0)", field="chiMax", needs=("jamming", "limit")),
     _w("integration", ("exact", "implicit"), "update of nn over a step: exact (no time error for a "
        "frozen velocity gradient at any step) or implicit (backward Euler, first order)"),
-    _w("regularisation", ("none", "xiRelaxation"), "none: the published model; xiRelaxation: the "
-       "regularised model, xi a state relaxing over the strain gammaXi with a gradient term of length "
-       "ell (needs integration exact; 0/xi is read if present, else xi starts at its instantaneous value)"),
+    _w("regularisation", ("none", "xiRelaxation", "xiRelaxation3D"), "none: the published model; "
+       "xiRelaxation: the regularised model, xi a state relaxing over the strain gammaXi with a gradient "
+       "term of length ell (needs integration exact; 0/xi is read if present, else xi starts at its "
+       "instantaneous value); xiRelaxation3D: that model with xi = A:(Ec.Ec)/(Ec:Ec) and a smooth "
+       "eigen-split, well-posed in 3D (docs/threeD.md; needs gammaXi and ell too)"),
     _s("gammaXi", None, 0, False, BIG, True, "-", "strain over which xi relaxes (required with "
        "regularisation xiRelaxation)", field="gammaXi", needs=("regularisation", "xiRelaxation")),
     _s("ell", None, 0, True, BIG, True, "m", "length of the gradient term of xi, 0: none (required with "
        "regularisation xiRelaxation)", field="ell", needs=("regularisation", "xiRelaxation")),
+    _s("splitWidth", 0.1, 0, False, 0.2, True, "-", "regularisation xiRelaxation3D: the eigen-split's "
+       "ramp width as a fraction of |E| (0.12 for flows near simple shear such as a duct; the flow "
+       "curve moves by 3e-4 at 0.1, 3e-3 at 0.12)", field="splitWidth", needs=("regularisation",
+       "xiRelaxation3D")),
     Entry("advection", "on", "-", "transport of nn (and xi) with the flow; off where nothing is advected",
           words=("on", "off"), kind="switch"),
     _w("split", ("balanced", "plain"), "how the local update and the transport share a step: balanced, "
@@ -291,9 +305,11 @@ def toCoeffsDict(p):
     d["jamming"] = "stop" if p.chiMax is None else "limit"
     if p.chiMax is not None:
         d["chiMax"] = float(p.chiMax)
-    d["regularisation"] = "xiRelaxation" if p.regularised else "none"
+    d["regularisation"] = ("xiRelaxation3D" if p.threeD else "xiRelaxation") if p.regularised else "none"
     if p.regularised:
         d.update(gammaXi=float(p.gammaXi), ell=float(p.ell))
+    if p.threeD:
+        d["splitWidth"] = float(p.splitWidth)
     return d
 
 
@@ -315,13 +331,16 @@ def fromCoeffsDict(d, etaS=1.0):
     kw = {k: float(get(k)) for k in ("alpha", "chi0", "beta", "phi", "PiStar")}
     pair = ("phiJ1", "phiJ2") if ("phiJ1" in v or "phiJ2" in v) else ("xiJ1", "xiJ2")
     kw.update({k: float(get(k)) for k in pair})
-    for mode, entry in ((("jamming", "limit"), "chiMax"), (("regularisation", "xiRelaxation"), "gammaXi"),
-                        (("regularisation", "xiRelaxation"), "ell")):
-        if get(mode[0]) == mode[1]:
+    regularised = ("xiRelaxation", "xiRelaxation3D")
+    for mode, entry in ((("jamming", ("limit",)), "chiMax"), (("regularisation", regularised), "gammaXi"),
+                        (("regularisation", regularised), "ell")):
+        if get(mode[0]) in mode[1]:
             if entry not in v:
-                raise ParameterError(f"entry {entry} missing: needed with {mode[0]} {mode[1]}; "
+                raise ParameterError(f"entry {entry} missing: needed with {mode[0]} {' or '.join(mode[1])}; "
                                      f"allowed: {ENTRIES[entry].allowed}")
             kw[entry] = v[entry]
+    if get("regularisation") == "xiRelaxation3D":
+        kw.update(threeD=True, splitWidth=float(get("splitWidth")))
     if "chiMax" in kw and not ENTRIES["chiMax"].inRange(kw["chiMax"], kw["chi0"]):
         raise ParameterError(f"chiMax = {kw['chiMax']} is out of range; allowed: {ENTRIES['chiMax'].allowed}")
     return Parameters(etaS=etaS, **kw)

@@ -6,8 +6,8 @@ So is the regularised model's xi (it relaxes over a strain, gammaXi): with
 p.gammaXi set every protocol carries it as a state beside A.
 """
 import numpy as np
-from .local import (splitE, jammingPoint, contactStiffness, particleStress, frictionFraction,
-                    jammingCoordinate, particlePressure)
+from .local import (modelSplit, modelXi, jammingPoint, contactStiffness, particleStress, frictionFraction,
+                    particlePressure)
 from .microstructure import steadyState, propagate, propagateXi, operatorXi
 from .pressure import solvePi, followBranch
 from .tensors import ddot, trace, vec, mat as _mat
@@ -17,14 +17,19 @@ SIGMA_COLS = [f"Sigma_{c}" for c in ("xx", "xy", "xz", "yy", "yz", "zz")]
 NN_COLS = [f"nn_{c}" for c in ("xx", "xy", "xz", "yy", "yz", "zz")]
 
 
+def xiOptions(p):
+    """(width, quadratic) of operatorXi/propagateXi for the model of p."""
+    return (p.splitWidth, True) if p.threeD else (0.0, False)
+
+
 def evaluate(A, L, Pi, p, flow=None, xi=None):
     """Every observable of states A (N,3,3) under gradients L (3x3 or N,3,3) at pressures Pi
     (xi: the regularised model's state; None: xi_inst)."""
     L = np.broadcast_to(np.asarray(L, float), A.shape)
     E = 0.5 * (L + np.swapaxes(L, -1, -2))
-    Ec, _ = splitE(E)
+    Ec, _ = modelSplit(E, p)
     if xi is None:
-        xi = jammingCoordinate(A, Ec)
+        xi = modelXi(A, Ec, p)
     xi = np.broadcast_to(np.asarray(xi, float), A.shape[:-2])
     f = frictionFraction(Pi, p.PiStar)
     chi = contactStiffness(xi, jammingPoint(f, p), p)
@@ -101,7 +106,7 @@ def _steady(Lhat, p):
     (equal to xi_inst of that A, which is why the flow curve does not change)."""
     if not p.regularised:
         return steadyState(Lhat, p.phi, p.beta), None
-    M, s = operatorXi(Lhat, p.phi, p.beta, p.gammaXi)
+    M, s = operatorXi(Lhat, p.phi, p.beta, p.gammaXi, *xiOptions(p))
     x = np.linalg.solve(M, -s)
     return _mat(x[:6]), float(x[6])
 
@@ -114,7 +119,7 @@ def _steadyRoots(p, rates, flow):
     xi = None if xi1 is None else np.full(rates.size, xi1)
     L = rates[:, None, None] * flow.Lhat
     E = 0.5 * (L + np.swapaxes(L, -1, -2))
-    Ec, _ = splitE(E)
+    Ec, _ = modelSplit(E, p)
     roots, counts = solvePi(A, E, Ec, p, xi)
     return A, xi, L, roots, counts
 
@@ -146,11 +151,11 @@ def steadyShearCurve(p, u):
     Returns {gammaDot_r, eta_r, N1_ratio, N2_ratio, chi} as arrays like u.
     """
     flow = _flows.shear()
-    A = steadyState(flow.Lhat, p.phi, p.beta)
+    A = steadyState(flow.Lhat, p.phi, p.beta, xiOptions(p)[0])
     E1 = 0.5 * (flow.Lhat + flow.Lhat.T)     # unit rate
-    Ec1, _ = splitE(E1)
+    Ec1, _ = modelSplit(E1, p)
     u = np.asarray(u, float)
-    chi = contactStiffness(jammingCoordinate(A, Ec1), jammingPoint(frictionFraction(u, 1.0), p), p)
+    chi = contactStiffness(modelXi(A, Ec1, p), jammingPoint(frictionFraction(u, 1.0), p), p)
     fin = np.isfinite(chi)
     chiF = np.where(fin, chi, 0.0)
     Pi1 = particlePressure(A, E1, Ec1, chiF, p)
@@ -200,11 +205,11 @@ def transient(p, gammaDot_r, flow, A0, strain, xi0=None):
     rate = float(_rate(gammaDot_r, p))
     L = rate * flow.Lhat
     E = 0.5 * (L + L.T)
-    Ec, _ = splitE(E)
+    Ec, _ = modelSplit(E, p)
     xi = None
     if p.regularised:
-        xi0 = float(jammingCoordinate(A0, Ec)) if xi0 is None else xi0
-        A, xi = propagateXi(flow.Lhat, A0, xi0, strain, p.phi, p.beta, p.gammaXi)
+        xi0 = float(modelXi(A0, Ec, p)) if xi0 is None else xi0
+        A, xi = propagateXi(flow.Lhat, A0, xi0, strain, p.phi, p.beta, p.gammaXi, *xiOptions(p))
     else:
         A = propagate(flow.Lhat, A0, strain, p.phi, p.beta)  # strain-parametrised
     Eb = np.broadcast_to(E, A.shape)
@@ -244,7 +249,7 @@ def reversals(p, gammaDot_r, strains, flow=None):
     rates = np.concatenate([np.full(s.size, float(_rate(g, p))) for g, s in zip(np.atleast_1d(gammaDot_r), strains)])
     L = rates[:, None, None] * flow.Lhat
     E = 0.5 * (L + np.swapaxes(L, -1, -2))
-    Ec, _ = splitE(E)
+    Ec, _ = modelSplit(E, p)
     roots, counts = solvePi(A, E, Ec, p)
     ends = np.cumsum([0] + [s.size for s in strains])
     Pi = np.concatenate([followBranch(roots[a:b], counts[a:b], p.PiStar,
@@ -266,7 +271,7 @@ def history(p, segments, A0, nOut=50, xi0=None):
     t0, g0, A = 0.0, 0.0, np.asarray(A0, float)
     if p.regularised and xi0 is None:
         L0 = np.asarray(segments[0][1], float)
-        xi0 = float(jammingCoordinate(A, splitE(0.5 * (L0 + L0.T))[0]))
+        xi0 = float(modelXi(A, modelSplit(0.5 * (L0 + L0.T), p)[0], p))
     xi = xi0
     nOuts = np.broadcast_to(np.asarray(nOut, dtype=int), (len(segments),))
     for k, ((dur, L), nOut) in enumerate(zip(segments, nOuts)):
@@ -275,7 +280,7 @@ def history(p, segments, A0, nOut=50, xi0=None):
         rate = np.sqrt(2 * ddot(E, E))
         tl = np.linspace(0, dur, nOut + 1)[1:] if k else np.linspace(0, dur, nOut + 1)
         if p.regularised:
-            As, xis = propagateXi(L, A, xi, tl, p.phi, p.beta, p.gammaXi)
+            As, xis = propagateXi(L, A, xi, tl, p.phi, p.beta, p.gammaXi, *xiOptions(p))
             xi_all.append(xis)
             xi = xis[-1]
         else:
@@ -288,7 +293,7 @@ def history(p, segments, A0, nOut=50, xi0=None):
     A, L = np.concatenate(A_all), np.concatenate(L_all)
     t, g = np.concatenate(t_all), np.concatenate(g_all)
     E = 0.5 * (L + np.swapaxes(L, -1, -2))
-    Ec, _ = splitE(E)
+    Ec, _ = modelSplit(E, p)
     xi = np.concatenate(xi_all) if p.regularised else None
     roots, counts = solvePi(A, E, Ec, p, xi)
     Pi = followBranch(roots, counts, p.PiStar, label=lambda k: f"time {t[k]:.6g}")

@@ -47,17 +47,20 @@ def writePerturbedShear(case, gammaDot_r=1.0, ampNN=1e-3, seed=1, phi=0.56):
     writeInternalField(f"{case}/0/nn", nn, "symmTensor")
 
 
-def setup(case, n=20, endTime=6.0, deltaT=0.01, gammaXi=0.005, ell=1.0, nCorrectors=4):
+def setup(case, n=20, endTime=6.0, deltaT=0.01, gammaXi=0.005, ell=1.0, nCorrectors=4, threeD=False):
     """Set the mesh (n^3), the run length and step, the model (gammaXi None: the published
-    model) and the pressure correctors of a copy of cases/box3d."""
+    model; threeD: regularisation xiRelaxation3D) and the pressure correctors of a copy of
+    cases/box3d."""
     bm = Path(case, "system", "blockMeshDict")
     bm.write_text(re.sub(r"\(20 20 20\)", f"({n} {n} {n})", bm.read_text()))
     setEntries(Path(case, "system", "controlDict"), {"endTime": float(endTime), "deltaT": float(deltaT),
                                                      "writeInterval": float(endTime)})
     setEntries(Path(case, "system", "fvSolution"), {"PIMPLE/nCorrectors": int(nCorrectors)})
-    model = toCoeffsDict(Parameters(gammaXi=float(gammaXi), ell=float(ell)) if gammaXi else Parameters())
+    model = toCoeffsDict(Parameters(gammaXi=float(gammaXi), ell=float(ell), threeD=threeD) if gammaXi
+                         else Parameters())
     setEntries(Path(case, "constant", "turbulenceProperties"),
-               {f"laminar/shearThickeningCoeffs/{k}": model.get(k) for k in ("regularisation", "gammaXi", "ell")})
+               {f"laminar/shearThickeningCoeffs/{k}": model.get(k)
+                for k in ("regularisation", "gammaXi", "ell", "splitWidth") if k in model or k != "splitWidth"})
     if not gammaXi:
         Path(case, "0", "xi").unlink()
 
@@ -78,13 +81,15 @@ def results(case):
     return out
 
 
-def runBox(dest, np_=1, timeout=900, **settings):
-    """Copy cases/box3d to dest, set it up (setup's keywords), run it as its Allrun does, on
-    np_ ranks; returns (pimpleFoam's exit status, its log text)."""
+def runBox(dest, np_=1, timeout=900, gammaDot_r=1.0, **settings):
+    """Copy cases/box3d to dest, set it up (setup's keywords), the top wall at gammaDot_r, run it
+    as its Allrun does, on np_ ranks; returns (pimpleFoam's exit status, its log text)."""
     case = copyCase(CASES / "box3d", dest)
     setup(case, **settings)
+    u = Path(case, "0", "U")
+    u.write_text(re.sub(r"uniform \(1 0 0\)", f"uniform ({gammaDot_r!r} 0 0)", u.read_text()))
     run("blockMesh > log.blockMesh 2>&1", case)
-    writePerturbedShear(case)
+    writePerturbedShear(case, gammaDot_r)
     if np_ > 1:
         run("decomposePar > log.decomposePar 2>&1", case)
         cmd = f"mpirun --allow-run-as-root -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1"

@@ -191,6 +191,41 @@ void splitE
 }
 
 
+void splitE
+(
+    const symmTensor& E,
+    const parameters& p,
+    symmTensor& Ec,
+    symmTensor& Ee
+)
+{
+    if (!(p.splitWidth > 0))
+    {
+        splitE(E, p.emptyAxis, Ec, Ee);
+        return;
+    }
+    // g is homogeneous of degree one in (lambda, delta): the eigenvalues of
+    // any finite E (eigenDecompose scales) and |E| (magnitude) suffice
+    scalar lambda[3];
+    tensor V;
+    eigenDecompose(E, lambda, V);
+    const scalar delta = p.splitWidth*magnitude(E);
+    Ec = Zero;
+    Ee = Zero;
+    if (!(delta > 0))
+    {
+        return;
+    }
+    for (label k = 0; k < 3; ++k)
+    {
+        const symmTensor ee(sqr(vector(V(k, 0), V(k, 1), V(k, 2))));
+        const scalar g = 0.5*lambda[k]*(1 - Foam::tanh(lambda[k]/delta));
+        Ec += g*ee;
+        Ee += (lambda[k] - g)*ee;
+    }
+}
+
+
 // * * * * * * * * * * * * * * * * * Stress  * * * * * * * * * * * * * * * //
 
 symmTensor particleStress

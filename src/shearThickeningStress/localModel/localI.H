@@ -88,6 +88,31 @@ inline scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec)
 }
 
 
+inline symmTensor jammingWeights(const symmTensor& Ec, const parameters& p)
+{
+    const symmTensor S(scaled(Ec));
+    if (p.quadraticXi)
+    {
+        const scalar sqrS = S && S;
+        return sqrS > VSMALL ? innerSqr(S)/sqrS : symmTensor::zero;
+    }
+    const scalar magS = Foam::sqrt(S && S);
+    return magS > VSMALL ? -S/magS : symmTensor::zero;
+}
+
+
+inline scalar jammingCoordinate
+(
+    const symmTensor& A,
+    const symmTensor& Ec,
+    const parameters& p
+)
+{
+    // the published xi by its own lines, bit for bit
+    return p.quadraticXi ? (A && jammingWeights(Ec, p)) : jammingCoordinate(A, Ec);
+}
+
+
 inline scalar frictionFraction(const scalar Pi, const scalar PiStar)
 {
     // exp(-746) is zero in double precision; the bound also keeps

@@ -47,7 +47,7 @@ void microstructureSystem
 )
 {
     symmTensor Ec, Ee;
-    splitE(symm(L), p.emptyAxis, Ec, Ee);
+    splitE(symm(L), p, Ec, Ee);
     microstructureSystem(L, Ec, Ee, p, M, s);
 }
 
@@ -127,7 +127,7 @@ symmTensor microstructureRate
 {
     const symmTensor E(symm(L));
     symmTensor Ec, Ee;
-    splitE(E, p.emptyAxis, Ec, Ee);
+    splitE(E, p, Ec, Ee);
     return linearRate(A, L, E, Ee, p.beta) + sourceRate(Ec, p);
 }
 
@@ -410,7 +410,7 @@ symmTensor steadyMicrostructure(const tensor& L, const parameters& p)
 
 scalar steadyShearXi(const scalar beta, const scalar phiV)
 {
-    parameters p{0, 0, beta, phiV, 1, 1, 0.5, false, 0, -1, false, 0, 0, 0};
+    parameters p{0, 0, beta, phiV, 1, 1, 0.5, false, 0, -1, false, 0, 0, 0, 0, false};
     tensor L(Zero);
     L.xy() = 1;
     const symmTensor A(steadyMicrostructure(L, p));

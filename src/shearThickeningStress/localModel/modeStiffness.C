@@ -37,9 +37,12 @@ struct strainEigen
     vector e[3];
     label mid;      // index of the eigenvalue nearest zero
     bool kink;      // that eigenvalue is zero to kinkTol
+    scalar width;   // smooth split (> 0): its ramp width over |E|
+    scalar delta;   // width |E|
+    scalar magE;
 };
 
-strainEigen decompose(const symmTensor& E)
+strainEigen decompose(const symmTensor& E, const parameters& p)
 {
     strainEigen es;
     tensor V;
@@ -55,7 +58,11 @@ strainEigen decompose(const symmTensor& E)
             es.mid = k;
         }
     }
-    es.kink = mag(es.lambda[es.mid]) <= kinkTol*big;
+    // the smooth split has no kink
+    es.width = p.splitWidth > 0 ? p.splitWidth : 0;
+    es.kink = es.width == 0 && mag(es.lambda[es.mid]) <= kinkTol*big;
+    es.magE = magnitude(E);
+    es.delta = es.width*es.magE;
     return es;
 }
 
@@ -63,6 +70,14 @@ strainEigen decompose(const symmTensor& E)
 // at the kink the branch decides (-1: counted compressive, +1: extensional)
 inline scalar gc(const strainEigen& es, const label k, const label branch, scalar& slope)
 {
+    if (es.width > 0)
+    {
+        // g = lambda (1 - tanh(x))/2, x = lambda/delta, at fixed delta
+        const scalar x = es.lambda[k]/es.delta;
+        const scalar t = Foam::tanh(x);
+        slope = 0.5*(1 - t) - 0.5*x*(1 - sqr(t));
+        return 0.5*es.lambda[k]*(1 - t);
+    }
     if (es.kink && k == es.mid)
     {
         slope = (branch < 0) ? 1 : 0;
@@ -87,8 +102,24 @@ symmTensor compressiveDerivative
         g[k] = gc(es, k, branch, s[k]);
     }
     symmTensor dEc(Zero);
+    // smooth split: delta = width |E| moves with E, d delta = width E:dE/|E|,
+    // dg/d delta = x^2 (1 - tanh^2 x)/2 on each eigenvalue
+    scalar dDelta = 0;
+    if (es.width > 0)
+    {
+        for (label i = 0; i < 3; ++i)
+        {
+            dDelta += es.lambda[i]*(es.e[i] & dE & es.e[i]);
+        }
+        dDelta *= es.width/es.magE;
+    }
     for (label i = 0; i < 3; ++i)
     {
+        if (dDelta != 0)
+        {
+            const scalar x = es.lambda[i]/es.delta;
+            dEc += (0.5*sqr(x)*(1 - sqr(Foam::tanh(x)))*dDelta)*sqr(es.e[i]);
+        }
         const vector dEi(dE & es.e[i]);
         dEc += (s[i]*(es.e[i] & dEi))*sqr(es.e[i]);
         for (label j = i + 1; j < 3; ++j)
@@ -486,7 +517,7 @@ scalar minModeStiffness
     {
         return GREAT;
     }
-    const strainEigen es(decompose(fs.E));
+    const strainEigen es(decompose(fs.E, p));
     const tangentBase tb(fs, p);
 
     // k and u in one coordinate plane (a 2D mesh): u follows from k, and

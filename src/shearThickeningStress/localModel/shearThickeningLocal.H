@@ -60,6 +60,10 @@ struct parameters
     scalar gammaXi;     // regularised model: strain scale of the xi
                         // relaxation; 0: the published model
     scalar ell;         // regularised model: length of the gradient term
+    scalar splitWidth;  // 3D option: the eigen-split's ramp width as a
+                        // fraction of |E|; 0: the published kink
+    bool quadraticXi;   // 3D option: xi = A:(Ec.Ec)/(Ec:Ec); false:
+                        // the published -A:Ec/|Ec|
 };
 
 // Returned by contactStiffness when xi >= xiJ (jammed).  A finite sentinel,
@@ -102,8 +106,24 @@ void splitE
     symmTensor& Ee
 );
 
+//- The model's split: the published kink (splitE above) or, with
+//  p.splitWidth > 0, the smooth split of the 3D option,
+//      Ec = sum_k g(lambda_k) e_k e_k,  g = lambda (1 - tanh(lambda/delta))/2,
+//  delta = splitWidth |E|, Ee = E - Ec (docs/threeD.md: the kink's
+//  one-sided response at a zero eigenvalue becomes the mean of its two
+//  branches)
+void splitE(const symmTensor& E, const parameters& p, symmTensor& Ec, symmTensor& Ee);
+
 //- xi = -A:Ec/|Ec|, 0 when Ec = 0
 inline scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec);
+
+//- The model's xi = A:W(Ec): W = -Ec/|Ec| (published), or with
+//  p.quadraticXi W = Ec.Ec/(Ec:Ec), the mean of A over the compressive
+//  directions weighted by lambda^2: equal to the published xi where one
+//  eigenvalue is compressive (1D, 2D, simple shear), second order in a
+//  second compressive eigenvalue (docs/threeD.md); W = 0 when Ec = 0
+inline symmTensor jammingWeights(const symmTensor& Ec, const parameters& p);
+inline scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec, const parameters& p);
 
 //- f = exp(-PiStar/Pi) for Pi > 0, else 0
 inline scalar frictionFraction(const scalar Pi, const scalar PiStar);

@@ -163,7 +163,7 @@ symmTensor advanceExactXi
     // one split of E for M, s and xi's direction
     const symmTensor E(symm(L));
     symmTensor Ec, Ee;
-    splitE(E, p.emptyAxis, Ec, Ee);
+    splitE(E, p, Ec, Ee);
     Mat6 M;
     Vec6 s;
     microstructureSystem(L, Ec, Ee, p, M, s);
@@ -182,7 +182,16 @@ symmTensor advanceExactXi
     // xi row costs a 6-vector per product on top of the published update's
     static const scalar w6[6] = {1, 2, 2, 1, 2, 1};
     Vec6 wv = {0, 0, 0, 0, 0, 0};
-    if (magEcs > VSMALL)
+    if (p.quadraticXi)
+    {
+        // c.a = A:W, W = Ec.Ec/(Ec:Ec)
+        const symmTensor W(jammingWeights(Ec, p));
+        for (label j = 0; j < 6; ++j)
+        {
+            wv[j] = r*dt*w6[j]*W.component(j);
+        }
+    }
+    else if (magEcs > VSMALL)
     {
         for (label j = 0; j < 6; ++j)
         {

@@ -199,7 +199,7 @@ public:
     enum class splitType { balanced, plain };
     enum class initialNNType { read, steady, isotropic, zero };
     enum class illPosedPolicy { warn, stop, off };
-    enum class regularisationType { none, xiRelaxation };
+    enum class regularisationType { none, xiRelaxation, xiRelaxation3D };
 
     static const Enum<jammingPolicy> jammingPolicyNames;
     static const Enum<integrationMethod> integrationMethodNames;
@@ -478,7 +478,7 @@ public:
     //- The regularised model (xi a relaxing state) is selected
     bool regularised() const
     {
-        return regularisation_ == regularisationType::xiRelaxation;
+        return regularisation_ != regularisationType::none;
     }
 
     //- Physical particle stress (kinematic, tension positive)

@@ -94,6 +94,7 @@ shearThickening<BasicTurbulenceModel>::regularisationTypeNames
 ({
     { regularisationType::none, "none" },
     { regularisationType::xiRelaxation, "xiRelaxation" },
+    { regularisationType::xiRelaxation3D, "xiRelaxation3D" },
 });
 
 template<class BasicTurbulenceModel>
@@ -135,8 +136,9 @@ const wordList diagnosticNames
 // The regularised model transports xi: zero flux through walls
 inline word xiPatchType(const dictionary& d)
 {
+    const word r(d.getOrDefault<word>("regularisation", "none"));
     return
-        d.getOrDefault<word>("regularisation", "none") == "xiRelaxation"
+        r == "xiRelaxation" || r == "xiRelaxation3D"
       ? "zeroGradient" : "calculated";
 }
 
@@ -292,6 +294,24 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         "regularisation xiRelaxation needs the length of its gradient"
         " term (0: none)"
     );
+    // The 3D option (docs/threeD.md): the quadratic xi and the smooth split,
+    // on top of the relaxation of xi
+    const bool threeD =
+        regularisation_ == regularisationType::xiRelaxation3D;
+    p.quadraticXi = threeD;
+    p.splitWidth =
+        threeD
+      ? d.get
+        (
+            "splitWidth", 0.1, 0, false, 0.2, true, "0 < splitWidth <= 0.2"
+        )
+      : optionEntry
+        (
+            "splitWidth", false, 0, 0, false, 0.2, true,
+            "0 < splitWidth <= 0.2",
+            "regularisation xiRelaxation3D ramps the eigen-split over"
+            " splitWidth |E|"
+        );
     if (regularised())
     {
         if (integration_ != integrationMethod::exact)

@@ -30,8 +30,8 @@ void shearThickening<BasicTurbulenceModel>::initialiseXi(const bool force)
     forAll(xi_, celli)
     {
         symmTensor Ec, Ee;
-        splitE(symm(gradU[celli]), params_.emptyAxis, Ec, Ee);
-        xi_[celli] = jammingCoordinate(nn_[celli], Ec);
+        splitE(symm(gradU[celli]), params_, Ec, Ee);
+        xi_[celli] = jammingCoordinate(nn_[celli], Ec, params_);
     }
     xi_.correctBoundaryConditions();
     xiSet_ = true;      // once: later calls keep the state

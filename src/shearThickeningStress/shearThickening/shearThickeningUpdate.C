@@ -135,12 +135,12 @@ bool shearThickening<BasicTurbulenceModel>::evaluatePoint
 
     const symmTensor E(symm(L));
     symmTensor Ec, Ee;
-    splitE(E, params_.emptyAxis, Ec, Ee);
+    splitE(E, params_, Ec, Ee);
     // regularised: xi comes in as the state; published: xi_inst goes out
     const scalar* xiState = regularised() ? &xi : nullptr;
     if (!xiState)
     {
-        xi = jammingCoordinate(A, Ec);
+        xi = jammingCoordinate(A, Ec, params_);
     }
 
     const pressureState st =

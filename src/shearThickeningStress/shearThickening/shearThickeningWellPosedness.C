@@ -84,7 +84,7 @@ void shearThickening<BasicTurbulenceModel>::checkWellPosedness
     {
         const symmTensor E(symm(gradU[celli]));
         symmTensor Ec, Ee;
-        splitE(E, params_.emptyAxis, Ec, Ee);
+        splitE(E, params_, Ec, Ee);
         const scalar f = f_[celli];
         // the state the stress was just evaluated at (a jammed cell has
         // stopped the run already; limited ones are capped)

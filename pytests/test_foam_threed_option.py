@@ -1,0 +1,88 @@
+"""The 3D option (regularisation xiRelaxation3D) in the library against the reference.
+
+The option is the regularised model with xi = A:(Ec.Ec)/(Ec:Ec) and the eigen-split ramped over
+splitWidth |E| (docs/threeD.md). For a frozen L its (nn, xi) system is still linear, so the
+library's 8x8 exponential and the reference's closed form agree to round-off and the CSV's 15
+digits on any piecewise-constant 3D history (tolerance 1e-9, as for xiRelaxation).
+"""
+import numpy as np
+import pytest
+import shearthickening as st
+from shearthickening import protocols
+from shearthickening.foamcase import homogeneousCase, runHomogeneous, shearL
+from test_foam_regularised import compare
+from test_foam_wellposed import steadyCase, field
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
+THREED = {"regularisation": "xiRelaxation3D", "gammaXi": 0.005, "ell": 0}
+P = st.Parameters(gammaXi=0.005, threeD=True)
+
+
+def nearShear(rate, eps):
+    """Simple shear plus a stretch eps*rate of the vorticity axis (eps < 0: compressed), the flows
+    where the option's xi differs from the published one (two compressive eigenvalues)."""
+    return rate * (shearL(1.0) + eps * np.diag([-0.5, -0.5, 1.0]))
+
+
+def test_arbitrary_3d_history_exact(tmp_path):
+    """Random traceless gradients, a compressed and a stretched vorticity axis, rest and reversal:
+    every step of the library equals the reference (nn, xi, eta_r)."""
+    rng = np.random.default_rng(27)
+    segs = [(0.5, nearShear(1.0, -0.2)), (0.5, nearShear(-0.3, 0.1)), (0.3, np.zeros((3, 3)))]
+    for _ in range(3):
+        L = rng.normal(size=(3, 3))
+        segs.append((0.4, L - np.trace(L) / 3 * np.eye(3)))
+    dt = 0.01
+    A0 = protocols.isotropicState(P)
+    c = homogeneousCase(tmp_path / "c", segs, dt, "exact", coeffs=THREED, nn0=A0[[0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]])
+    _, foam = runHomogeneous(c)
+    e = compare(foam, segs, dt, A0, P)
+    assert max(e) < 1e-9, e
+    # the option acted: the published regularised model's xi differs from it on this history
+    ref0 = protocols.history(P.with_(threeD=False), segs, A0, [int(round(d / dt)) for d, _ in segs])
+    assert np.max(np.abs(ref0["xi"] - foam["xi"])) > 1e-3
+
+
+@pytest.mark.parametrize("width", [0.1, 0.12])
+def test_splitwidth_read(tmp_path, width):
+    """splitWidth as given (0.1 by default) reaches the split: the reference with the same width."""
+    segs = [(0.5, nearShear(1.0, -0.1))]
+    A0 = protocols.isotropicState(P)
+    c = homogeneousCase(tmp_path / "c", segs, 0.01, "exact", coeffs={**THREED, "splitWidth": width},
+                        nn0=A0[[0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]])
+    _, foam = runHomogeneous(c)
+    assert max(compare(foam, segs, 0.01, A0, P.with_(splitWidth=width))) < 1e-9
+
+
+def test_steady_mode_stiffness_positive_in_3d(tmp_path):
+    """3D one-cell steady simple shear at gammaDot_r 0.01: the published model is ill-posed there
+    (Q_min -68), the option well-posed; the library's closed-form diagnostic with the smooth
+    split's derivative equals the study's central differences (+5.85, 3 digits: the study's
+    finite-difference step is 1e-3 of the ramp width)."""
+    pub = steadyCase(tmp_path / "pub", 0.01, planar=False)
+    opt = steadyCase(tmp_path / "opt", 0.01, planar=False, coeffs=THREED)
+    runHomogeneous(pub)
+    runHomogeneous(opt)
+    assert field(pub, "wellPosed")[0] == 0.0 and field(pub, "modeStiffness")[0] < -50
+    assert field(opt, "wellPosed")[0] == 1.0
+    assert field(opt, "modeStiffness")[0] == pytest.approx(5.85, abs=0.01)
+
+
+@pytest.mark.parametrize("coeffs, msg", [
+    ({**THREED, "splitWidth": 0.25}, "splitWidth = 0.25 is out of range; allowed: 0 < splitWidth <= 0.2"),
+    ({**THREED, "splitWidth": 0}, "splitWidth = 0 is out of range"),
+    ({"regularisation": "xiRelaxation3D", "ell": 0}, "Entry gammaXi missing"),
+])
+def test_bad_entries(tmp_path, coeffs, msg):
+    c = homogeneousCase(tmp_path / "c", [(1.0, shearL(0.1))], 0.1, "exact", coeffs=coeffs)
+    rc, log = runHomogeneous(c, check=False)
+    assert rc == 1 and msg in log, log[-2000:]
+
+
+def test_splitwidth_unused_warned(tmp_path):
+    c = homogeneousCase(tmp_path / "c", [(0.2, shearL(0.1))], 0.1, "exact",
+                        coeffs={"regularisation": "xiRelaxation", "gammaXi": 0.005, "ell": 0, "splitWidth": 0.125})
+    runHomogeneous(c)
+    log = (c / "log.run").read_text()
+    assert "splitWidth 0.125 is not used" in log, log[-2000:]

@@ -1,0 +1,77 @@
+"""The 3D plane-Couette box (cases/box3d) with the 3D option and a particle-scale ell (issue 27,
+item 3): walls at y = 0 and 1, cyclic in x and z, the top wall at gammaDot_r, started from the
+steady 1D state plus 1e-3 noise in nn in every cell (studies.box3d.box.writePerturbedShear).
+
+    .venv/bin/python -m studies.threeD.cfd [--rates 0.01 1] [--meshes 16 24] [--ell 0.02]
+                                           [--strain 20] [--strainStep 0.02] [--np 1] [--out DIR]
+
+Per run: the largest |U_y|, |U_z| (the 3D velocity the noise drives) at the start and the end,
+the wall shear stress (mean of the two walls' minima and maxima of tau_xy) against the plane
+Couette value of the option's own flow curve, nu gammaDot (1 + eta_r), and the CPU time.
+"""
+import argparse
+import re
+from pathlib import Path
+
+from shearthickening import protocols
+from shearthickening.params import Parameters
+from studies import ROOT
+from studies.box3d import box
+
+
+def model(ell, threeD=True, gammaXi=0.005):
+    return Parameters(gammaXi=gammaXi, ell=ell, threeD=threeD)
+
+
+def wallStress1D(p, rate):
+    """PiStar gammaDot_r (1 + eta_r) of the model's own steady simple shear (nu = PiStar = 1)."""
+    return rate * (1.0 + protocols.flowCurve(p, rate)[0]["eta_r"])
+
+
+def runBox(dest, rate, n, ell=0.02, strain=20.0, strainStep=0.02, np_=1, threeD=True, timeout=3600):
+    """One box run; returns a dict of the results (status, |U_y|, |U_z|, wall stress, CPU s)."""
+    status, log = box.runBox(dest, np_, timeout, gammaDot_r=rate, n=n, endTime=strain / rate,
+                             deltaT=strainStep / rate, ell=ell, threeD=threeD)
+    out = dict(rate=rate, n=n, ell=ell, np=np_, status=status)
+    m = re.findall(r"ExecutionTime = ([0-9.e+-]+) s", log)
+    out["cpu_s"] = float(m[-1]) if m else float("nan")
+    if status == 0:
+        res = box.results(dest)
+        out.update(Uy0=res["Uy"][0], Uz0=res["Uz"][0], Uy=res["Uy"][-1], Uz=res["Uz"][-1],
+                   tau=0.5 * (abs(res["tauTop"]) + abs(res["tauBottom"])), spread=res["spread"])
+        out["tau1D"] = wallStress1D(model(ell, threeD), rate)
+        out["tauErr"] = abs(out["tau"] / out["tau1D"] - 1)
+    else:
+        out["error"] = "\n".join(log.strip().splitlines()[-6:])
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rates", type=float, nargs="+", default=[0.01, 1.0])
+    ap.add_argument("--meshes", type=int, nargs="+", default=[16, 24])
+    ap.add_argument("--ell", type=float, default=0.02)
+    ap.add_argument("--strain", type=float, default=20.0)
+    ap.add_argument("--strainStep", type=float, default=0.02)
+    ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--published", action="store_true", help="regularisation xiRelaxation instead")
+    ap.add_argument("--out", default=str(ROOT / "output" / "threeD-cfd"), help="where the cases run")
+    a = ap.parse_args(argv)
+    print("| gammaDot_r | mesh | ranks | status | max U_y, U_z start | end | tau_w | 1D value | rel. diff. "
+          "| CPU s |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for rate in a.rates:
+        for n in a.meshes:
+            o = runBox(Path(a.out) / f"r{rate:g}-n{n}-np{a.np}", rate, n, a.ell, a.strain, a.strainStep,
+                       a.np, not a.published)
+            if o["status"] == 0:
+                print(f"| {rate:g} | {n}^3 | {a.np} | ran | {o['Uy0']:.2e}, {o['Uz0']:.2e} | {o['Uy']:.2e}, "
+                      f"{o['Uz']:.2e} | {o['tau']:.10g} | {o['tau1D']:.10g} | {o['tauErr']:.1e} | "
+                      f"{o['cpu_s']:.0f} |", flush=True)
+            else:
+                print(f"| {rate:g} | {n}^3 | {a.np} | stopped | {o['error'][-300:]!r} | | | | | "
+                      f"{o['cpu_s']:.0f} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
