@@ -86,3 +86,31 @@ def test_splitwidth_unused_warned(tmp_path):
     runHomogeneous(c)
     log = (c / "log.run").read_text()
     assert "splitWidth 0.125 is not used" in log, log[-2000:]
+
+
+# The 3D box (cases/box3d) at gammaDot_r 0.01 with a particle-scale ell on 8^3 cells, strain 6
+# at 0.02 per step (studies.threeD.cfd runs 16^3 and 24^3 to strain 20).
+BOX = dict(rate=0.01, n=8, ell=0.02, strain=6.0, strainStep=0.02)
+
+
+def test_box_below_thickening_with_particle_scale_ell(tmp_path):
+    """The noise decays (the slowest mode, nn's relaxation, at about 3 per unit strain: 1e-7
+    after strain 6) and the wall stress is the option's own 1D value to the solvers' tolerances
+    (the steady linear profile and uniform nn are exact in the scheme; 1e-10 allowed)."""
+    from studies.threeD import cfd
+    o = cfd.runBox(tmp_path / "box", **BOX)
+    assert o["status"] == 0, o.get("error")
+    assert o["Uy"] < 1e-6 * o["Uy0"] and o["Uz"] < 1e-6 * o["Uz0"], o
+    assert o["tauErr"] < 1e-10 and o["spread"] < 1e-10 * o["tau1D"], o
+
+
+def test_published_box_below_thickening_is_ill_posed(tmp_path):
+    """The same box with the published model, at a rate where the option is stable: ill-posed at
+    the first check in the cells whose noise compresses the vorticity axis (about half), with the
+    mode stiffness of the linear analysis (-68 in exact shear; -50 allowed for the noise)."""
+    import re
+    from studies.threeD import cfd
+    o = cfd.runBox(tmp_path / "box", **dict(BOX, strain=0.2), threeD=None)
+    log = (tmp_path / "box" / "log.pimpleFoam").read_text()
+    m = re.search(r"ill-posed in (\d+) of 512 cells; smallest mode stiffness (\S+)", log)
+    assert m and int(m.group(1)) > 100 and float(m.group(2)) < -50, (o, log[-2000:])

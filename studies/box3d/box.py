@@ -47,12 +47,19 @@ def writePerturbedShear(case, gammaDot_r=1.0, ampNN=1e-3, seed=1, phi=0.56):
     writeInternalField(f"{case}/0/nn", nn, "symmTensor")
 
 
-def setup(case, n=20, endTime=6.0, deltaT=0.01, gammaXi=0.005, ell=1.0, nCorrectors=4, threeD=False):
-    """Set the mesh (n^3), the run length and step, the model (gammaXi None: the published
-    model; threeD: regularisation xiRelaxation3D) and the pressure correctors of a copy of
-    cases/box3d."""
+def setup(case, n=20, endTime=6.0, deltaT=0.01, gammaXi=0.005, ell=1.0, nCorrectors=4, threeD=False,
+          planar=False):
+    """Set the mesh (n^3; planar: n^2 x 1 with empty front and back, the 2D box), the run length
+    and step, the model (gammaXi None: the published model; threeD: regularisation
+    xiRelaxation3D) and the pressure correctors of a copy of cases/box3d."""
     bm = Path(case, "system", "blockMeshDict")
-    bm.write_text(re.sub(r"\(20 20 20\)", f"({n} {n} {n})", bm.read_text()))
+    text = re.sub(r"\(20 20 20\)", f"({n} {n} {1 if planar else n})", bm.read_text())
+    if planar:
+        text = re.sub(r"front .*\n.*back [^\n]*", "frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }", text)
+        for f in Path(case, "0").iterdir():
+            f.write_text(f.read_text().replace('"(left|right|front|back)" { type cyclic; }',
+                                               '"(left|right)" { type cyclic; }\n    frontAndBack { type empty; }'))
+    bm.write_text(text)
     setEntries(Path(case, "system", "controlDict"), {"endTime": float(endTime), "deltaT": float(deltaT),
                                                      "writeInterval": float(endTime)})
     setEntries(Path(case, "system", "fvSolution"), {"PIMPLE/nCorrectors": int(nCorrectors)})

@@ -20,7 +20,8 @@ from studies.box3d import box
 
 
 def model(ell, threeD=True, gammaXi=0.005):
-    return Parameters(gammaXi=gammaXi, ell=ell, threeD=threeD)
+    """threeD True: the 3D option; False: regularisation xiRelaxation; None: the published model."""
+    return Parameters() if threeD is None else Parameters(gammaXi=gammaXi, ell=ell, threeD=threeD)
 
 
 def wallStress1D(p, rate):
@@ -28,10 +29,13 @@ def wallStress1D(p, rate):
     return rate * (1.0 + protocols.flowCurve(p, rate)[0]["eta_r"])
 
 
-def runBox(dest, rate, n, ell=0.02, strain=20.0, strainStep=0.02, np_=1, threeD=True, timeout=3600):
-    """One box run; returns a dict of the results (status, |U_y|, |U_z|, wall stress, CPU s)."""
+def runBox(dest, rate, n, ell=0.02, strain=20.0, strainStep=0.02, np_=1, threeD=True, timeout=3600,
+           planar=False):
+    """One box run (threeD as in model()); returns a dict of the results (status, |U_y|, |U_z|,
+    wall stress, CPU s)."""
     status, log = box.runBox(dest, np_, timeout, gammaDot_r=rate, n=n, endTime=strain / rate,
-                             deltaT=strainStep / rate, ell=ell, threeD=threeD)
+                             deltaT=strainStep / rate, ell=ell, threeD=bool(threeD), planar=planar,
+                             gammaXi=None if threeD is None else 0.005)
     out = dict(rate=rate, n=n, ell=ell, np=np_, status=status)
     m = re.findall(r"ExecutionTime = ([0-9.e+-]+) s", log)
     out["cpu_s"] = float(m[-1]) if m else float("nan")
@@ -55,6 +59,7 @@ def main(argv=None):
     ap.add_argument("--strainStep", type=float, default=0.02)
     ap.add_argument("--np", type=int, default=1)
     ap.add_argument("--published", action="store_true", help="regularisation xiRelaxation instead")
+    ap.add_argument("--planar", action="store_true", help="the 2D box (one cell along z, empty)")
     ap.add_argument("--out", default=str(ROOT / "output" / "threeD-cfd"), help="where the cases run")
     a = ap.parse_args(argv)
     print("| gammaDot_r | mesh | ranks | status | max U_y, U_z start | end | tau_w | 1D value | rel. diff. "
@@ -63,7 +68,7 @@ def main(argv=None):
     for rate in a.rates:
         for n in a.meshes:
             o = runBox(Path(a.out) / f"r{rate:g}-n{n}-np{a.np}", rate, n, a.ell, a.strain, a.strainStep,
-                       a.np, not a.published)
+                       a.np, not a.published, planar=a.planar)
             if o["status"] == 0:
                 print(f"| {rate:g} | {n}^3 | {a.np} | ran | {o['Uy0']:.2e}, {o['Uz0']:.2e} | {o['Uy']:.2e}, "
                       f"{o['Uz']:.2e} | {o['tau']:.10g} | {o['tau1D']:.10g} | {o['tauErr']:.1e} | "

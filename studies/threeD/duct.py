@@ -1,0 +1,134 @@
+"""Fully developed pressure-driven flow in a square duct with the 3D option (issue 27, item 3).
+
+The cross-section 0 <= y, z <= 1 has walls on all four sides; x is one cyclic cell, so the flow
+is U_x(y, z) with a 3D velocity gradient (the vorticity axis lies in the cross-section and turns
+with it: locally simple shear in every direction of the plane, which a 2D mesh never sees). It is
+the project's channel tutorial (cases/channel) with its empty direction made a second pair of
+walls. Driven by a body force G (a fixed pressure gradient) from rest, nn isotropic with the
+trace of steady shear; nu = PiStar = 1. With G = 100 the wall stress is about 25 (mean) to 34
+(mid-wall) and the wall rate 0.05 to 0.1, in the thickening range (eta_r 27 at rate 0.01, 417
+at 0.1). Flow rate Q = mean U_x (the side is 1) on N x N meshes; observed order from three.
+
+    .venv/bin/python -m studies.threeD.duct [--meshes 10 20 40] [--G 100] [--endTime 300]
+                                            [--deltaT 0.1] [--published] [--np 1] [--out DIR]
+"""
+import argparse
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+from shearthickening import protocols
+from shearthickening.params import Parameters, toCoeffsDict
+from shearthickening.foamcase import copyCase, readDat, run, setEntries
+from studies import CASES, ROOT
+
+MESH = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
+// square duct: walls at y = 0, 1 and z = 0, 1, {n} x {n} cells; one cyclic cell along x
+scale 1;
+vertices ((0 0 0) ({dx} 0 0) ({dx} 1 0) (0 1 0) (0 0 1) ({dx} 0 1) ({dx} 1 1) (0 1 1));
+blocks (hex (0 1 2 3 4 5 6 7) (1 {n} {n}) simpleGrading (1 1 1));
+boundary
+(
+    walls {{ type wall; faces ((0 1 5 4) (3 7 6 2) (0 3 2 1) (4 5 6 7)); }}
+    left  {{ type cyclic; neighbourPatch right; faces ((0 4 7 3)); }}
+    right {{ type cyclic; neighbourPatch left;  faces ((1 2 6 5)); }}
+);
+"""
+
+
+def model(threeD=True, ell=0.02):
+    return Parameters(gammaXi=0.005, ell=ell, threeD=threeD) if threeD is not None else Parameters()
+
+
+def ductCase(dest, n, G=100.0, endTime=300.0, deltaT=0.1, threeD=True, ell=0.02):
+    """cases/channel turned into the N x N duct in dest (threeD None: the published model)."""
+    case = copyCase(CASES / "channel", dest)
+    Path(case, "system", "blockMeshDict").write_text(MESH.format(n=n, dx=1.0 / n))
+    for f in ("U", "nn", "p"):
+        path = Path(case, "0.orig", f)
+        text = re.sub(r'"\(bottom\|top\)"', "walls", path.read_text())
+        path.write_text(re.sub(r"\n\s*frontAndBack \{ type empty; \}", "", text))
+    A = protocols.isotropicState(model(threeD, ell))
+    setEntries(Path(case, "0.orig", "nn"), {"internalField": "uniform ({} 0 0 {} 0 {})".format(*np.diag(A))})
+    Path(case, "system", "setFieldsDict").unlink()
+    setEntries(Path(case, "constant", "fvOptions"), {"pressureGradient/injectionRateSuSp/U": f"(({G!r} 0 0) 0)"})
+    setEntries(Path(case, "system", "controlDict"), {
+        "endTime": endTime, "deltaT": deltaT, "writeInterval": endTime / 2,
+        "functions/wallShearStress/patches": "(walls)", "functions/tauTop": None, "functions/tauBottom": None})
+    # the transported xi of the regularised model: its convection scheme and solver, as cases/box3d
+    sch = Path(case, "system", "fvSchemes")
+    sch.write_text(re.sub(r"(div\(phi,nn\)[^;]*;)", r"\1\n    div(phi,xi)     Gauss upwind;", sch.read_text()))
+    sol = Path(case, "system", "fvSolution")
+    sol.write_text(sol.read_text().replace('"(U|nn)"', '"(U|nn|xi)"').replace('"(U|nn)Final"', '"(U|nn|xi)Final"'))
+    coeffs = toCoeffsDict(model(threeD, ell))
+    setEntries(Path(case, "constant", "turbulenceProperties"),
+               {f"laminar/shearThickeningCoeffs/{k}": coeffs.get(k)
+                for k in ("regularisation", "gammaXi", "ell", "splitWidth")})
+    return case
+
+
+def runDuct(dest, n, np_=1, timeout=3600, **kw):
+    """Run one duct; returns {n, status, Q (mean U_x at the end), dQ (its change over the last
+    tenth of the run, relative), cpu_s, error}."""
+    case = ductCase(dest, n, **kw)
+    run("rm -rf 0 && cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1", case)
+    if np_ > 1:
+        setEntries(Path(case, "system", "decomposeParDict"),
+                   {"numberOfSubdomains": np_, "method": "simple", "simpleCoeffs/n": f"(1 {np_} 1)"})
+        run("decomposePar > log.decomposePar 2>&1", case)
+        cmd = f"mpirun --allow-run-as-root -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1"
+    else:
+        cmd = "pimpleFoam > log.pimpleFoam 2>&1"
+    r = run(cmd, case, check=False, timeout=timeout)
+    log = Path(case, "log.pimpleFoam").read_text()
+    m = re.findall(r"ExecutionTime = ([0-9.e+-]+) s", log)
+    out = dict(n=n, np=np_, status=r.returncode, cpu_s=float(m[-1]) if m else math.nan)
+    dat = readDat(Path(case, "postProcessing", "meanU", "0", "volFieldValue.dat"))
+    t, Q = dat[:, 0], dat[:, 1]
+    out.update(t=t[-1], Q=Q[-1])
+    late = t >= 0.9 * t[-1]
+    out["dQ"] = abs(Q[-1] - Q[late][0]) / abs(Q[-1]) if Q[-1] else math.nan
+    if r.returncode != 0:
+        out["error"] = " ".join(log.strip().splitlines()[-8:])
+    return out
+
+
+def observedOrder(Qs):
+    """Order from three meshes refined by 2: log2 of the ratio of successive differences."""
+    d1, d2 = Qs[0] - Qs[1], Qs[1] - Qs[2]
+    return math.log2(d1 / d2) if d1 * d2 > 0 else math.nan
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--meshes", type=int, nargs="+", default=[10, 20, 40])
+    ap.add_argument("--G", type=float, default=100.0)
+    ap.add_argument("--endTime", type=float, default=300.0)
+    ap.add_argument("--deltaT", type=float, default=0.1)
+    ap.add_argument("--ell", type=float, default=0.02)
+    ap.add_argument("--published", action="store_true", help="the published model instead")
+    ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--out", default=str(ROOT / "output" / "threeD-duct"))
+    a = ap.parse_args(argv)
+    threeD = None if a.published else True
+    print("| mesh | ranks | status | t | Q = mean U_x | change over the last tenth | CPU s |")
+    print("|---|---|---|---|---|---|---|")
+    Qs = []
+    for n in a.meshes:
+        o = runDuct(Path(a.out) / f"n{n}-np{a.np}{'-pub' if a.published else ''}", n, a.np, G=a.G,
+                    endTime=a.endTime, deltaT=a.deltaT, threeD=threeD, ell=a.ell)
+        Qs.append(o["Q"])
+        status = "ran" if o["status"] == 0 else "stopped: " + o["error"][-200:]
+        print(f"| {n} x {n} | {a.np} | {status} | {o['t']:g} | {o['Q']:.10g} | {o['dQ']:.1e} | {o['cpu_s']:.0f} |",
+              flush=True)
+    if len(Qs) == 3:
+        p = observedOrder(Qs)
+        ext = Qs[2] + (Qs[2] - Qs[1]) / (2 ** p - 1) if math.isfinite(p) else math.nan
+        print(f"\nobserved order {p:.2f}; Richardson extrapolation {ext:.8g}; finest mesh off by "
+              f"{abs(Qs[2] / ext - 1):.1e}")
+
+
+if __name__ == "__main__":
+    main()
