@@ -93,15 +93,35 @@ def test_splitwidth_unused_warned(tmp_path):
 BOX = dict(rate=0.01, n=8, ell=0.02, strain=6.0, strainStep=0.02)
 
 
-def test_box_below_thickening_with_particle_scale_ell(tmp_path):
+@pytest.fixture(scope="module")
+def serialBox(tmp_path_factory):
+    from studies.threeD import cfd
+    case = tmp_path_factory.mktemp("box") / "serial"
+    return cfd.runBox(case, **BOX), case
+
+
+def test_box_below_thickening_with_particle_scale_ell(serialBox):
     """The noise decays (the slowest mode, nn's relaxation, at about 3 per unit strain: 1e-7
     after strain 6) and the wall stress is the option's own 1D value to the solvers' tolerances
     (the steady linear profile and uniform nn are exact in the scheme; 1e-10 allowed)."""
-    from studies.threeD import cfd
-    o = cfd.runBox(tmp_path / "box", **BOX)
+    o, _ = serialBox
     assert o["status"] == 0, o.get("error")
     assert o["Uy"] < 1e-6 * o["Uy0"] and o["Uz"] < 1e-6 * o["Uz0"], o
     assert o["tauErr"] < 1e-10 and o["spread"] < 1e-10 * o["tau1D"], o
+
+
+def test_box_two_ranks_equal_serial(serialBox, tmp_path):
+    """2 ranks (across the flow, as cases/box3d): the same noise history and wall stress to the
+    solver tolerances (velocity 1e-10 of the wall speed, as test_spatial_box3d)."""
+    from studies.box3d import box
+    from studies.threeD import cfd
+    o1, case1 = serialBox
+    o2 = cfd.runBox(tmp_path / "parallel", **BOX, np_=2)
+    assert o2["status"] == 0, o2.get("error")
+    r1, r2 = box.results(case1), box.results(tmp_path / "parallel")
+    for c in ("Uy", "Uz"):
+        assert np.max(np.abs(r1[c] - r2[c])) < 1e-10 * BOX["rate"]
+    assert abs(o1["tau"] - o2["tau"]) < 1e-9 * o1["tau1D"]
 
 
 def test_published_box_below_thickening_is_ill_posed(tmp_path):

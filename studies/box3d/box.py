@@ -66,8 +66,8 @@ def setup(case, n=20, endTime=6.0, deltaT=0.01, gammaXi=0.005, ell=1.0, nCorrect
     model = toCoeffsDict(Parameters(gammaXi=float(gammaXi), ell=float(ell), threeD=threeD) if gammaXi
                          else Parameters())
     setEntries(Path(case, "constant", "turbulenceProperties"),
-               {f"laminar/shearThickeningCoeffs/{k}": model.get(k)
-                for k in ("regularisation", "gammaXi", "ell", "splitWidth") if k in model or k != "splitWidth"})
+               {f"laminar/shearThickeningCoeffs/{k}": model.get(k)   # None: removed
+                for k in ("regularisation", "gammaXi", "ell", "splitWidth")})
     if not gammaXi:
         Path(case, "0", "xi").unlink()
 

@@ -3,7 +3,8 @@ item 3): walls at y = 0 and 1, cyclic in x and z, the top wall at gammaDot_r, st
 steady 1D state plus 1e-3 noise in nn in every cell (studies.box3d.box.writePerturbedShear).
 
     .venv/bin/python -m studies.threeD.cfd [--rates 0.01 1] [--meshes 16 24] [--ell 0.02]
-                                           [--strain 20] [--strainStep 0.02] [--np 1] [--out DIR]
+                                           [--strain 20] [--strainStep 0.02] [--np 1] [--planar]
+                                           [--model xiRelaxation3D|xiRelaxation|none] [--out DIR]
 
 Per run: the largest |U_y|, |U_z| (the 3D velocity the noise drives) at the start and the end,
 the wall shear stress (mean of the two walls' minima and maxima of tau_xy) against the plane
@@ -17,6 +18,9 @@ from shearthickening import protocols
 from shearthickening.params import Parameters
 from studies import ROOT
 from studies.box3d import box
+
+
+MODELS = {"xiRelaxation3D": True, "xiRelaxation": False, "none": None}
 
 
 def model(ell, threeD=True, gammaXi=0.005):
@@ -58,7 +62,8 @@ def main(argv=None):
     ap.add_argument("--strain", type=float, default=20.0)
     ap.add_argument("--strainStep", type=float, default=0.02)
     ap.add_argument("--np", type=int, default=1)
-    ap.add_argument("--published", action="store_true", help="regularisation xiRelaxation instead")
+    ap.add_argument("--model", default="xiRelaxation3D", choices=tuple(MODELS),
+                    help="the regularisation (none: the published model)")
     ap.add_argument("--planar", action="store_true", help="the 2D box (one cell along z, empty)")
     ap.add_argument("--out", default=str(ROOT / "output" / "threeD-cfd"), help="where the cases run")
     a = ap.parse_args(argv)
@@ -68,7 +73,7 @@ def main(argv=None):
     for rate in a.rates:
         for n in a.meshes:
             o = runBox(Path(a.out) / f"r{rate:g}-n{n}-np{a.np}", rate, n, a.ell, a.strain, a.strainStep,
-                       a.np, not a.published, planar=a.planar)
+                       a.np, MODELS[a.model], planar=a.planar)
             if o["status"] == 0:
                 print(f"| {rate:g} | {n}^3 | {a.np} | ran | {o['Uy0']:.2e}, {o['Uz0']:.2e} | {o['Uy']:.2e}, "
                       f"{o['Uz']:.2e} | {o['tau']:.10g} | {o['tau1D']:.10g} | {o['tauErr']:.1e} | "

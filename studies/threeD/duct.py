@@ -10,7 +10,8 @@ trace of steady shear; nu = PiStar = 1. With G = 100 the wall stress is about 25
 at 0.1). Flow rate Q = mean U_x (the side is 1) on N x N meshes; observed order from three.
 
     .venv/bin/python -m studies.threeD.duct [--meshes 10 20 40] [--G 100] [--endTime 300]
-                                            [--deltaT 0.1] [--published] [--np 1] [--out DIR]
+                                            [--deltaT 0.1] [--published] [--np 1]
+                                            [--start newtonian|rest] [--out DIR]
 """
 import argparse
 import math
@@ -21,7 +22,7 @@ import numpy as np
 
 from shearthickening import protocols
 from shearthickening.params import Parameters, toCoeffsDict
-from shearthickening.foamcase import copyCase, readDat, run, setEntries
+from shearthickening.foamcase import cellCentres, copyCase, readDat, run, setEntries, writeInternalField
 from studies import CASES, ROOT
 
 MESH = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
@@ -69,11 +70,33 @@ def ductCase(dest, n, G=100.0, endTime=300.0, deltaT=0.1, threeD=True, ell=0.02)
     return case
 
 
-def runDuct(dest, n, np_=1, timeout=3600, **kw):
+def newtonianProfile(C, G, eta):
+    """U_x of a Newtonian fluid of viscosity eta in the unit square duct at the points C (y, z
+    in columns 1, 2): the double sine series of lap u = -G/eta (odd terms to 199)."""
+    m = np.arange(1, 200, 2)
+    M, N = np.meshgrid(m, m, indexing="ij")
+    c = 16.0 * G / (eta * np.pi ** 4 * M * N * (M ** 2 + N ** 2))
+    sy = np.sin(np.pi * np.outer(C[:, 1], m))
+    sz = np.sin(np.pi * np.outer(C[:, 2], m))
+    return np.einsum("pm,mn,pn->p", sy, c, sz)
+
+
+def runDuct(dest, n, np_=1, timeout=3600, start="newtonian", **kw):
     """Run one duct; returns {n, status, Q (mean U_x at the end), dQ (its change over the last
-    tenth of the run, relative), cpu_s, error}."""
+    tenth of the run, relative), cpu_s, error}. start "newtonian": U the Newtonian profile of the
+    low-rate viscosity nu (1 + eta_r(0.001)) and nn its local steady state (initialNN steady),
+    close to the final state; "rest": U = 0, nn isotropic (a start-up that overshoots by a
+    factor of about 6 in flow rate, into the strongly thickened range)."""
     case = ductCase(dest, n, **kw)
     run("rm -rf 0 && cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1", case)
+    if start == "newtonian":
+        p = model(kw.get("threeD", True), kw.get("ell", 0.02))
+        eta = 1.0 + protocols.flowCurve(p, 1e-3)[0]["eta_r"]
+        U = np.zeros((n * n, 3))
+        U[:, 0] = newtonianProfile(cellCentres(case), kw.get("G", 100.0), eta)
+        writeInternalField(f"{case}/0/U", U, "vector")
+        setEntries(Path(case, "constant", "turbulenceProperties"),
+                   {"laminar/shearThickeningCoeffs/initialNN": "steady"})
     if np_ > 1:
         setEntries(Path(case, "system", "decomposeParDict"),
                    {"numberOfSubdomains": np_, "method": "simple", "simpleCoeffs/n": f"(1 {np_} 1)"})
@@ -110,6 +133,7 @@ def main(argv=None):
     ap.add_argument("--ell", type=float, default=0.02)
     ap.add_argument("--published", action="store_true", help="the published model instead")
     ap.add_argument("--np", type=int, default=1)
+    ap.add_argument("--start", default="newtonian", choices=("newtonian", "rest"))
     ap.add_argument("--out", default=str(ROOT / "output" / "threeD-duct"))
     a = ap.parse_args(argv)
     threeD = None if a.published else True
@@ -117,7 +141,7 @@ def main(argv=None):
     print("|---|---|---|---|---|---|---|")
     Qs = []
     for n in a.meshes:
-        o = runDuct(Path(a.out) / f"n{n}-np{a.np}{'-pub' if a.published else ''}", n, a.np, G=a.G,
+        o = runDuct(Path(a.out) / f"n{n}-np{a.np}{'-pub' if a.published else ''}", n, a.np, start=a.start, G=a.G,
                     endTime=a.endTime, deltaT=a.deltaT, threeD=threeD, ell=a.ell)
         Qs.append(o["Q"])
         status = "ran" if o["status"] == 0 else "stopped: " + o["error"][-200:]
