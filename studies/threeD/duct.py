@@ -1,16 +1,20 @@
 """Fully developed pressure-driven flow in a square duct with the 3D option (issue 27, item 3).
 
 The cross-section 0 <= y, z <= 1 has walls on all four sides; x is one cyclic cell, so the flow
-is U_x(y, z) with a 3D velocity gradient (the vorticity axis lies in the cross-section and turns
-with it: locally simple shear in every direction of the plane, which a 2D mesh never sees). It is
+is U_x(y, z) plus the secondary flow the normal stresses drive, with a 3D velocity gradient (the
+vorticity axis lies in the cross-section and turns with it, which a 2D mesh never sees). It is
 the project's channel tutorial (cases/channel) with its empty direction made a second pair of
-walls. Driven by a body force G (a fixed pressure gradient) from rest, nn isotropic with the
-trace of steady shear; nu = PiStar = 1. With G = 100 the wall stress is about 25 (mean) to 34
-(mid-wall) and the wall rate 0.05 to 0.1, in the thickening range (eta_r 27 at rate 0.01, 417
-at 0.1). Flow rate Q = mean U_x (the side is 1) on N x N meshes; observed order from three.
+walls and the pressure-velocity coupling of cases/cavityRegularised. Driven by a body force G
+(a fixed pressure gradient); nu = PiStar = 1. With G = 2 the largest wall rate is 0.0195, where
+eta_r is 35 against 26.6 at low rates: the onset of thickening, just below the strongly
+thickened range (rate 0.03 and up, eta_r above 100) where homogeneous shear grows at long waves
+(docs/threeD.md). Starts from the Newtonian profile of the low-rate viscosity with nn at its
+local steady state. Flow rate Q = mean U_x (the side is 1) on N x N meshes; observed order
+from three.
 
-    .venv/bin/python -m studies.threeD.duct [--meshes 10 20 40] [--G 100] [--endTime 300]
-                                            [--deltaT 0.1] [--published] [--np 1]
+    .venv/bin/python -m studies.threeD.duct [--meshes 10 20 40] [--G 2] [--endTime 2000]
+                                            [--deltaT 1] [--model xiRelaxation3D|xiRelaxation|none]
+                                            [--wallGradient linear|quadratic] [--np 1]
                                             [--start newtonian|rest] [--out DIR]
 """
 import argparse
@@ -24,6 +28,7 @@ from shearthickening import protocols
 from shearthickening.params import Parameters, toCoeffsDict
 from shearthickening.foamcase import cellCentres, copyCase, readDat, run, setEntries, writeInternalField
 from studies import CASES, ROOT
+from studies.threeD.cfd import MODELS
 
 MESH = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
 // square duct: walls at y = 0, 1 and z = 0, 1, {n} x {n} cells; one cyclic cell along x
@@ -40,10 +45,11 @@ boundary
 
 
 def model(threeD=True, ell=0.02):
+    """threeD as studies.threeD.cfd.model."""
     return Parameters(gammaXi=0.005, ell=ell, threeD=threeD) if threeD is not None else Parameters()
 
 
-def ductCase(dest, n, G=100.0, endTime=300.0, deltaT=0.1, threeD=True, ell=0.02):
+def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, wallGradient="linear"):
     """cases/channel turned into the N x N duct in dest (threeD None: the published model)."""
     case = copyCase(CASES / "channel", dest)
     Path(case, "system", "blockMeshDict").write_text(MESH.format(n=n, dx=1.0 / n))
@@ -61,12 +67,19 @@ def ductCase(dest, n, G=100.0, endTime=300.0, deltaT=0.1, threeD=True, ell=0.02)
     # the transported xi of the regularised model: its convection scheme and solver, as cases/box3d
     sch = Path(case, "system", "fvSchemes")
     sch.write_text(re.sub(r"(div\(phi,nn\)[^;]*;)", r"\1\n    div(phi,xi)     Gauss upwind;", sch.read_text()))
+    # and the coupling converged in every step (cases/cavityRegularised: SIMPLEC, outer correctors
+    # to residualControl, U relaxed 0.9): with the channel's PISO (4 correctors, 1 outer) a
+    # perturbation grew by a factor per step on 40 x 40, whatever deltaT (0.25 to 2), G (0.5 and
+    # 2) or stabilisation (1 to 4), and the run stopped ("Flow diverging") near step 100
     sol = Path(case, "system", "fvSolution")
-    sol.write_text(sol.read_text().replace('"(U|nn)"', '"(U|nn|xi)"').replace('"(U|nn)Final"', '"(U|nn|xi)Final"'))
+    text = sol.read_text().replace('"(U|nn)"', '"(U|nn|xi)"').replace('"(U|nn)Final"', '"(U|nn|xi)Final"')
+    coupling = Path(CASES, "cavityRegularised", "system", "fvSolution").read_text()
+    sol.write_text(text[:text.index("PIMPLE")] + coupling[coupling.index("PIMPLE"):])
     coeffs = toCoeffsDict(model(threeD, ell))
+    coeffs["wallGradient"] = wallGradient
     setEntries(Path(case, "constant", "turbulenceProperties"),
                {f"laminar/shearThickeningCoeffs/{k}": coeffs.get(k)
-                for k in ("regularisation", "gammaXi", "ell", "splitWidth")})
+                for k in ("regularisation", "gammaXi", "ell", "splitWidth", "wallGradient")})
     return case
 
 
@@ -93,13 +106,13 @@ def runDuct(dest, n, np_=1, timeout=3600, start="newtonian", **kw):
         p = model(kw.get("threeD", True), kw.get("ell", 0.02))
         eta = 1.0 + protocols.flowCurve(p, 1e-3)[0]["eta_r"]
         U = np.zeros((n * n, 3))
-        U[:, 0] = newtonianProfile(cellCentres(case), kw.get("G", 100.0), eta)
+        U[:, 0] = newtonianProfile(cellCentres(case), kw.get("G", 2.0), eta)
         writeInternalField(f"{case}/0/U", U, "vector")
         setEntries(Path(case, "constant", "turbulenceProperties"),
                    {"laminar/shearThickeningCoeffs/initialNN": "steady"})
     if np_ > 1:
         setEntries(Path(case, "system", "decomposeParDict"),
-                   {"numberOfSubdomains": np_, "method": "simple", "simpleCoeffs/n": f"(1 {np_} 1)"})
+                   {"numberOfSubdomains": np_, "method": "simple", "coeffs/n": f"(1 {np_} 1)"})
         run("decomposePar > log.decomposePar 2>&1", case)
         cmd = f"mpirun --allow-run-as-root -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1"
     else:
@@ -127,22 +140,24 @@ def observedOrder(Qs):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--meshes", type=int, nargs="+", default=[10, 20, 40])
-    ap.add_argument("--G", type=float, default=100.0)
-    ap.add_argument("--endTime", type=float, default=300.0)
-    ap.add_argument("--deltaT", type=float, default=0.1)
+    ap.add_argument("--G", type=float, default=2.0)
+    ap.add_argument("--endTime", type=float, default=2000.0)
+    ap.add_argument("--deltaT", type=float, default=1.0)
     ap.add_argument("--ell", type=float, default=0.02)
-    ap.add_argument("--published", action="store_true", help="the published model instead")
+    ap.add_argument("--model", default="xiRelaxation3D", choices=tuple(MODELS),
+                    help="the regularisation (none: the published model)")
+    ap.add_argument("--wallGradient", default="linear", choices=("linear", "quadratic"))
     ap.add_argument("--np", type=int, default=1)
     ap.add_argument("--start", default="newtonian", choices=("newtonian", "rest"))
     ap.add_argument("--out", default=str(ROOT / "output" / "threeD-duct"))
     a = ap.parse_args(argv)
-    threeD = None if a.published else True
+    threeD = MODELS[a.model]
     print("| mesh | ranks | status | t | Q = mean U_x | change over the last tenth | CPU s |")
     print("|---|---|---|---|---|---|---|")
     Qs = []
     for n in a.meshes:
-        o = runDuct(Path(a.out) / f"n{n}-np{a.np}{'-pub' if a.published else ''}", n, a.np, start=a.start, G=a.G,
-                    endTime=a.endTime, deltaT=a.deltaT, threeD=threeD, ell=a.ell)
+        o = runDuct(Path(a.out) / f"n{n}-np{a.np}-{a.model}-{a.wallGradient}", n, a.np, start=a.start, G=a.G,
+                    endTime=a.endTime, deltaT=a.deltaT, threeD=threeD, ell=a.ell, wallGradient=a.wallGradient)
         Qs.append(o["Q"])
         status = "ran" if o["status"] == 0 else "stopped: " + o["error"][-200:]
         print(f"| {n} x {n} | {a.np} | {status} | {o['t']:g} | {o['Q']:.10g} | {o['dQ']:.1e} | {o['cpu_s']:.0f} |",
