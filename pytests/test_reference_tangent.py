@@ -120,3 +120,16 @@ def test_3d_growth_rates():
     assert sc[0] > 25 / 0.005 and sc[1] > 0 and sc[2] < 0 and sc[3] < 0
     for b in (-1, 1):
         assert growthRates3D(A, SH, pr, [0, 0, 1.0], [0.0], branch=b)[0] < 0
+
+
+def test_stress_of_a_jammed_state_raises():
+    """phi 0.58 at gammaDot_r 0.1 is shear jammed in steady shear: no finite Pi, so no stress and
+    no tangent (not a NaN pressure with the frictionless stress, as before)."""
+    import shearthickening as st
+    from shearthickening.pressure import JammingError
+    from shearthickening.tangent import stress
+    p = st.Parameters(phi=0.58)
+    L = 0.1 * st.flows.shear().Lhat
+    A = st.steadyState(L, p.phi, p.beta)
+    with pytest.raises(JammingError, match="shear jammed"):
+        stress(A, 0.5 * (L + L.T), p)

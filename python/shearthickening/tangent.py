@@ -44,7 +44,7 @@ import scipy.linalg
 from scipy.optimize import minimize
 from .local import splitE, jammingCoordinate, contactStiffness, jammingPoint, frictionFraction, particleStress
 from .microstructure import operator
-from .pressure import solvePi, selectBranch
+from .pressure import solvePi, selectBranch, JammingError
 from .tensors import vec, mat, ddot
 
 # weights that turn a vec() 6-vector contraction into A:B (off-diagonals twice)
@@ -70,6 +70,9 @@ def stress(A, E, p, PiPrev=None, xi=None, branch=0):
     xi: the regularised model's state (None: xi_inst(A, E), the published model)."""
     Ec, _ = _splitBranch(E, branch)
     roots, counts = solvePi(A[None], E[None], Ec[None], p, None if xi is None else np.array([xi]))
+    if counts[0] == 0:   # not a NaN Pi: a jammed state has no stress to differentiate
+        raise JammingError(f"shear jammed at |E| {np.sqrt(np.sum(E * E)):.6g}: no particle pressure with "
+                           "finite contact stiffness chi (xi >= xiJ(f)); set chiMax to cap chi, or lower phi")
     prev = None if PiPrev is None else np.array([PiPrev])
     Pi = selectBranch(roots, counts, p.PiStar, prev)[0]
     xiUsed = jammingCoordinate(A, Ec) if xi is None else xi
