@@ -1,5 +1,6 @@
 #include "coeffReader.H"
 #include "IOstreams.H"
+#include "OStringStream.H"
 
 namespace Foam
 {
@@ -56,12 +57,83 @@ string joinWords(const UList<word>& words)
 }
 
 
+namespace
+{
+
+const dictionary& subDictOrEmpty(const dictionary& parent, const word& key)
+{
+    const entry* e = parent.findEntry(key, keyType::LITERAL);
+    if (!e)
+    {
+        return dictionary::null;
+    }
+    if (!e->isDict())
+    {
+        FatalIOErrorInFunction(parent)
+            << "Entry " << key << " must be a dictionary, " << key
+            << " { ... }" << exit(FatalIOError);
+    }
+    return e->dict();
+}
+
+// An entry's value for a message, as written (words unquoted)
+std::string entryText(const dictionary& d, const word& key)
+{
+    const entry* e = d.findEntry(key, keyType::LITERAL);
+    if (e->isDict())
+    {
+        return "{ ... }";
+    }
+    OStringStream os;
+    const tokenList& tokens = e->stream();
+    forAll(tokens, i)
+    {
+        os << (i ? " " : "") << tokens[i];
+    }
+    return os.str();
+}
+
+} // End anonymous namespace
+
+
 coeffReader::coeffReader(const dictionary& dict, const word& owner)
 :
     dict_(dict),
     owner_(owner),
+    parent_(nullptr),
+    sub_(),
     known_()
 {}
+
+
+coeffReader::coeffReader(coeffReader& parent, const word& key)
+:
+    dict_((parent.known(key), subDictOrEmpty(parent.dict_, key))),
+    owner_(parent.owner_),
+    parent_(&parent),
+    sub_(key),
+    known_()
+{}
+
+
+const dictionary* coeffReader::lookup(const word& key)
+{
+    known(key);
+    if (dict_.found(key, keyType::LITERAL))
+    {
+        return &dict_;
+    }
+    if (parent_ && parent_->dict_.found(key, keyType::LITERAL))
+    {
+        WarningInFunction
+            << key << " in " << owner_ << "Coeffs is read, but belongs in"
+            << " its subdictionary " << sub_ << ": write it as " << sub_
+            << " { " << key << ' ' << entryText(parent_->dict_, key).c_str()
+            << "; }" << endl;
+        return &parent_->dict_;
+    }
+    return nullptr;
+}
 
 
 void coeffReader::known(const word& key)
@@ -70,33 +142,42 @@ void coeffReader::known(const word& key)
     {
         known_.append(key);
     }
+    if (parent_)
+    {
+        // the old spelling in the parent is not unknown there
+        parent_->known(key);
+    }
 }
 
 
 bool coeffReader::found(const word& key)
 {
-    known(key);
-    return dict_.found(key, keyType::LITERAL);
+    return lookup(key);
 }
 
 
 void coeffReader::reportDefault(const word& key, const string& value) const
 {
-    Info<< "    " << owner_ << ": " << key << " not given, default "
-        << value.c_str() << endl;
+    // a subdictionary's defaults are not the user's business
+    if (!parent_)
+    {
+        Info<< "    " << owner_ << ": " << key << " not given, default "
+            << value.c_str() << endl;
+    }
 }
 
 
 scalar coeffReader::readScalar
 (
+    const dictionary& dict,
     const word& key,
     const dimensionSet* dims
 ) const
 {
-    const entry* e = dict_.findEntry(key, keyType::LITERAL);
+    const entry* e = dict.findEntry(key, keyType::LITERAL);
     if (e->isDict())
     {
-        FatalIOErrorInFunction(dict_)
+        FatalIOErrorInFunction(dict)
             << "Entry " << key << " is a dictionary; expected a number"
             << exit(FatalIOError);
     }
@@ -114,7 +195,7 @@ scalar coeffReader::readScalar
         const dimensionSet read(is);
         if (read != *dims)
         {
-            FatalIOErrorInFunction(dict_)
+            FatalIOErrorInFunction(dict)
                 << "Entry " << key << ": dimensions " << read
                 << " do not match the expected " << *dims
                 << exit(FatalIOError);
@@ -123,13 +204,13 @@ scalar coeffReader::readScalar
     }
     if (!t.isNumber())
     {
-        FatalIOErrorInFunction(dict_)
+        FatalIOErrorInFunction(dict)
             << "Entry " << key << ": expected a number, found " << t.info()
             << exit(FatalIOError);
     }
     if (!is.eof())
     {
-        FatalIOErrorInFunction(dict_)
+        FatalIOErrorInFunction(dict)
             << "Entry " << key << ": expected one number, found more tokens"
             << exit(FatalIOError);
     }
@@ -172,12 +253,13 @@ scalar coeffReader::get
     const dimensionSet* dims
 )
 {
-    if (!found(key))
+    const dictionary* d = lookup(key);
+    if (!d)
     {
         reportDefault(key, Foam::name(deflt));
         return deflt;
     }
-    const scalar v = readScalar(key, dims);
+    const scalar v = readScalar(*d, key, dims);
     checkRange(key, v, lo, loIncl, hi, hiIncl, range);
     return v;
 }
@@ -194,13 +276,14 @@ scalar coeffReader::getRequired
     const char* why
 )
 {
-    if (!found(key))
+    const dictionary* d = lookup(key);
+    if (!d)
     {
         FatalIOErrorInFunction(dict_)
             << "Entry " << key << " missing: " << why << "; allowed: "
             << range << exit(FatalIOError);
     }
-    const scalar v = readScalar(key, nullptr);
+    const scalar v = readScalar(*d, key, nullptr);
     checkRange(key, v, lo, loIncl, hi, hiIncl, range);
     return v;
 }
@@ -208,16 +291,17 @@ scalar coeffReader::getRequired
 
 Switch coeffReader::getSwitch(const word& key, const bool deflt)
 {
-    if (!found(key))
+    const dictionary* d = lookup(key);
+    if (!d)
     {
         reportDefault(key, deflt ? "on" : "off");
         return Switch(deflt);
     }
-    const word w(dict_.get<word>(key, keyType::LITERAL));
+    const word w(d->get<word>(key, keyType::LITERAL));
     const Switch sw(w, true);
     if (!sw.valid())
     {
-        FatalIOErrorInFunction(dict_)
+        FatalIOErrorInFunction(*d)
             << key << ' ' << w << ": unknown; allowed: on off yes no"
             << " true false" << exit(FatalIOError);
     }
@@ -227,17 +311,18 @@ Switch coeffReader::getSwitch(const word& key, const bool deflt)
 
 wordList coeffReader::getWords(const word& key, const wordList& allowed)
 {
-    if (!found(key))
+    const dictionary* d = lookup(key);
+    if (!d)
     {
         reportDefault(key, "()");
         return wordList();
     }
-    const wordList ws(dict_.get<wordList>(key, keyType::LITERAL));
+    const wordList ws(d->get<wordList>(key, keyType::LITERAL));
     for (const word& w : ws)
     {
         if (!allowed.found(w))
         {
-            FatalIOErrorInFunction(dict_)
+            FatalIOErrorInFunction(*d)
                 << "Unknown " << key << " entry " << w << "; allowed: "
                 << joinWords(allowed).c_str() << exit(FatalIOError);
         }
@@ -261,6 +346,23 @@ void coeffReader::warnUnknown() const
         }
     }
 }
+
+void coeffReader::failUnknown() const
+{
+    for (const entry& e : dict_)
+    {
+        const word& key = e.keyword();
+        if (!known_.found(key))
+        {
+            FatalIOErrorInFunction(dict_)
+                << owner_ << "Coeffs " << sub_ << ": unknown entry " << key
+                << "; did you mean "
+                << closestName(key, known_) << "?  Known: "
+                << joinWords(known_).c_str() << exit(FatalIOError);
+        }
+    }
+}
+
 
 void coeffReader::warnMisplaced(const dictionary& parent) const
 {

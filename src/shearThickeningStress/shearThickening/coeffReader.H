@@ -11,6 +11,16 @@ Description
     A value out of range, a word not among the allowed ones, or a value
     that cannot be read (wrong type, wrong dimensions) is a fatal IO error
     naming the entry.
+
+    A reader of a subdictionary (numerics {}) prints no defaults, makes an
+    unknown entry fatal (failUnknown), and still reads an entry written in
+    the parent dictionary, with a warning naming where it belongs (the
+    spelling from before the entry moved).
+
+    OpenFOAM's own checked reads (dictionary::getCheckOrDefault,
+    Enum::getOrDefault) are not used: their messages name neither the
+    allowed range nor, for a bad word, the entry, and they print no
+    default.
 \*---------------------------------------------------------------------------*/
 
 #ifndef coeffReader_H
@@ -40,10 +50,22 @@ class coeffReader
 {
     const dictionary& dict_;
     const word owner_;          // "shearThickening": prefix of messages
+    coeffReader* parent_;       // a subdictionary's reader: the parent's
+    const word sub_;            // ... and its key ("numerics")
     DynamicList<word> known_;
 
-    //- The entry's tokens as a scalar, with optional dimensions first
-    scalar readScalar(const word& key, const dimensionSet* dims) const;
+    //- The dictionary holding key: this one, or (a subdictionary's reader,
+    //  with a warning) the parent; nullptr where neither has it
+    const dictionary* lookup(const word& key);
+
+    //- The entry's tokens in dict as a scalar, with optional dimensions
+    //  first
+    scalar readScalar
+    (
+        const dictionary& dict,
+        const word& key,
+        const dimensionSet* dims
+    ) const;
 
     void checkRange
     (
@@ -61,6 +83,10 @@ class coeffReader
 public:
 
     coeffReader(const dictionary& dict, const word& owner);
+
+    //- The reader of parent's optional subdictionary key (empty if absent;
+    //  a fatal error if key is there but not a dictionary)
+    coeffReader(coeffReader& parent, const word& key);
 
     const dictionary& dict() const { return dict_; }
 
@@ -117,6 +143,9 @@ public:
     //  known key
     void warnUnknown() const;
 
+    //- The same as a fatal error
+    void failUnknown() const;
+
     //- Warn for each known coefficient written in the dictionary around
     //  the coefficients (laminar {} instead of laminar { <model>Coeffs {} }),
     //  where the model never reads it
@@ -134,16 +163,16 @@ EnumType coeffReader::choice
     const EnumType deflt
 )
 {
-    known(key);
-    if (!dict_.found(key, keyType::LITERAL))
+    const dictionary* d = lookup(key);
+    if (!d)
     {
         reportDefault(key, names[deflt]);
         return deflt;
     }
-    const word w(dict_.get<word>(key, keyType::LITERAL));
+    const word w(d->get<word>(key, keyType::LITERAL));
     if (!names.found(w))
     {
-        FatalIOErrorInFunction(dict_)
+        FatalIOErrorInFunction(*d)
             << key << ' ' << w << ": unknown; allowed: "
             << joinWords(names.toc()).c_str() << exit(FatalIOError);
     }

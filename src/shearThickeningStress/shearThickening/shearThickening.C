@@ -7,6 +7,7 @@
       shearThickeningChecks.C            checks of deltaT, nu and L per step
       shearThickeningVelocityGradient.C  L seen by the model
       shearThickeningUpdate.C            steps 1 and 3 of correct() per cell
+      shearThickeningTransport.C         step 2 for nn, the balanced split
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
       shearThickeningWellPosedness.C     the ill-posedness diagnostic
       shearThickeningRegularisation.C    the regularised model's xi
@@ -26,6 +27,7 @@
 #include "shearThickeningVelocityGradient.C"
 #include "shearThickeningWallGradient.C"
 #include "shearThickeningUpdate.C"
+#include "shearThickeningTransport.C"
 #include "shearThickeningCoupling.C"
 #include "shearThickeningWellPosedness.C"
 #include "shearThickeningRegularisation.C"
@@ -58,9 +60,9 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     jamming_(jammingPolicy::stop),
     integration_(integrationMethod::exact),
     advection_(true),
-    split_(splitType::balanced),
     stabilisation_(1),
     maxTangentGain_(100),
+    split_(splitType::balanced),
     tangent_(tangentType::consistent),
     gradient_(velocityGradientType::fluxConsistent),
     stencil_(stabilisationStencil::wide),
@@ -199,8 +201,8 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     // Boundary values from the cells, whatever was read: decomposePar gives
     // a processor face that was on a cyclic the owner cell's value instead
     // of the neighbour's, so an unevaluated nn differs from the serial one
-    // there (2e-5 after one step in a box split across its periodic flow
-    // direction).  Idempotent on a restart: written values are evaluated.
+    // there (docs/numerics.md).  Idempotent on a restart: written values
+    // are evaluated.
     nn_.correctBoundaryConditions();
 
     // Keep old-time copies: each correct() restarts from the old state, so
@@ -235,10 +237,6 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " jamming " << jammingPolicyNames[jamming_]
             << " integration " << integrationMethodNames[integration_]
             << " advection " << advection_
-            << " split " << splitTypeNames[split_]
-            << " tangent " << tangentTypeNames[tangent_]
-            << " velocityGradient " << velocityGradientTypeNames[gradient_]
-            << " stabilisationStencil " << stabilisationStencilNames[stencil_]
             << " wallGradient " << wallGradientTypeNames[wallGradient_]
             << " planar " << planarModeNames[planar_]
             << (params_.emptyAxis >= 0 ? " (2x2 split)" : " (3D split)")
@@ -250,6 +248,12 @@ shearThickening<BasicTurbulenceModel>::shearThickening
             << " illPosed " << illPosedPolicyNames[illPosed_]
             << (PiRead_ ? " (Pi read: continuing its branch)" : "")
             << endl;
+        const string numerics(numericsSummary());
+        if (!numerics.empty())
+        {
+            Info<< "    shearThickening: numerics { " << numerics.c_str()
+                << " }" << endl;
+        }
         if (wallGradient_ == wallGradientType::quadratic)
         {
             const wordList walls(quadraticWallPatches());
@@ -312,177 +316,70 @@ void shearThickening<BasicTurbulenceModel>::correct()
     laminarModel<BasicTurbulenceModel>::correct();
     initialiseXi();
 
-    const Time& runTime = this->runTime_;
-    if (firstTimeIndex_ < 0)
-    {
-        firstTimeIndex_ = runTime.timeIndex();
-    }
     // The previous Pi selects the branch; without it the smallest root
-    const bool havePrev = PiRead_ || runTime.timeIndex() > firstTimeIndex_;
-    const scalar dt = runTime.deltaTValue();
+    const bool havePrev = havePreviousPi();
+    const scalar dt = this->runTime_.deltaTValue();
 
-    // L = T(gradU) seen by the model, frozen over the step
+    // L = T(grad U) seen by the model, frozen over the step
     tmp<volTensorField> tgradU(velocityGradient());
     const volTensorField& gradU = tgradU();
     checkInputs(gradU, this->nu()(), dt);
+    resetStepState(havePrev);
 
-    DimensionedField<symmTensor, volMesh> nnLocal
+    // The old state's transports: the balanced split's sources (and nn's,
+    // the steady path's right-hand side)
+    const tmp<volSymmTensorField> tadv0(advectionOld());
+    const tmp<volScalarField::Internal> txiRate
     (
-        IOobject("nnLocal", runTime.timeName(), this->mesh_),
-        this->mesh_,
-        dimensionedSymmTensor(dimless, Zero)
+        regularised() ? xiRate(gradU) : tmp<volScalarField::Internal>()
     );
-    // dnn/ds of the update under L -> sL, for the consistent tangent
-    DimensionedField<symmTensor, volMesh>& dAds = dnnds_;
-    dAds = dimensionedSymmTensor(dimless, Zero);
-    // Restart state written with the fields: Pi_0 where the branch came
-    // from the old Pi, dnnds where it is not zero
-    Pi_.oldTime().writeOpt() =
-        havePrev ? IOobject::AUTO_WRITE : IOobject::NO_WRITE;
-    dAds.writeOpt() =
-        tangent_ == tangentType::consistent && !steady_
-      ? IOobject::AUTO_WRITE : IOobject::NO_WRITE;
-    // Balanced splitting (Speth, Green, MacNamara & Strang, SIAM J. Numer.
-    // Anal. 51, 2013): the local step carries minus the advection of the
-    // old state as a constant source, the transport step only the change
-    // of the advection over the step.  A plain split (local step, then
-    // transport) has a steady state that depends on dt: the exact local
-    // relaxation over dt and the implicit transport over dt do not cancel,
-    // an O(beta gammaDot dt) error wherever nn is advected (the wide-gap
-    // wedge's steady torque was 10 % low at 50 steps per 1/Omega).  Here,
-    // at a steady state (nn = nn.oldTime()) the transport step is the
-    // identity and the local step's fixed point is M nn + s = div(phi nn)
-    // - nn div(phi), the discrete steady equation, whatever dt.  Transients
-    // stay first order in dt.  The regularised model balances xi likewise,
-    // with its whole transport step T(xi) (advection and the implicit
-    // gradient term, whose plain split would scale ell^2 at a steady state
-    // by r dt/(1 - exp(-r dt)), r = gammaDot/gammaXi).  'split plain'
-    // keeps the Lie split, to measure what the balancing costs and changes.
-    const surfaceScalarField& phi = this->phi_;
-    const word divScheme("div(" + phi.name() + ',' + nn_.name() + ')');
-    const bool balanced = advection_ && split_ == splitType::balanced;
-    tmp<volSymmTensorField> tadv0;
-    if (balanced || (steady_ && advection_))
-    {
-        const volSymmTensorField& nn0 = nn_.oldTime();
-        tadv0 = fvc::div(phi, nn0, divScheme) - fvc::div(phi)*nn0;
-        tadv0.ref().rename("advection0");
-    }
-    // regularised: xi over the step, L frozen
-    DimensionedField<scalar, volMesh> xiLocal
-    (
-        IOobject("xiLocal", runTime.timeName(), this->mesh_),
-        this->mesh_,
-        dimensionedScalar(dimless, Zero)
-    );
+    const tmp<volScalarField::Internal> txiT0(xiTransportBalance(txiRate));
 
     if (steady_)
     {
-        // Steady path (simpleFoam): each iteration puts nn at the steady
-        // state of its cell's L, M nn + s = [div(phi nn) - nn div(phi)] of
-        // the previous iterate: one 6x6 solve per cell, exact where nothing
-        // is advected (simple shear: nn does not depend on the rate, so
-        // the consistent tangent's dAds is zero), a fixed-point iteration
-        // along with the SIMPLE one where something is.  A cell with E = 0
-        // (no relaxation) keeps its nn.
-        const volSymmTensorField& nn0 = nn_.oldTime();
-        forAll(nn_, celli)
-        {
-            const symmTensor c
-            (
-                advection_ ? symmTensor(-tadv0()[celli]) : symmTensor::zero
-            );
-            symmTensor A(nn0[celli]);
-            shearThickeningLocal::steadyMicrostructure
-            (
-                gradU[celli].T(), params_, c, A
-            );
-            nn_[celli] = A;
-        }
-        nn_.correctBoundaryConditions();
-        evaluateStress(gradU, dAds, havePrev);
+        // Steady path: nn at its local steady state, then the stress
+        steadyLocal(gradU, tadv0);
+        evaluateStress(gradU, dnnds_, havePrev);
         return;
     }
 
-    // 1. Local microstructure update from the old state, L frozen (minus
-    //    the old state's advection as a constant source)
-    tmp<volSymmTensorField> tsource;
-    if (balanced)
-    {
-        tsource = -tadv0();
-    }
-    tmp<volScalarField::Internal> txiRate, txiT0, txiSource;
-    if (regularised())
-    {
-        txiRate = xiRate(gradU);
-        if (transportsXi())
-        {
-            if (split_ == splitType::balanced)
-            {
-                txiT0 = xiTransportOld(txiRate());
-                txiSource = -txiT0();
-            }
-        }
-    }
+    // 1. nn (and xi) over dt from the old state with L frozen
+    auto nnLocal(stepField<symmTensor>("nnLocal", this->mesh_));
+    auto xiLocal(stepField<scalar>("xiLocal", this->mesh_));
     advanceLocal
     (
-        gradU, dt, nnLocal, dAds, xiLocal,
-        balanced ? &tsource() : nullptr,
-        txiSource.valid() ? &txiSource() : nullptr
+        gradU, dt, nnLocal, dnnds_, xiLocal, orNull(tadv0), orNull(txiT0)
     );
 
-    // 2. Advection: (nn - nnLocal)/dt + div(phi nn) - nn div(phi)
-    //    = [div(phi nn) - nn div(phi)] of the old state, backward Euler
-    if (advection_)
-    {
-        const dimensionedScalar rDt("rDt", inv(dimTime), 1.0/dt);
-        fvSymmTensorMatrix nnEqn
-        (
-            fvm::Sp(rDt, nn_)
-          + fvm::div(phi, nn_, divScheme)
-          - fvm::Sp(fvc::div(phi), nn_)
-         ==
-            rDt*nnLocal
-        );
-        if (balanced)
-        {
-            nnEqn -= tadv0();   // onto the right-hand side
-        }
-        nnEqn.relax();
-        nnEqn.solve();
-    }
-    else
-    {
-        nn_.primitiveFieldRef() = nnLocal;
-        nn_.correctBoundaryConditions();
-    }
-
+    // 2. Transport of nn and xi over dt from the local state, implicit
+    transportNN(nnLocal, tadv0);
     if (regularised())
     {
-        transportXi
-        (
-            txiRate(), xiLocal, txiT0.valid() ? &txiT0() : nullptr
-        );
+        transportXi(txiRate(), xiLocal, orNull(txiT0));
     }
 
     // 3. Stress in cells and on non-coupled boundary faces
-    evaluateStress(gradU, dAds, havePrev);
+    evaluateStress(gradU, dnnds_, havePrev);
 
-    // 4. The ill-posedness diagnostic at steps 1, 2, 4, 8, ... below
-    //    illPosedCheck (a start-up is where thickening first appears), then
-    //    every illPosedCheck steps, counted by the time index (read back
-    //    from uniform/time on a restart), so that a restarted run checks,
-    //    warns and stops at the steps of the uninterrupted one
-    const label n = runTime.timeIndex();
-    if
-    (
-        illPosed_ != illPosedPolicy::off
-     && (((n & (n - 1)) == 0 && n < illPosedCheck_) || n % illPosedCheck_ == 0)
-    )
+    // 4. The ill-posedness diagnostic, at the steps it is due
+    if (wellPosednessDue(this->runTime_.timeIndex()))
     {
         checkWellPosedness(gradU);
     }
 }
+
+
+template<class BasicTurbulenceModel>
+bool shearThickening<BasicTurbulenceModel>::havePreviousPi()
+{
+    const label n = this->runTime_.timeIndex();
+    if (firstTimeIndex_ < 0)
+    {
+        firstTimeIndex_ = n;
+    }
+    return PiRead_ || n > firstTimeIndex_;
+}
+
 
 } // End namespace laminarModels
 } // End namespace Foam

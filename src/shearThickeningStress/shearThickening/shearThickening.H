@@ -20,11 +20,13 @@ Description
       1. local update of nn over dt with L = T(grad U) frozen
          (integration exact: matrix exponential; implicit: backward Euler)
          (advanceLocal)
-      2. optional advection (balanced operator split, backward-Euler
-         transport solve; the steady state does not depend on dt)
+      2. optional advection of nn (and xi), backward Euler, balanced with
+         step 1 so that a steady state does not depend on dt
+         (transportNN, transportXi)
       3. per cell and boundary face: eigen-split of E, jamming coordinate,
          Pi solve, particle stress Sigma and effective viscosity nuP
          (evaluateStress)
+      4. at some steps, the ill-posedness diagnostic (checkWellPosedness)
 
     Source files (one concern each, included by shearThickening.C):
       shearThickening.C                  constructor, read, validate, correct
@@ -35,6 +37,9 @@ Description
       shearThickeningVelocityGradient.C  velocityGradient()
       shearThickeningWallGradient.C      wallGradient quadratic
       shearThickeningUpdate.C            steps 1 and 3 of correct()
+      shearThickeningTransport.C         step 2 for nn, the balanced split
+      shearThickeningRegularisation.C    the regularised model's xi
+      shearThickeningWellPosedness.C     step 4
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
 
     Momentum: Sigma enters explicitly; a stabilising viscosity nuStab is
@@ -42,38 +47,31 @@ Description
     Maxwell does with nuM), so a large particle viscosity does not restrict
     the time step.  nuStab = stabilisation*max(nuP, nu_d): nuP is the secant
     viscosity Sigma:E/(2E:E), nu_d the differential (tangent) one along E
-    (shearThickeningLocal::tangentViscosity).  On the steep part of the flow
-    curve nu_d > nuP, and the explicit remainder of the stress is stable
-    only if the implicit coefficient exceeds about nu_d/2.  With
-    'tangent consistent' (default) nu_d also contains the response of nn
-    to the rate over the step (dnn/ds of the exact or backward-Euler
-    update): without it the lagged nn feedback oscillates at strain steps
-    of order 0.1 in Couette start-up; 'tangent frozen' keeps nn fixed (the
-    instantaneous tangent, the same for small steps).  R() and devRhoReff() are the negative of
-    the physical stress (OpenFOAM convention), so wallShearStress and forces
-    report true wall stresses.
+    (shearThickeningLocal::tangentViscosity), which includes the response
+    of nn to the rate over the step (the consistent tangent: without it the
+    lagged nn feedback oscillates in Couette start-up).  On the steep part
+    of the flow curve nu_d > nuP, and the explicit remainder of the stress
+    is stable only if the implicit coefficient exceeds about nu_d/2.  The
+    explicit side is div(nuStab grad U) with the face gradient interpolated
+    from the model's cell gradient, so that an odd-even mode of U, which
+    the cell-gradient stress does not see, is damped.  R() and devRhoReff()
+    are the negative of the physical stress (OpenFOAM convention), so
+    wallShearStress and forces report true wall stresses.
 
-    velocityGradient fluxConsistent (default): L from face velocities whose
-    face-normal component is the solver's flux phi/|Sf| (tangential part
-    interpolated from U), Gauss-integrated, so tr(L) = div(phi) and in 1D
-    shear flows (Couette, channel) du_y/dy is exactly zero.  The cell-centred
-    U of the pressure-velocity coupling carries a small spurious normal
-    component; its extension, fed to a model whose tangent stiffness
-    against extension is strongly negative, grows.  On non-coupled patches
-    only the tangential part of dU/dn comes from snGrad(U); d(U.n)/dn
-    keeps the cell value.  cellCentred: plain fvc::grad(U) (gradSchemes).
+    L comes from face velocities whose face-normal component is the
+    solver's flux phi/|Sf| (tangential part interpolated from U),
+    Gauss-integrated, so tr(L) = div(phi) and a 1D shear flow sees no
+    spurious extension, which a model with negative tangent stiffness
+    against extension would amplify.
 
-    stabilisationStencil wide (default): the explicit side of the nuStab
-    pair is div(nuStab grad U) with the face gradient interpolated from the
-    model's cell gradient (compact snGrad on walls), so an odd-even mode of
-    U, invisible to the cell-gradient stress, is damped rather than
-    cancelled; compact: the old exactly cancelling laplacian pair.  Either
-    way the explicit side is taken from the state of the last stress
-    update (U and wall values then), as Sigma is.
-    fvSchemes needs div(Sigma) (e.g. Gauss
-    linear), and div(phi,nn) with advection on.
-    Only dev(Sigma) enters the momentum equation;
-    the solver's p therefore contains the particle pressure.
+    fvSchemes needs div(Sigma) (e.g. Gauss linear), and div(phi,nn) with
+    advection on.  Only dev(Sigma) enters the momentum equation; the
+    solver's p therefore contains the particle pressure.
+
+    The numerics {} subdictionary holds switches that exist to compare
+    numerical choices with the defaults (split, tangent, velocityGradient,
+    stabilisationStencil; docs/numerics.md).  It is optional, prints no
+    defaults, and an unknown entry there is an error.
 
 Usage (constant/turbulenceProperties)
     simulationType laminar;
@@ -100,12 +98,7 @@ Usage (constant/turbulenceProperties)
             friction    pressure;    // pressure (self-consistent Pi) |
                                  // fixed (then fFixed <0..1>;): no Pi solve
             advection   on;      // transport of nn (off: homogeneous flows)
-            split       balanced;    // | plain: the Lie split, whose
-                                 // steady states depend on deltaT
             stabilisation 1;     // factor on nuStab (both-sides term)
-            tangent     consistent;  // consistent | frozen (optional)
-            velocityGradient fluxConsistent; // | cellCentred (optional)
-            stabilisationStencil wide;       // | compact (optional)
             wallGradient linear; // | quadratic: dU/dn on walls fixing U,
                                  // one-sided (first order at the face) or
                                  // through two cells (second order)
@@ -125,6 +118,7 @@ Usage (constant/turbulenceProperties)
                          modeStiffness);   // optional
             initialNN   read;    // read | steady | isotropic | zero: nn at
                                  // the case's first time (optional)
+            numerics    { }      // developers' comparisons (optional)
         }
     }
     Every entry is optional: the coefficients default to the paper's fit
@@ -222,10 +216,11 @@ protected:
     jammingPolicy jamming_;
     integrationMethod integration_;
     Switch advection_;
-    splitType split_;       // local step / transport: balanced or plain
     scalar stabilisation_;  // factor on nuStab in the both-sides term
     scalar maxTangentGain_; // bound of the pressure gain in nu_d
-    tangentType tangent_;   // nn frozen in nu_d, or its response over dt
+    // numerics {}: comparisons with the defaults (docs/numerics.md)
+    splitType split_;       // local step / transport: balanced or plain
+    tangentType tangent_;   // nn's response over dt in nu_d, or none
     velocityGradientType gradient_;  // L seen by the model
     stabilisationStencil stencil_;   // explicit side of the nuStab pair
     wallGradientType wallGradient_;  // dU/dn on walls: one-sided or quadratic
@@ -282,6 +277,12 @@ protected:
     // Read and check the coefficients
     void readCoeffs();
 
+    // Read numerics {} (or, with a warning, its entries at the top level)
+    void readNumerics(coeffReader& d);
+
+    // The numerics entries that differ from their defaults, for the log
+    string numericsSummary() const;
+
     // Warn for a volume fraction at or above jamming, and for an ell
     // larger than the mesh or smaller than every cell
     void warnPhysicalScales() const;
@@ -327,6 +328,9 @@ protected:
     // Read illPosed, illPosedCheck; the modes of this mesh
     void readIllPosed(coeffReader& d);
 
+    // Whether step 4 (checkWellPosedness) runs at time index n
+    bool wellPosednessDue(const label n) const;
+
     // Every illPosedCheck steps: the smallest mode stiffness per cell,
     // the count of cells with a negative one, warn or stop
     void checkWellPosedness(const volTensorField& gradU);
@@ -334,10 +338,38 @@ protected:
     // Stop if backward Euler's expected error exceeds implicitMaxStrainStep
     void checkImplicitStep(const volTensorField& gradU, const scalar dt) const;
 
-    // Step 1 of correct(): nn from the old state over dt with L frozen,
-    // and its response dAds to the rate (consistent tangent; else zero)
-    //  source, sourceXi: constant rates added to dnn/dt and dxi/dt in
-    //  every cell (the balancing terms of the split; null: none)
+    // Whether the old Pi is valid (read, or a step done since the start),
+    // so that it selects the branch of the Pi solve
+    bool havePreviousPi();
+
+    // Before a step: dnnds zeroed; Pi_0 and dnnds written with the
+    // fields where the step uses them (restart state)
+    void resetStepState(const bool havePrev);
+
+    // The old state's advection div(phi nn0) - nn0 div(phi), where the
+    // balanced split or the steady path uses it; else invalid
+    tmp<volSymmTensorField> advectionOld() const;
+
+    // Regularised model: xi's old transport T(xi0) where the split
+    // balances it (rate: xi's relaxation rate); else invalid
+    tmp<volScalarField::Internal> xiTransportBalance
+    (
+        const tmp<volScalarField::Internal>& rate
+    ) const;
+
+    // Steady path: nn at the local steady state of each cell's L, with
+    // the old advection adv0 (if valid) as its right-hand side
+    void steadyLocal
+    (
+        const volTensorField& gradU,
+        const tmp<volSymmTensorField>& adv0
+    );
+
+    // Step 1 of correct(): nn (and xi) from the old state over dt with L
+    // frozen, and its response dAds to the rate (consistent tangent; else
+    // zero).  adv0, xiT0: the old transports, which the local step carries
+    // as constant sources with the opposite sign (balanced split; null:
+    // none)
     void advanceLocal
     (
         const volTensorField& gradU,
@@ -345,9 +377,17 @@ protected:
         DimensionedField<symmTensor, volMesh>& nnLocal,
         DimensionedField<symmTensor, volMesh>& dAds,
         DimensionedField<scalar, volMesh>& xiLocal,
-        const volSymmTensorField* source = nullptr,
-        const volScalarField::Internal* sourceXi = nullptr
+        const volSymmTensorField* adv0 = nullptr,
+        const volScalarField::Internal* xiT0 = nullptr
     ) const;
+
+    // Step 2 of correct(): the transport of nn from the local update
+    // nnLocal, backward Euler over the step (minus adv0 where valid)
+    void transportNN
+    (
+        const DimensionedField<symmTensor, volMesh>& nnLocal,
+        const tmp<volSymmTensorField>& adv0
+    );
 
     // Regularised model: whether xi has a transport step (advection or
     // the gradient term)

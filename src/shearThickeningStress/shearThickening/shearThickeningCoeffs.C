@@ -333,7 +333,7 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
         }
     }
     advection_ = d.getSwitch("advection", true);
-    split_ = d.choice("split", splitTypeNames, splitType::balanced);
+    readNumerics(d);
 
     // Steady path: automatic with a steady-state ddt for U (simpleFoam)
     {
@@ -387,17 +387,6 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     maxTangentGain_ = d.get
     (
         "maxTangentGain", 100, 1, true, big, true, "1 <= maxTangentGain <= 1e50"
-    );
-    tangent_ = d.choice("tangent", tangentTypeNames, tangentType::consistent);
-    gradient_ = d.choice
-    (
-        "velocityGradient", velocityGradientTypeNames,
-        velocityGradientType::fluxConsistent
-    );
-    stencil_ = d.choice
-    (
-        "stabilisationStencil", stabilisationStencilNames,
-        stabilisationStencil::wide
     );
     wallGradient_ = d.choice
     (
@@ -478,6 +467,62 @@ void shearThickening<BasicTurbulenceModel>::readCoeffs()
     d.warnUnknown();
     d.warnMisplaced(this->laminarDict_);
     warnPhysicalScales();
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::readNumerics(coeffReader& d)
+{
+    // Switches that exist to measure what a numerical choice costs or
+    // changes against the default (docs/numerics.md): in numerics {}, out
+    // of the user's entries.  Their defaults are not printed; an unknown
+    // entry is an error, since a mistyped comparison would silently run
+    // the default.
+    coeffReader n(d, "numerics");
+    split_ = n.choice("split", splitTypeNames, splitType::balanced);
+    tangent_ = n.choice("tangent", tangentTypeNames, tangentType::consistent);
+    gradient_ = n.choice
+    (
+        "velocityGradient", velocityGradientTypeNames,
+        velocityGradientType::fluxConsistent
+    );
+    stencil_ = n.choice
+    (
+        "stabilisationStencil", stabilisationStencilNames,
+        stabilisationStencil::wide
+    );
+    n.failUnknown();
+}
+
+
+template<class BasicTurbulenceModel>
+string shearThickening<BasicTurbulenceModel>::numericsSummary() const
+{
+    string s;
+    auto add = [&s](const char* key, const word& value, const bool deflt)
+    {
+        if (!deflt)
+        {
+            s += (s.empty() ? "" : " ") + string(key) + ' ' + value + ';';
+        }
+    };
+    add("split", splitTypeNames[split_], split_ == splitType::balanced);
+    add
+    (
+        "tangent", tangentTypeNames[tangent_],
+        tangent_ == tangentType::consistent
+    );
+    add
+    (
+        "velocityGradient", velocityGradientTypeNames[gradient_],
+        gradient_ == velocityGradientType::fluxConsistent
+    );
+    add
+    (
+        "stabilisationStencil", stabilisationStencilNames[stencil_],
+        stencil_ == stabilisationStencil::wide
+    );
+    return s;
 }
 
 

@@ -46,6 +46,24 @@ tmp<volSymmTensorField> shearThickening<BasicTurbulenceModel>::readOrZeroNN
 
 
 template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::resetStepState
+(
+    const bool havePrev
+)
+{
+    // Restart state written with the fields, so that validate() can
+    // rebuild this step's stress exactly: Pi_0 where the branch came from
+    // the old Pi, dnnds where it is not zero
+    dnnds_ = dimensionedSymmTensor(dimless, Zero);
+    Pi_.oldTime().writeOpt() =
+        havePrev ? IOobject::AUTO_WRITE : IOobject::NO_WRITE;
+    dnnds_.writeOpt() =
+        tangent_ == tangentType::consistent && !steady_
+      ? IOobject::AUTO_WRITE : IOobject::NO_WRITE;
+}
+
+
+template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::readRestartState()
 {
     // dnnds: written at each write time with the consistent tangent

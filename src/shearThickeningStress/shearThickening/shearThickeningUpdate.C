@@ -1,9 +1,10 @@
 /*---------------------------------------------------------------------------*\
     shearThickening: the per-cell update of correct().  Step 1: the local
     microstructure update over the step with L frozen (advanceLocal, with
-    the accuracy guard of backward Euler, checkImplicitStep).  Step 3: the
-    stress, Pi and diagnostics in cells and on boundary faces
-    (evaluatePoint, evaluateStress, updateStress).
+    the accuracy guard of backward Euler, checkImplicitStep), or on the
+    steady path its steady state (steadyLocal).  Step 3: the stress, Pi and
+    diagnostics in cells and on boundary faces (evaluatePoint,
+    evaluateStress, updateStress).
     Included by shearThickening.C (template class).
 \*---------------------------------------------------------------------------*/
 
@@ -13,6 +14,31 @@ namespace laminarModels
 {
 
 // * * * * * * * * * * * * * Step 1: microstructure * * * * * * * * * * * * //
+
+namespace
+{
+
+// A dimensionless zero internal field for one step's intermediate values
+template<class Type>
+DimensionedField<Type, volMesh> stepField(const word& name, const fvMesh& mesh)
+{
+    return DimensionedField<Type, volMesh>
+    (
+        IOobject(name, mesh.time().timeName(), mesh),
+        mesh,
+        dimensioned<Type>(dimless, Zero)
+    );
+}
+
+// The field a tmp holds, or nullptr
+template<class T>
+const T* orNull(const tmp<T>& t)
+{
+    return t.valid() ? &t() : nullptr;
+}
+
+} // End anonymous namespace
+
 
 template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::checkImplicitStep
@@ -67,8 +93,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     DimensionedField<symmTensor, volMesh>& nnLocal,
     DimensionedField<symmTensor, volMesh>& dAds,
     DimensionedField<scalar, volMesh>& xiLocal,
-    const volSymmTensorField* source,
-    const volScalarField::Internal* sourceXi
+    const volSymmTensorField* adv0,
+    const volScalarField::Internal* xiT0
 ) const
 {
     using namespace shearThickeningLocal;
@@ -91,8 +117,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
             nnLocal[celli] = advanceExactXi
             (
                 nn0[celli], xi0[celli], L, dt, params_, xiLocal[celli], d,
-                source ? (*source)[celli] : symmTensor::zero,
-                sourceXi ? (*sourceXi)[celli] : 0
+                adv0 ? symmTensor(-(*adv0)[celli]) : symmTensor::zero,
+                xiT0 ? -(*xiT0)[celli] : 0
             );
         }
         return;
@@ -101,12 +127,43 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     {
         const tensor L(gradU[celli].T());
         symmTensor* d = consistent ? &dAds[celli] : nullptr;
-        const symmTensor c(source ? (*source)[celli] : symmTensor::zero);
+        const symmTensor c(adv0 ? -(*adv0)[celli] : symmTensor::zero);
         nnLocal[celli] =
             exact
           ? advanceExact(nn0[celli], L, dt, params_, d, c)
           : advanceImplicit(nn0[celli], L, dt, params_, d, c);
     }
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::steadyLocal
+(
+    const volTensorField& gradU,
+    const tmp<volSymmTensorField>& adv0
+)
+{
+    // Each iteration (simpleFoam) puts nn at the steady state of its cell's
+    // L, M nn + s = [div(phi nn) - nn div(phi)] of the previous iterate: one
+    // 6x6 solve per cell, exact where nothing is advected (in simple shear
+    // nn does not depend on the rate, so the consistent tangent's dAds is
+    // zero), a fixed-point iteration along with SIMPLE's where something
+    // is.  A cell with E = 0 (no relaxation) keeps its nn.
+    const volSymmTensorField& nn0 = nn_.oldTime();
+    forAll(nn_, celli)
+    {
+        const symmTensor c
+        (
+            adv0.valid() ? symmTensor(-adv0()[celli]) : symmTensor::zero
+        );
+        symmTensor A(nn0[celli]);
+        shearThickeningLocal::steadyMicrostructure
+        (
+            gradU[celli].T(), params_, c, A
+        );
+        nn_[celli] = A;
+    }
+    nn_.correctBoundaryConditions();
 }
 
 

@@ -223,9 +223,9 @@ shearThickening<BasicTurbulenceModel>::wallGradientCorrection
     // value in the source.  Still an M-matrix (the added coupling has the
     // sign of the laplacian's), no longer symmetric, so both halves are
     // allocated everywhere (the same solver on every rank).  Lagging the
-    // second cell instead kept steady states but, with the model's stiff
-    // wall stress, put 5 times the stress into the first step after a
-    // wall-speed jump in Couette.  (The steady path lags it: below.)
+    // second cell instead keeps steady states but, with the model's stiff
+    // wall stress, overshoots the stress after a wall-speed jump
+    // (docs/numerics.md).  (The steady path lags it: below.)
     const fvMesh& mesh = this->mesh_;
     tmp<fvVectorMatrix> tcorr
     (
@@ -266,8 +266,8 @@ shearThickening<BasicTurbulenceModel>::wallGradientCorrection
                 // steady path: the second cell from the previous iterate.
                 // SIMPLEC's 1/rAU - H1 takes H1 from the transposed
                 // coefficients, and with the coupling implicit the second
-                // cell's row lost its margin (relaxation 0.999): the pipe
-                // stalled at 1e-8 per iteration.  The fixed point is the same
+                // cell's row loses its margin, which stalls the iteration
+                // (docs/numerics.md).  The fixed point is the same
                 source[celli] += a2*w.u2;
             }
             else if (w.patch < 0)

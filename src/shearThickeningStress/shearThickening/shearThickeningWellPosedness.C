@@ -13,6 +13,23 @@ namespace laminarModels
 {
 
 template<class BasicTurbulenceModel>
+bool shearThickening<BasicTurbulenceModel>::wellPosednessDue
+(
+    const label n
+) const
+{
+    // Steps 1, 2, 4, 8, ... below illPosedCheck (a start-up is where
+    // thickening first appears), then every illPosedCheck steps, counted
+    // by the time index (read back from uniform/time on a restart), so
+    // that a restarted run checks, warns and stops where the uninterrupted
+    // one does
+    return
+        illPosed_ != illPosedPolicy::off
+     && (((n & (n - 1)) == 0 && n < illPosedCheck_) || n % illPosedCheck_ == 0);
+}
+
+
+template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::readIllPosed(coeffReader& d)
 {
     illPosed_ = d.choice("illPosed", illPosedPolicyNames, illPosedPolicy::warn);

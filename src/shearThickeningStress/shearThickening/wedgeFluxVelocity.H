@@ -9,13 +9,12 @@ Description
     A wedge face carries the cell value rotated by half the wedge angle.
     Its hoop component is the face-normal one (replaced by the face flux, as
     on every face); the in-plane (radial, axial) components are tangential
-    to the face, so interpolation gives the cell's.  Through the wedge faces the radial
-    one gives the hoop strain u_r/r.  The cell-centred radial velocity of
-    the pressure-velocity coupling is not the flux's (the Rhie-Chow
-    difference: |U_r| about 5e-3 of the mean velocity in a thickened pipe on
-    20 cells, while the radial flux is zero), and in the prism cells on the
-    axis (r = 2 dr/3) that becomes a large hoop strain: the fabric there
-    followed it to xi above xiJ2 and the pipe shear-jammed at the axis.
+    to the face, so interpolation gives the cell's.  Through the wedge faces
+    the radial one gives the hoop strain u_r/r.  The cell-centred radial
+    velocity of the pressure-velocity coupling is not the flux's (the
+    Rhie-Chow difference, where the radial flux is zero), and in the prism
+    cells on the axis (r = 2 dr/3) that becomes a large hoop strain, which
+    the fabric follows to jamming (docs/numerics.md).
     The radial velocity of a wedge cell is the normal velocity of its radial
     faces, so, like d(u_r)/dr, it is taken from the flux: the in-plane
     components are the least-squares fit to phi over the cell's faces other

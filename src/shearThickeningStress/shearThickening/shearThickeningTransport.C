@@ -1,0 +1,94 @@
+/*---------------------------------------------------------------------------*\
+    shearThickening: step 2 of correct(), the transport of nn, and the
+    balanced split that joins it to the local step 1 (Speth, Green,
+    MacNamara & Strang, SIAM J. Numer. Anal. 51, 2013).  The local step
+    carries minus the old state's transport as a constant source and the
+    transport step only its change over the step, so that at a steady state
+    the transport step is the identity and the local step's fixed point is
+    the discrete steady equation, whatever dt; a plain split's steady state
+    is O(beta gammaDot dt) off (docs/numerics.md).  The regularised model's
+    xi is balanced the same way (shearThickeningRegularisation.C).
+    Included by shearThickening.C (template class).
+\*---------------------------------------------------------------------------*/
+
+namespace Foam
+{
+namespace laminarModels
+{
+
+template<class BasicTurbulenceModel>
+tmp<volSymmTensorField>
+shearThickening<BasicTurbulenceModel>::advectionOld() const
+{
+    if (!advection_ || (split_ != splitType::balanced && !steady_))
+    {
+        return tmp<volSymmTensorField>();
+    }
+    // the scheme of transportNN's implicit term, so that the two cancel
+    // exactly at a steady state
+    const surfaceScalarField& phi = this->phi_;
+    const volSymmTensorField& nn0 = nn_.oldTime();
+    const word scheme("div(" + phi.name() + ',' + nn_.name() + ')');
+    tmp<volSymmTensorField> tadv0
+    (
+        fvc::div(phi, nn0, scheme) - fvc::div(phi)*nn0
+    );
+    tadv0.ref().rename("advection0");
+    return tadv0;
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<volScalarField::Internal>
+shearThickening<BasicTurbulenceModel>::xiTransportBalance
+(
+    const tmp<volScalarField::Internal>& rate
+) const
+{
+    if (!transportsXi() || split_ != splitType::balanced)
+    {
+        return tmp<volScalarField::Internal>();
+    }
+    return xiTransportOld(rate());
+}
+
+
+template<class BasicTurbulenceModel>
+void shearThickening<BasicTurbulenceModel>::transportNN
+(
+    const DimensionedField<symmTensor, volMesh>& nnLocal,
+    const tmp<volSymmTensorField>& adv0
+)
+{
+    if (!advection_)
+    {
+        nn_.primitiveFieldRef() = nnLocal;
+        nn_.correctBoundaryConditions();
+        return;
+    }
+    // (nn - nnLocal)/dt + div(phi nn) - nn div(phi) = that of the old state
+    // (balanced) or 0 (plain), backward Euler
+    const surfaceScalarField& phi = this->phi_;
+    const word scheme("div(" + phi.name() + ',' + nn_.name() + ')');
+    const dimensionedScalar rDt
+    (
+        "rDt", inv(dimTime), 1.0/this->runTime_.deltaTValue()
+    );
+    fvSymmTensorMatrix nnEqn
+    (
+        fvm::Sp(rDt, nn_)
+      + fvm::div(phi, nn_, scheme)
+      - fvm::Sp(fvc::div(phi), nn_)
+     ==
+        rDt*nnLocal
+    );
+    if (adv0.valid())
+    {
+        nnEqn -= adv0();    // onto the right-hand side
+    }
+    nnEqn.relax();
+    nnEqn.solve();
+}
+
+} // End namespace laminarModels
+} // End namespace Foam
