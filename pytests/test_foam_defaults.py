@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 from shearthickening.foamcase import homogeneousCase, runHomogeneous, shearL, setEntry, removeEntry, addCoeff
-from shearthickening.params import COEFFS, ENTRIES
+from shearthickening.params import COEFFS, ENTRIES, NUMERICS
 
 pytestmark = pytest.mark.foam
 PAPER = ["alpha", "chi0", "beta", "phi", "PiStar", "xiJ1", "xiJ2", "jamming", "integration", "advection"]
@@ -113,3 +113,63 @@ def test_table_range_is_enforced(tmp_path, key):
     setOrAdd(tp, key, bad)
     rc, log = runHomogeneous(case, check=False)
     assert rc == 1 and f"Coefficient {key} = " in log and "out of range" in log, log[-2000:]
+
+
+# ---------------------------------------------------------------- numerics { }
+NUMERICS_ENTRIES = {e.name: e for e in NUMERICS}
+
+
+def test_numerics_table_is_apart():
+    """The developers' switches are in params.NUMERICS, not in the user's table."""
+    assert {"split", "tangent", "velocityGradient", "stabilisationStencil"} == set(NUMERICS_ENTRIES)
+    assert not set(NUMERICS_ENTRIES) & set(ENTRIES)
+
+
+@pytest.mark.parametrize("key", sorted(NUMERICS_ENTRIES))
+def test_numerics_words_are_checked(tmp_path, key):
+    """In numerics { }: each word of the table runs and is echoed when not the default; any other
+    word stops naming the entry and the allowed words."""
+    e = NUMERICS_ENTRIES[key]
+    for w in e.words[1:]:
+        case = homogeneousCase(tmp_path / w, [(0.2, shearL(1.0))], 0.1, "exact")
+        addCoeff(case / "constant" / "turbulenceProperties", f"numerics {{ {key} {w}; }}")
+        runHomogeneous(case)
+        text = (case / "log.run").read_text()
+        assert f"shearThickening: numerics {{ {key} {w}; }}" in text and "belongs in" not in text, text[-2000:]
+        assert key not in printedDefaults(text)
+    case = homogeneousCase(tmp_path / "bad", [(0.2, shearL(1.0))], 0.1, "exact")
+    addCoeff(case / "constant" / "turbulenceProperties", f"numerics {{ {key} bogus; }}")
+    rc, log = runHomogeneous(case, check=False)
+    allowed = re.search(rf"{key} bogus: unknown; allowed: (.*)$", log, re.M)
+    assert rc == 1 and allowed and set(allowed.group(1).split()) == set(e.words), log[-2000:]
+
+
+def test_numerics_unknown_entry_is_an_error(tmp_path):
+    """A mistyped comparison would run the default: an error naming the closest entry."""
+    case = homogeneousCase(tmp_path / "c", [(0.2, shearL(1.0))], 0.1, "exact")
+    addCoeff(case / "constant" / "turbulenceProperties", "numerics { spilt plain; }")
+    rc, log = runHomogeneous(case, check=False)
+    assert rc == 1 and "numerics: unknown entry spilt; did you mean split?" in log, log[-2000:]
+    case = homogeneousCase(tmp_path / "d", [(0.2, shearL(1.0))], 0.1, "exact")
+    addCoeff(case / "constant" / "turbulenceProperties", "numerics plain;")
+    rc, log = runHomogeneous(case, check=False)
+    assert rc == 1 and "Entry numerics must be a dictionary" in log, log[-2000:]
+
+
+def test_numerics_old_spelling_is_read_with_a_warning(tmp_path):
+    """tangent frozen at the top level (its place before issue 24): read, with a warning saying where
+    it belongs, and the run is bit for bit the one with numerics { tangent frozen; }."""
+    segs = [(0.5, shearL(1.0)), (0.5, shearL(-1.0))]
+    old = homogeneousCase(tmp_path / "old", segs, 0.1, "exact", coeffs={"tangent": "frozen"})
+    new = homogeneousCase(tmp_path / "new", segs, 0.1, "exact")
+    addCoeff(new / "constant" / "turbulenceProperties", "numerics { tangent frozen; }")
+    _, a = runHomogeneous(old)
+    _, b = runHomogeneous(new)
+    text = (old / "log.run").read_text()
+    assert ("tangent in shearThickeningCoeffs is read, but belongs in its subdictionary numerics: "
+            "write it as numerics { tangent frozen; }") in text, text[-2000:]
+    assert "unknown entry" not in text
+    for t in (text, (new / "log.run").read_text()):
+        assert "shearThickening: numerics { tangent frozen; }" in t
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k

@@ -114,7 +114,7 @@ def test_widegap_regularised_steady_independent_of_dt(tmp_path, mesh):
     for split, steps in (("balanced", (50, 200)), ("plain", (50,) if mesh == "wedge" else ())):
         for sp in steps:
             case, _, _ = runCase("wideGapCouette", tmp_path / f"{split}{sp}", *reg, f"stepsPerUnit={sp}",
-                                 edit=lambda d: addCoeff(d / "constant" / "turbulenceProperties", f"split {split};"))
+                                 edit=lambda d: addCoeff(d / "constant" / "turbulenceProperties", f"numerics {{ split {split}; }}"))
             c = casecheck.wideGap(case)
             assert c["finite"]
             tau[split, sp] = c["tau1"]

@@ -94,8 +94,8 @@ VARIANTS = [
     st("ST regularised", REG + " ell 0; "),
     st("ST regularised ell", REG + " ell 0.05; "),
     st("ST regularised box3d", REG + " ell 1; "),
-    st("ST split plain", " split plain; "),
-    st("ST regularised ell split plain", REG + " ell 0.05; split plain; "),
+    st("ST split plain", " numerics { split plain; } "),
+    st("ST regularised ell split plain", REG + " ell 0.05; numerics { split plain; } "),
     st("ST wallGradient quadratic", " wallGradient quadratic; "),
 ]
 

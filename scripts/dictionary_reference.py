@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """Write docs/dictionary.md, the reference of every shearThickeningCoeffs entry, from the one table
-shearthickening.params.COEFFS (pytests/test_dictionary_reference.py checks the committed page is
-what this writes).
+shearthickening.params.COEFFS, and of its subdictionary numerics { } from params.NUMERICS
+(pytests/test_dictionary_reference.py checks the committed page is what this writes).
 
     python scripts/dictionary_reference.py [OUTPUT]      # default: docs/dictionary.md of the cwd
 """
 import sys
 from pathlib import Path
 
-from shearthickening.params import COEFFS, MODEL_ENTRIES
+from shearthickening.params import COEFFS, MODEL_ENTRIES, NUMERICS
 
 HEAD = """# The dictionary `shearThickeningCoeffs`
 
@@ -33,6 +33,18 @@ In Python, `shearthickening.params.toCoeffsDict(p)` gives the model entries of
 `Parameters` p and `fromCoeffsDict(d)` reads them back.
 """
 
+NUMERICS_HEAD = """## For developers: `numerics { }`
+
+An optional subdictionary of `shearThickeningCoeffs` with switches that
+exist to compare a numerical choice of the library with its default; a
+case has no need of them ([numerics.md](numerics.md)). Their defaults are
+not printed, and an entry the library does not know there is a fatal
+error. Written at the top level of `shearThickeningCoeffs` (their place
+before issue 24) they are still read, with a warning. This table is
+`shearthickening.params.NUMERICS`.
+
+"""
+
 
 def cell(x):
     return "" if x is None else str(x).replace("|", "\\|")
@@ -52,7 +64,7 @@ def page():
     model = [e for e in COEFFS if e.name in MODEL_ENTRIES]
     options = [e for e in COEFFS if e.name not in MODEL_ENTRIES]
     return (HEAD + "\n## The model\n\n" + table(model) + "\n\n## Numerical options and diagnostics\n\n"
-            + table(options) + "\n")
+            + table(options) + "\n\n" + NUMERICS_HEAD + table(NUMERICS) + "\n")
 
 
 def main(argv):

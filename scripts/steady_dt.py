@@ -33,7 +33,7 @@ REGULARISED = ["regularisation=xiRelaxation", "gammaXi=0.005", "ell=0.1"]
 
 
 def splitEdit(split):
-    return lambda case: addCoeff(case / "constant" / "turbulenceProperties", f"split {split};")
+    return lambda case: addCoeff(case / "constant" / "turbulenceProperties", f"numerics {{ split {split}; }}")
 
 
 def steadyPair(out, label, base, split="balanced", steps=(50, 200)):
@@ -74,7 +74,7 @@ def cavityCase(dest, dt, endTime, split="balanced", lid=0.001, n=20, model="regu
         setEntries(dest / "constant" / "turbulenceProperties", {"laminar/laminarModel": "Stokes"})
         return dest
     setEntries(dest / "system" / "fvSchemes", {"divSchemes/div(phi,xi)": "Gauss upwind"})
-    for line in ("regularisation xiRelaxation;", "gammaXi 0.005;", "ell 0.05;", f"split {split};",
+    for line in ("regularisation xiRelaxation;", "gammaXi 0.005;", "ell 0.05;", f"numerics {{ split {split}; }}",
                  "illPosed off;"):
         addCoeff(dest / "constant" / "turbulenceProperties", line)
     return dest

@@ -21,7 +21,8 @@ import numpy as np
 
 from shearthickening import foamcase
 from studies import CASES
-from shearthickening.foamcase import copyCase, setEntries
+from shearthickening.foamcase import addCoeff, copyCase, setEntries
+from shearthickening.params import NUMERICS_ENTRIES
 
 COEFFS = "constant/turbulenceProperties"
 
@@ -38,6 +39,8 @@ def copy(tutorial, dest, n=None, deltaT=None, endTime=None, writeInterval=None, 
           if v is not None}
     if cd:
         e.setdefault("system/controlDict", {}).update(cd)
+    numerics = {k: v for k, v in (coeffs or {}).items() if k in NUMERICS_ENTRIES}   # into numerics { }
+    coeffs = {k: v for k, v in (coeffs or {}).items() if k not in numerics}
     if coeffs:
         e.setdefault(COEFFS, {}).update({f"laminar/shearThickeningCoeffs/{k}": v for k, v in coeffs.items()})
     if np_ > 1:
@@ -45,6 +48,8 @@ def copy(tutorial, dest, n=None, deltaT=None, endTime=None, writeInterval=None, 
                                                              "coeffs/n": f"({int(np_)} 1 1)"})
     for f, entries_ in e.items():
         setEntries(case / f, entries_)
+    if numerics:
+        addCoeff(case / COEFFS, "numerics { " + " ".join(f"{k} {v};" for k, v in numerics.items()) + " }")
     return case
 
 

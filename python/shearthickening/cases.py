@@ -23,7 +23,7 @@ from .foamcase import (tutorials, copyCase, editDictionary, setEntries, coeffsEn
                        writeInternalField, cellCentres, latestTime)
 
 COMMON = dict(phi=0.56, jamming="stop", chiMax=1e4, integration="exact", advection="on",
-              stabilisation=1, gradient="fluxConsistent", stencil="wide", wallGradient="linear",
+              stabilisation=1, wallGradient="linear",
               model="shearThickening", nu=1.0,
               nn0="steady", writes=1, ddt="Euler", np=1, nOuter=1, outerTol=1e-9,
               regularisation="none", gammaXi=0.005, ell=0.0)
@@ -89,7 +89,6 @@ def commonEntries(s, endTime, deltaT, start=0.0):
     if not p.regularised:
         coeffs["regularisation"] = None                     # absent from the published tutorials
     options = dict(integration=s["integration"], advection=s["advection"], stabilisation=float(s["stabilisation"]),
-                   velocityGradient=s["gradient"], stabilisationStencil=s["stencil"],
                    # absent from the tutorials: linear is the library's default
                    wallGradient=None if s["wallGradient"] == "linear" else s["wallGradient"])
     coeffs.update({k: v if v is None else checkEntry(k, v) for k, v in options.items()})

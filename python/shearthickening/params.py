@@ -215,9 +215,6 @@ COEFFS = (
        "xiRelaxation3D")),
     Entry("advection", "on", "-", "transport of nn (and xi) with the flow; off where nothing is advected",
           words=("on", "off"), kind="switch"),
-    _w("split", ("balanced", "plain"), "how the local update and the transport share a step: balanced, "
-       "the steady state does not depend on the step; plain, the Lie split, only to compare (its steady "
-       "state is O(deltaT) off)"),
     _w("steadyState", ("auto", "yes", "no"), "steady path: nn at its local steady state each iteration "
        "(auto: when ddt(U) is steadyState, e.g. simpleFoam); the regularised model marches in pseudo "
        "time there instead (yes stops)"),
@@ -225,12 +222,6 @@ COEFFS = (
        "and removed explicitly"),
     _s("maxTangentGain", 100, 1, True, BIG, True, "-", "bound on the pressure gain inside the "
        "differential viscosity (it diverges at the fold of an S-curve)"),
-    _w("tangent", ("consistent", "frozen"), "whether the differential viscosity includes the response "
-       "of nn over the step"),
-    _w("velocityGradient", ("fluxConsistent", "cellCentred"), "L from face velocities whose normal part "
-       "is the flux per face area (a 1D flow sees no spurious extension), or OpenFOAM's cell gradient"),
-    _w("stabilisationStencil", ("wide", "compact"), "explicit side of the stabilisation pair from the "
-       "cell gradient (damps odd-even modes) or the face gradient"),
     _w("wallGradient", ("linear", "quadratic"), "dU/dn on walls that fix U: one-sided (u_w - u_P)/d, or "
        "the parabola through the wall and the first two cells (second order)"),
     _s("implicitMaxStrainStep", 0.02, 0, False, BIG, True, "-", "integration implicit stops, naming the "
@@ -250,7 +241,23 @@ COEFFS = (
     Entry("writeFields", "()", "-", "diagnostic fields to write", kind="words",
           words=("Sigma", "xi", "f", "chi", "nuP", "nuStab", "jammed", "wellPosed", "modeStiffness")),
 )
+# The optional subdictionary numerics { } of shearThickeningCoeffs: switches that exist to compare a
+# numerical choice with its default (developers and studies, docs/numerics.md). No default is printed;
+# an unknown entry there is an error. Written at the top level (before they moved) they are still read,
+# with a warning.
+NUMERICS = (
+    _w("split", ("balanced", "plain"), "how the local update and the transport share a step: balanced, "
+       "the steady state does not depend on the step; plain, the Lie split, only to compare (its steady "
+       "state is O(deltaT) off)"),
+    _w("tangent", ("consistent", "frozen"), "whether the differential viscosity includes the response "
+       "of nn over the step"),
+    _w("velocityGradient", ("fluxConsistent", "cellCentred"), "L from face velocities whose normal part "
+       "is the flux per face area (a 1D flow sees no spurious extension), or OpenFOAM's cell gradient"),
+    _w("stabilisationStencil", ("wide", "compact"), "explicit side of the stabilisation pair from the "
+       "cell gradient (damps odd-even modes) or the face gradient"),
+)
 ENTRIES = {e.name: e for e in COEFFS}
+NUMERICS_ENTRIES = {e.name: e for e in NUMERICS}
 MODEL_ENTRIES = tuple(e.name for e in COEFFS if e.field or e.name in ("jamming", "regularisation"))
 
 
@@ -263,7 +270,7 @@ def _closest(name, names):
 def checkEntry(name, value):
     """The value of an entry as the C++ reads it (a float, or the word), or ParameterError naming the
     entry and its allowed values."""
-    e = ENTRIES.get(name)
+    e = ENTRIES.get(name, NUMERICS_ENTRIES.get(name))   # a numerics entry: its old top-level spelling
     if e is None:
         raise ParameterError(f"unknown entry {name!r} of shearThickeningCoeffs; did you mean "
                              f"{_closest(name, list(ENTRIES))!r}?")

@@ -20,8 +20,8 @@ from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
 
 from studies import CASES
 
-from shearthickening.foamcase import copyCase, editDictionary, setEntries, runAllrun, runContinued
-from shearthickening.params import COEFFS
+from shearthickening.foamcase import addCoeff, copyCase, editDictionary, setEntries, runAllrun, runContinued
+from shearthickening.params import COEFFS, NUMERICS_ENTRIES
 
 MODELS = ("regularised", "published", "newtonian")
 RAMP = "table ((0 0) (10 1000))"   # the tutorial's pressure drop over time
@@ -177,8 +177,11 @@ def contractionCase(dest, n=8, model="regularised", deltaT=None, endTime=None, n
         setEntries(props, {"laminar/laminarModel": "Stokes"})
         if nu is not None:
             setEntries(dest / "constant" / "transportProperties", {"nu": float(nu)})
-    if coeffs:
-        setEntries(props, {sub + k: v for k, v in coeffs.items()})   # as given: the library checks them
+    numerics = {k: v for k, v in coeffs.items() if k in NUMERICS_ENTRIES}   # into numerics { }
+    if len(numerics) < len(coeffs):
+        setEntries(props, {sub + k: v for k, v in coeffs.items() if k not in numerics})   # the library checks them
+    if numerics:
+        addCoeff(props, "numerics { " + " ".join(f"{k} {v};" for k, v in numerics.items()) + " }")
     if advection is not None:
         setEntries(dest / "system" / "fvSchemes", {f"divSchemes/div(phi,{f})": f"Gauss {advection}" for f in ("nn", "xi")})
     if ends is not None:
