@@ -35,6 +35,7 @@ COEFFS = ["alpha", "chi0", "beta", "phi", "PiStar", "xiJ1", "xiJ2", "phiJ1", "ph
           "maxTangentGain", "implicitMaxStrainStep", "fFixed", "gammaXi", "ell", "illPosedCheck"]
 CHOICES = ["jamming", "integration", "advection", "tangent", "velocityGradient", "stabilisationStencil", "planar",
            "friction", "initialNN", "regularisation", "illPosed"]
+NUMERICS = {"tangent", "velocityGradient", "stabilisationStencil"}   # in numerics { } (params.NUMERICS)
 CHOICE_GOOD = {"jamming": ["stop", "limit"], "integration": ["exact", "implicit"], "advection": ["on", "off"],
                "friction": ["pressure", "fixed"], "initialNN": ["read", "steady", "isotropic", "zero"],
                "planar": ["auto", "yes", "no"], "regularisation": ["none", "xiRelaxation"],
@@ -78,6 +79,9 @@ def mutate_coeffs(rng, case):
     elif op == "choice":
         key = rng.choice(CHOICES)
         val = rng.choice(BAD_WORDS + CHOICE_GOOD.get(key, []))
+        if key in NUMERICS:
+            addCoeff(tp, f"numerics {{ {key} {val}; }}")
+            return f"numerics {key} {val!r}"
     elif op == "misspell":
         key = rng.choice(COEFFS[:7] + CHOICES)
         i = rng.randrange(len(key) - 1)
