@@ -337,13 +337,15 @@ void shearThickening<BasicTurbulenceModel>::correct()
 
     if (steady_)
     {
-        // Steady path: nn at its local steady state, then the stress
+        // Steady path (simpleFoam): nn at its local steady state replaces
+        // steps 1 and 2, so each iteration is a fixed-point step
         steadyLocal(gradU, tadv0);
         evaluateStress(gradU, dnnds_, havePrev);
         return;
     }
 
-    // 1. nn (and xi) over dt from the old state with L frozen
+    // 1. nn (and xi) over dt with L frozen, from the old state, so that
+    //    repeated calls within a step (outer correctors) agree
     auto nnLocal(stepField<symmTensor>("nnLocal", this->mesh_));
     auto xiLocal(stepField<scalar>("xiLocal", this->mesh_));
     advanceLocal
@@ -351,17 +353,20 @@ void shearThickening<BasicTurbulenceModel>::correct()
         gradU, dt, nnLocal, dnnds_, xiLocal, orNull(tadv0), orNull(txiT0)
     );
 
-    // 2. Transport of nn and xi over dt from the local state, implicit
+    // 2. Transport of nn and xi from the local state: implicit, so no
+    //    Courant limit; balanced, so a steady state does not depend on dt
     transportNN(nnLocal, tadv0);
     if (regularised())
     {
         transportXi(txiRate(), xiLocal, orNull(txiT0));
     }
 
-    // 3. Stress in cells and on non-coupled boundary faces
+    // 3. Stress and nuStab from the new nn, in cells and on non-coupled
+    //    boundary faces, so that wall stresses are the model's
     evaluateStress(gradU, dnnds_, havePrev);
 
-    // 4. The ill-posedness diagnostic, at the steps it is due
+    // 4. Where grid-scale modes can grow (the ill-posedness diagnostic),
+    //    at the steps it is due
     if (wellPosednessDue(this->runTime_.timeIndex()))
     {
         checkWellPosedness(gradU);
