@@ -23,6 +23,9 @@ own initial field) differ:
                      (the 8x8 exact update and xi's advection)
   ST regularised ell ... with ell 0.05 (xi's implicit gradient term too)
   ST regularised box3d  ... with ell 1, the setting of cases/box3d
+  ST 3D option       regularisation xiRelaxation3D, ell 0.02 (the quadratic xi and the
+                     smooth split on top of ST regularised ell): well-posed in this box
+                     at gammaDot_r 0.01, where the published default is ill-posed
   ST split plain     split plain: the Lie split without the balancing
                      source (the old advection of nn), so against ST exact
                      the balanced split's own cost
@@ -94,6 +97,7 @@ VARIANTS = [
     st("ST regularised", REG + " ell 0; "),
     st("ST regularised ell", REG + " ell 0.05; "),
     st("ST regularised box3d", REG + " ell 1; "),
+    st("ST 3D option", " regularisation xiRelaxation3D; gammaXi 0.005; ell 0.02; "),
     st("ST split plain", " numerics { split plain; } "),
     st("ST regularised ell split plain", REG + " ell 0.05; numerics { split plain; } "),
     st("ST wallGradient quadratic", " wallGradient quadratic; "),

@@ -14,7 +14,7 @@ from three.
 
     .venv/bin/python -m studies.threeD.duct [--meshes 10 20 40] [--G 2] [--endTime 2000]
                                             [--deltaT 1] [--model xiRelaxation3D|xiRelaxation|none]
-                                            [--wallGradient linear|quadratic] [--np 1]
+                                            [--wallGradient linear|quadratic] [--nx 1] [--noise 0] [--np 1]
                                             [--start newtonian|rest] [--out DIR]
 """
 import argparse
@@ -26,15 +26,15 @@ import numpy as np
 
 from shearthickening import protocols
 from shearthickening.params import Parameters, toCoeffsDict
-from shearthickening.foamcase import cellCentres, copyCase, readDat, run, setEntries, writeInternalField
+from shearthickening.foamcase import cellCentres, copyCase, readDat, readField, run, setEntries, writeInternalField
 from studies import CASES, ROOT
 from studies.threeD.cfd import MODELS
 
 MESH = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
-// square duct: walls at y = 0, 1 and z = 0, 1, {n} x {n} cells; one cyclic cell along x
+// square duct: walls at y = 0, 1 and z = 0, 1, {n} x {n} cells; {nx} cyclic cells along x
 scale 1;
 vertices ((0 0 0) ({dx} 0 0) ({dx} 1 0) (0 1 0) (0 0 1) ({dx} 0 1) ({dx} 1 1) (0 1 1));
-blocks (hex (0 1 2 3 4 5 6 7) (1 {n} {n}) simpleGrading (1 1 1));
+blocks (hex (0 1 2 3 4 5 6 7) ({nx} {n} {n}) simpleGrading (1 1 1));
 boundary
 (
     walls {{ type wall; faces ((0 1 5 4) (3 7 6 2) (0 3 2 1) (4 5 6 7)); }}
@@ -49,10 +49,11 @@ def model(threeD=True, ell=0.02):
     return Parameters(gammaXi=0.005, ell=ell, threeD=threeD) if threeD is not None else Parameters()
 
 
-def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, wallGradient="linear"):
-    """cases/channel turned into the N x N duct in dest (threeD None: the published model)."""
+def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, wallGradient="linear", nx=1):
+    """cases/channel turned into the N x N duct in dest (threeD None: the published model); nx > 1:
+    nx cells along a periodic length 1 (modes along the flow, which one cell cannot carry)."""
     case = copyCase(CASES / "channel", dest)
-    Path(case, "system", "blockMeshDict").write_text(MESH.format(n=n, dx=1.0 / n))
+    Path(case, "system", "blockMeshDict").write_text(MESH.format(n=n, nx=nx, dx=1.0 / n if nx == 1 else 1.0))
     for f in ("U", "nn", "p"):
         path = Path(case, "0.orig", f)
         text = re.sub(r'"\(bottom\|top\)"', "walls", path.read_text())
@@ -94,7 +95,7 @@ def newtonianProfile(C, G, eta):
     return np.einsum("pm,mn,pn->p", sy, c, sz)
 
 
-def runDuct(dest, n, np_=1, timeout=3600, start="newtonian", **kw):
+def runDuct(dest, n, np_=1, timeout=3600, start="newtonian", noise=0.0, **kw):
     """Run one duct; returns {n, status, Q (mean U_x at the end), dQ (its change over the last
     tenth of the run, relative), cpu_s, error}. start "newtonian": U the Newtonian profile of the
     low-rate viscosity nu (1 + eta_r(0.001)) and nn its local steady state (initialNN steady),
@@ -105,7 +106,7 @@ def runDuct(dest, n, np_=1, timeout=3600, start="newtonian", **kw):
     if start == "newtonian":
         p = model(kw.get("threeD", True), kw.get("ell", 0.02))
         eta = 1.0 + protocols.flowCurve(p, 1e-3)[0]["eta_r"]
-        U = np.zeros((n * n, 3))
+        U = np.zeros((n * n * kw.get("nx", 1), 3))
         U[:, 0] = newtonianProfile(cellCentres(case), kw.get("G", 2.0), eta)
         writeInternalField(f"{case}/0/U", U, "vector")
         setEntries(Path(case, "constant", "turbulenceProperties"),
@@ -117,11 +118,33 @@ def runDuct(dest, n, np_=1, timeout=3600, start="newtonian", **kw):
         cmd = f"mpirun --allow-run-as-root -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1"
     else:
         cmd = "pimpleFoam > log.pimpleFoam 2>&1"
-    r = run(cmd, case, check=False, timeout=timeout)
+    if noise and np_ > 1:
+        raise ValueError("noise: serial runs only (the perturbed U is written to the undecomposed case)")
+    if noise:
+        # the first tenth unperturbed (nn settles on the Newtonian gradients: noise there would put
+        # near-centre cells, where the noise's extension dominates, at a jammed steady state), then
+        # random U of size noise times the largest U_x in every cell, seeding every mode the mesh
+        # carries (along the flow too, nx > 1), and the rest of the run
+        endTime = float(kw.get("endTime", 2000.0))
+        t1 = 0.1 * endTime
+        setEntries(Path(case, "system", "controlDict"), {"endTime": t1, "writeInterval": t1})
+        r = run(cmd, case, check=False, timeout=timeout)
+        if r.returncode == 0:
+            last = Path(case, f"{t1:g}", "U")
+            U = readField(last)
+            U += noise * U[:, 0].max() * np.random.default_rng(1).uniform(-1, 1, U.shape)
+            writeInternalField(last, U, "vector")
+            setEntries(Path(case, "system", "controlDict"), {"endTime": endTime, "writeInterval": endTime / 2})
+            cmd = cmd.replace("> log.pimpleFoam", ">> log.pimpleFoam")
+            r = run(cmd, case, check=False, timeout=timeout)
+    else:
+        r = run(cmd, case, check=False, timeout=timeout)
     log = Path(case, "log.pimpleFoam").read_text()
     m = re.findall(r"ExecutionTime = ([0-9.e+-]+) s", log)
     out = dict(n=n, np=np_, status=r.returncode, cpu_s=float(m[-1]) if m else math.nan)
-    dat = readDat(Path(case, "postProcessing", "meanU", "0", "volFieldValue.dat"))
+    # one file per start time (a continued run starts its own)
+    starts = sorted(Path(case, "postProcessing", "meanU").iterdir(), key=lambda d: float(d.name))
+    dat = np.concatenate([readDat(d / "volFieldValue.dat").reshape(-1, 4) for d in starts])
     t, Q = dat[:, 0], dat[:, 1]
     out.update(t=t[-1], Q=Q[-1])
     late = t >= 0.9 * t[-1]
@@ -147,6 +170,8 @@ def main(argv=None):
     ap.add_argument("--model", default="xiRelaxation3D", choices=tuple(MODELS),
                     help="the regularisation (none: the published model)")
     ap.add_argument("--wallGradient", default="linear", choices=("linear", "quadratic"))
+    ap.add_argument("--nx", type=int, default=1, help="cells along a periodic length 1 (default: one)")
+    ap.add_argument("--noise", type=float, default=0.0, help="random U of this size times the largest U_x")
     ap.add_argument("--np", type=int, default=1)
     ap.add_argument("--start", default="newtonian", choices=("newtonian", "rest"))
     ap.add_argument("--out", default=str(ROOT / "output" / "threeD-duct"))
@@ -156,8 +181,9 @@ def main(argv=None):
     print("|---|---|---|---|---|---|---|")
     Qs = []
     for n in a.meshes:
-        o = runDuct(Path(a.out) / f"n{n}-np{a.np}-{a.model}-{a.wallGradient}", n, a.np, start=a.start, G=a.G,
-                    endTime=a.endTime, deltaT=a.deltaT, threeD=threeD, ell=a.ell, wallGradient=a.wallGradient)
+        o = runDuct(Path(a.out) / f"n{n}-nx{a.nx}-np{a.np}-{a.model}-{a.wallGradient}", n, a.np, start=a.start, noise=a.noise, G=a.G,
+                    endTime=a.endTime, deltaT=a.deltaT, threeD=threeD, ell=a.ell, wallGradient=a.wallGradient,
+                    nx=a.nx)
         Qs.append(o["Q"])
         status = "ran" if o["status"] == 0 else "stopped: " + o["error"][-200:]
         print(f"| {n} x {n} | {a.np} | {status} | {o['t']:g} | {o['Q']:.10g} | {o['dQ']:.1e} | {o['cpu_s']:.0f} |",
