@@ -357,7 +357,7 @@ symmTensor advanceExact
 //  advection dAds is then zero, as in a homogeneous one, so nuStab does not
 //  depend on dt there; with it, the stabilisation pair (which does not
 //  cancel exactly with the wide stencil) left an O(dt) steady error
-//  (wedge torque: 6.6e-5 between 50 and 200 steps per 1/Omega).
+//  (docs/numerics.md).
 symmTensor advanceImplicit
 (
     const symmTensor& A0,
