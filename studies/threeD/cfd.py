@@ -5,6 +5,7 @@ steady 1D state plus 1e-3 noise in nn in every cell (studies.box3d.box.writePert
     .venv/bin/python -m studies.threeD.cfd [--rates 0.01 1] [--meshes 16 24] [--ell 0.02]
                                            [--strain 20] [--strainStep 0.02] [--np 1] [--planar]
                                            [--model xiRelaxation3D|xiRelaxation|none] [--out DIR]
+    .venv/bin/python -m studies.threeD.cfd --figure docs/threeD_box.png
 
 Per run: the largest |U_y|, |U_z| (the 3D velocity the noise drives) at the start and the end,
 the wall shear stress (mean of the two walls' minima and maxima of tau_xy) against the plane
@@ -13,6 +14,8 @@ Couette value of the option's own flow curve, nu gammaDot (1 + eta_r), and the C
 import argparse
 import re
 from pathlib import Path
+
+import numpy as np
 
 from shearthickening import protocols
 from shearthickening.params import Parameters
@@ -54,6 +57,37 @@ def runBox(dest, rate, n, ell=0.02, strain=20.0, strainStep=0.02, np_=1, threeD=
     return out
 
 
+FIGURE = (  # (label, rate, ell, model): the four behaviours of docs/threeD.md, section 3a
+    (r"$\dot\gamma_r$ 0.01, $\ell$ 0.02, xiRelaxation3D", 0.01, 0.02, True),
+    (r"$\dot\gamma_r$ 1, $\ell$ 0.02, xiRelaxation3D", 1.0, 0.02, True),
+    (r"$\dot\gamma_r$ 1, $\ell$ 0.1, xiRelaxation3D", 1.0, 0.1, True),
+    (r"$\dot\gamma_r$ 1, $\ell$ 0.1, xiRelaxation", 1.0, 0.1, False),
+)
+
+
+def figure(out, png, n=12, strain=10.0):
+    """The largest |U_y| against strain in the box for the rows of FIGURE (n^3 cells)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, rate, ell, threeD in FIGURE:
+        case = Path(out) / f"fig-r{rate:g}-ell{ell:g}-{threeD}"
+        o = runBox(case, rate, n, ell, strain, 0.02, 1, threeD)
+        if o["status"] == 0:
+            mm = box.results(case)
+            ax.semilogy(mm["t"] * rate, mm["Uy"] / rate, label=label)
+        else:   # stopped: say where
+            m = re.search(r"Shear jammed at cell \d+.* at time (\S+)", Path(case, "log.pimpleFoam").read_text())
+            at = f"at strain {float(m.group(1)) * rate:.2g}" if m else "(see its log)"
+            ax.plot([], [], " ", label=f"{label}: shear jammed {at}")
+    ax.set(xlabel="strain", ylabel=r"largest $|U_y|$ / wall speed",
+           title=rf"3D box, {n}$^3$ cells, noise 1e-3 in $nn$ at the start")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rates", type=float, nargs="+", default=[0.01, 1.0])
@@ -66,7 +100,11 @@ def main(argv=None):
                     help="the regularisation (none: the published model)")
     ap.add_argument("--planar", action="store_true", help="the 2D box (one cell along z, empty)")
     ap.add_argument("--out", default=str(ROOT / "output" / "threeD-cfd"), help="where the cases run")
+    ap.add_argument("--figure", metavar="PNG", help="instead: the figure of docs/threeD.md (12^3, strain 10)")
     a = ap.parse_args(argv)
+    if a.figure:
+        figure(a.out, a.figure)
+        return
     print("| gammaDot_r | mesh | ranks | status | max U_y, U_z start | end | tau_w | 1D value | rel. diff. "
           "| CPU s |")
     print("|---|---|---|---|---|---|---|---|---|---|")
