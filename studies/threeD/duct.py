@@ -14,7 +14,7 @@ from three.
 
     .venv/bin/python -m studies.threeD.duct [--meshes 10 20 40] [--G 2] [--endTime 2000]
                                             [--deltaT 1] [--model xiRelaxation3D|xiRelaxation|none]
-                                            [--wallGradient linear|quadratic] [--nx 1] [--noise 0] [--np 1]
+                                            [--wallGradient linear|quadratic] [--advection S] [--nx 1] [--noise 0] [--np 1]
                                             [--start newtonian|rest] [--out DIR]
 """
 import argparse
@@ -49,7 +49,8 @@ def model(threeD=True, ell=0.02):
     return Parameters(gammaXi=0.005, ell=ell, threeD=threeD) if threeD is not None else Parameters()
 
 
-def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, wallGradient="linear", nx=1):
+def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, wallGradient="linear", nx=1,
+             advection="upwind"):
     """cases/channel turned into the N x N duct in dest (threeD None: the published model); nx > 1:
     nx cells along a periodic length 1 (modes along the flow, which one cell cannot carry)."""
     case = copyCase(CASES / "channel", dest)
@@ -67,7 +68,9 @@ def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, 
         "functions/wallShearStress/patches": "(walls)", "functions/tauTop": None, "functions/tauBottom": None})
     # the transported xi of the regularised model: its convection scheme and solver, as cases/box3d
     sch = Path(case, "system", "fvSchemes")
-    sch.write_text(re.sub(r"(div\(phi,nn\)[^;]*;)", r"\1\n    div(phi,xi)     Gauss upwind;", sch.read_text()))
+    text = re.sub(r"div\(phi,nn\)[^;]*;", f"div(phi,nn)     Gauss {advection.replace('FIELD', 'nn')};\n"
+                  f"    div(phi,xi)     Gauss {advection.replace('FIELD', 'xi')};", sch.read_text())
+    sch.write_text(text)
     # and the coupling converged in every step (cases/cavityRegularised: SIMPLEC, outer correctors
     # to residualControl, U relaxed 0.9): with the channel's PISO (4 correctors, 1 outer) a
     # perturbation grew by a factor per step on 40 x 40, whatever deltaT (0.25 to 2), G (0.5 and
@@ -170,6 +173,8 @@ def main(argv=None):
     ap.add_argument("--model", default="xiRelaxation3D", choices=tuple(MODELS),
                     help="the regularisation (none: the published model)")
     ap.add_argument("--wallGradient", default="linear", choices=("linear", "quadratic"))
+    ap.add_argument("--advection", default="upwind", help="scheme of div(phi,nn) and div(phi,xi); FIELD "
+                    "stands for the field, e.g. 'linearUpwind grad(FIELD)' (default: upwind, the channel's)")
     ap.add_argument("--nx", type=int, default=1, help="cells along a periodic length 1 (default: one)")
     ap.add_argument("--noise", type=float, default=0.0, help="random U of this size times the largest U_x")
     ap.add_argument("--np", type=int, default=1)
@@ -183,7 +188,7 @@ def main(argv=None):
     for n in a.meshes:
         o = runDuct(Path(a.out) / f"n{n}-nx{a.nx}-np{a.np}-{a.model}-{a.wallGradient}", n, a.np, start=a.start, noise=a.noise, G=a.G,
                     endTime=a.endTime, deltaT=a.deltaT, threeD=threeD, ell=a.ell, wallGradient=a.wallGradient,
-                    nx=a.nx)
+                    nx=a.nx, advection=a.advection)
         Qs.append(o["Q"])
         status = "ran" if o["status"] == 0 else "stopped: " + o["error"][-200:]
         print(f"| {n} x {n} | {a.np} | {status} | {o['t']:g} | {o['Q']:.10g} | {o['dQ']:.1e} | {o['cpu_s']:.0f} |",
