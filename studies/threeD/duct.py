@@ -14,7 +14,7 @@ from three.
 
     .venv/bin/python -m studies.threeD.duct [--meshes 10 20 40] [--G 2] [--endTime 2000]
                                             [--deltaT 1] [--model xiRelaxation3D|xiRelaxation|none]
-                                            [--wallGradient linear|quadratic] [--advection S] [--nx 1] [--noise 0] [--np 1]
+                                            [--wallGradient linear|quadratic] [--advection S] [--stencil wide|compact] [--nx 1] [--noise 0] [--np 1]
                                             [--start newtonian|rest] [--out DIR]
 """
 import argparse
@@ -50,7 +50,7 @@ def model(threeD=True, ell=0.02):
 
 
 def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, wallGradient="linear", nx=1,
-             advection="upwind"):
+             advection="upwind", stencil="wide"):
     """cases/channel turned into the N x N duct in dest (threeD None: the published model); nx > 1:
     nx cells along a periodic length 1 (modes along the flow, which one cell cannot carry)."""
     case = copyCase(CASES / "channel", dest)
@@ -81,9 +81,15 @@ def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, 
     sol.write_text(text[:text.index("PIMPLE")] + coupling[coupling.index("PIMPLE"):])
     coeffs = toCoeffsDict(model(threeD, ell))
     coeffs["wallGradient"] = wallGradient
-    setEntries(Path(case, "constant", "turbulenceProperties"),
-               {f"laminar/shearThickeningCoeffs/{k}": coeffs.get(k)
-                for k in ("regularisation", "gammaXi", "ell", "splitWidth", "wallGradient")})
+    # the stabilisation pair's explicit side: the compact face gradient cancels the implicit side
+    # exactly at a steady state, the default wide cell gradient only to the scheme's order away
+    # from walls (docs/threeD.md, section 3b: the duct's order)
+    tp = Path(case, "constant", "turbulenceProperties")
+    setEntries(tp, {f"laminar/shearThickeningCoeffs/{k}": coeffs.get(k)
+                    for k in ("regularisation", "gammaXi", "ell", "splitWidth", "wallGradient")})
+    if stencil == "compact":
+        tp.write_text(re.sub(r"shearThickeningCoeffs\s*\{", "shearThickeningCoeffs\n  {\n    numerics { "
+                             "stabilisationStencil compact; }", tp.read_text(), count=1))
     return case
 
 
@@ -175,6 +181,8 @@ def main(argv=None):
     ap.add_argument("--wallGradient", default="linear", choices=("linear", "quadratic"))
     ap.add_argument("--advection", default="upwind", help="scheme of div(phi,nn) and div(phi,xi); FIELD "
                     "stands for the field, e.g. 'linearUpwind grad(FIELD)' (default: upwind, the channel's)")
+    ap.add_argument("--stencil", default="wide", choices=("wide", "compact"),
+                    help="numerics { stabilisationStencil } (default wide, the library's)")
     ap.add_argument("--nx", type=int, default=1, help="cells along a periodic length 1 (default: one)")
     ap.add_argument("--noise", type=float, default=0.0, help="random U of this size times the largest U_x")
     ap.add_argument("--np", type=int, default=1)
@@ -186,9 +194,9 @@ def main(argv=None):
     print("|---|---|---|---|---|---|---|")
     Qs = []
     for n in a.meshes:
-        o = runDuct(Path(a.out) / f"n{n}-nx{a.nx}-np{a.np}-{a.model}-{a.wallGradient}", n, a.np, start=a.start, noise=a.noise, G=a.G,
+        o = runDuct(Path(a.out) / f"n{n}-nx{a.nx}-np{a.np}-{a.model}-{a.wallGradient}-{a.stencil}", n, a.np, start=a.start, noise=a.noise, G=a.G,
                     endTime=a.endTime, deltaT=a.deltaT, threeD=threeD, ell=a.ell, wallGradient=a.wallGradient,
-                    nx=a.nx, advection=a.advection)
+                    nx=a.nx, advection=a.advection, stencil=a.stencil)
         Qs.append(o["Q"])
         status = "ran" if o["status"] == 0 else "stopped: " + o["error"][-200:]
         print(f"| {n} x {n} | {a.np} | {status} | {o['t']:g} | {o['Q']:.10g} | {o['dQ']:.1e} | {o['cpu_s']:.0f} |",
