@@ -134,3 +134,19 @@ def test_published_box_below_thickening_is_ill_posed(tmp_path):
     log = (tmp_path / "box" / "log.pimpleFoam").read_text()
     m = re.search(r"ill-posed in (\d+) of 512 cells; smallest mode stiffness (\S+)", log)
     assert m and int(m.group(1)) > 100 and float(m.group(2)) < -50, (o, log[-2000:])
+
+
+def test_duct_with_modes_along_the_flow(tmp_path):
+    """The square duct (studies.threeD.duct) at the onset of thickening, 10^2 x 5 cells along the
+    flow, perturbed at t 20 by a random velocity of 1e-3 of the largest U_x: the option runs to
+    t 200 and its flow rate is that of the fully developed duct on the same cross-section (one
+    cell along the flow) to 2e-3: the perturbation decays, slowest near the centre, where the rate
+    and so the relaxation of nn vanish (8e-4 left at t 200 here, 1e-4 at t 500 on 20^2, docs/
+    threeD.md); the 2D model (xiRelaxation) stops with the jamming message."""
+    from studies.threeD import duct
+    one = duct.runDuct(tmp_path / "one", 10, endTime=200.0)
+    opt = duct.runDuct(tmp_path / "opt", 10, nx=5, noise=1e-3, endTime=200.0)
+    assert one["status"] == 0 and opt["status"] == 0, (one, opt)
+    assert abs(opt["Q"] / one["Q"] - 1) < 2e-3, (opt["Q"], one["Q"])
+    reg = duct.runDuct(tmp_path / "reg", 10, nx=5, noise=1e-3, endTime=200.0, threeD=False)
+    assert reg["status"] != 0 and "Shear jammed" in reg["error"] + (tmp_path / "reg" / "log.pimpleFoam").read_text()
