@@ -17,6 +17,10 @@ tts      time to solution on cases/couetteTransient (start-up from rest at
          coarsest step within each --tol.  The published model (the tutorial's
          coefficients) and the regularised one (gammaXi 0.005, ell 0)
 
+contraction  time to solution on cases/contraction as shipped (regularised) and with the
+         published model: the CPU seconds until the outlet flow rate stays within --tol of the
+         tutorial family's mesh limit
+
 Every run must end ("End" in the log); the script stops otherwise.  CSVs go
 to output/bench_flows_*.csv.  --build runs another tree's platforms/ (a
 checkout after ./Allwmake, or a copy of its platforms/ folder).
@@ -24,6 +28,7 @@ checkout after ./Allwmake, or a copy of its platforms/ folder).
     .venv/bin/python scripts/bench_flows.py ratios [--flows contraction box3d]
                                                    [--repeat 3] [--build TREE]
     .venv/bin/python scripts/bench_flows.py tts [--tol 1e-3 1e-4 ...] [--build TREE]
+    .venv/bin/python scripts/bench_flows.py contraction [--tol 1e-2 3e-3] [--build TREE]
 """
 
 import argparse
@@ -205,6 +210,42 @@ def tts(args):
     print(f"CSV: {out}")
 
 
+# The tutorial family's flow rate (zero-gradient inlet, uniform meshes): Richardson from 12/18/24
+# cells, docs/contraction.md; meshes from 12 to 36 cells lie within 2e-3 of it
+CONTRACTION_Q = 4.2472771e-3
+
+
+def contraction(args):
+    """cases/contraction as shipped (regularised) and with the published model: CPU seconds
+    until the outlet flow rate stays within each --tol of CONTRACTION_Q."""
+    work = ROOT / "output" / "bench_flows_contraction"
+    print(f"build {BUILD}; cases/contraction (12 cells across, deltaT 0.1 to t 200): CPU seconds "
+          f"until Q stays within tol of {CONTRACTION_Q} (the tutorial family's mesh limit)")
+    for model in ("regularised", "published"):
+        case = copyCase(ROOT / "cases" / "contraction", work / model)
+        if model == "published":
+            tp = case / "constant" / "turbulenceProperties"
+            tp.write_text(re.sub(r"regularisation\s+xiRelaxation;", "regularisation none;", tp.read_text()))
+            for k in ("gammaXi", "ell"):
+                tp.write_text(re.sub(rf"\n\s*{k}\s+[^;]*;", "", tp.read_text()))
+        foam("blockMesh > log.blockMesh 2>&1 && pimpleFoam > log.pimpleFoam 2>&1", case)
+        log = (case / "log.pimpleFoam").read_text()
+        steps = re.findall(r"\nTime = ([0-9.eE+-]+)\n", log)
+        cpu = [float(x) for x in re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", log)]
+        times = np.array([float(t) for t in steps[:len(cpu)]])
+        d = readDat(case / "postProcessing" / "flowRate" / "0" / "surfaceFieldValue.dat")
+        t, Q = d[:, 0], np.abs(d[:, 1])
+        for tol in args.tol:
+            off = np.nonzero(np.abs(Q / CONTRACTION_Q - 1) > tol)[0]
+            if len(off) and off[-1] == len(Q) - 1:
+                print(f"  {model}: Q {Q[-1]:.7e} at t {t[-1]:g}, not within {tol:g}")
+                continue
+            t1 = t[off[-1] + 1] if len(off) else t[0]
+            c1 = cpu[int(np.searchsorted(times, t1 - 1e-9))]
+            print(f"  {model}: within {tol:g} from t {t1:g}, {c1:.1f} CPU s (whole run {cpu[-1]:.1f} s, "
+                  f"final Q {Q[-1]:.7e})")
+
+
 def main():
     global BUILD
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -215,13 +256,15 @@ def main():
     a.add_argument("--repeat", type=int, default=3)
     b = sub.add_parser("tts")
     b.add_argument("--tol", type=float, nargs="+", default=[1e-3, 1e-4, 1e-5, 1e-6])
-    for p in (a, b):
+    c = sub.add_parser("contraction")
+    c.add_argument("--tol", type=float, nargs="+", default=[1e-2, 3e-3])
+    for p in (a, b, c):
         p.add_argument("--build", type=Path, default=ROOT)
     args = ap.parse_args()
     BUILD = args.build.resolve()
     if not (BUILD / "platforms" / "lib" / "libshearThickeningStress.so").exists():
         sys.exit(f"bench_flows: no platforms/lib/libshearThickeningStress.so in {BUILD}")
-    (ratios if args.what == "ratios" else tts)(args)
+    {"ratios": ratios, "tts": tts, "contraction": contraction}[args.what](args)
 
 
 if __name__ == "__main__":
