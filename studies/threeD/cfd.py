@@ -15,8 +15,6 @@ import argparse
 import re
 from pathlib import Path
 
-import numpy as np
-
 from shearthickening import protocols
 from shearthickening.params import Parameters
 from studies import ROOT

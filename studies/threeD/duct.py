@@ -25,10 +25,10 @@ from pathlib import Path
 import numpy as np
 
 from shearthickening import protocols
-from shearthickening.params import Parameters, toCoeffsDict
+from shearthickening.params import toCoeffsDict
 from shearthickening.foamcase import cellCentres, copyCase, readDat, readField, run, setEntries, writeInternalField
 from studies import CASES, ROOT
-from studies.threeD.cfd import MODELS
+from studies.threeD.cfd import MODELS, model
 
 MESH = """FoamFile {{ version 2.0; format ascii; class dictionary; object blockMeshDict; }}
 // square duct: walls at y = 0, 1 and z = 0, 1, {n} x {n} cells; {nx} cyclic cells along x
@@ -44,14 +44,9 @@ boundary
 """
 
 
-def model(threeD=True, ell=0.02):
-    """threeD as studies.threeD.cfd.model."""
-    return Parameters(gammaXi=0.005, ell=ell, threeD=threeD) if threeD is not None else Parameters()
-
-
 def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, wallGradient="linear", nx=1,
              advection="upwind", stencil="wide"):
-    """cases/channel turned into the N x N duct in dest (threeD None: the published model); nx > 1:
+    """cases/channel turned into the N x N duct in dest (threeD as studies.threeD.cfd.model); nx > 1:
     nx cells along a periodic length 1 (modes along the flow, which one cell cannot carry)."""
     case = copyCase(CASES / "channel", dest)
     Path(case, "system", "blockMeshDict").write_text(MESH.format(n=n, nx=nx, dx=1.0 / n if nx == 1 else 1.0))
@@ -59,7 +54,7 @@ def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, 
         path = Path(case, "0.orig", f)
         text = re.sub(r'"\(bottom\|top\)"', "walls", path.read_text())
         path.write_text(re.sub(r"\n\s*frontAndBack \{ type empty; \}", "", text))
-    A = protocols.isotropicState(model(threeD, ell))
+    A = protocols.isotropicState(model(ell, threeD))
     setEntries(Path(case, "0.orig", "nn"), {"internalField": "uniform ({} 0 0 {} 0 {})".format(*np.diag(A))})
     Path(case, "system", "setFieldsDict").unlink()
     setEntries(Path(case, "constant", "fvOptions"), {"pressureGradient/injectionRateSuSp/U": f"(({G!r} 0 0) 0)"})
@@ -79,7 +74,7 @@ def ductCase(dest, n, G=2.0, endTime=2000.0, deltaT=1.0, threeD=True, ell=0.02, 
     text = sol.read_text().replace('"(U|nn)"', '"(U|nn|xi)"').replace('"(U|nn)Final"', '"(U|nn|xi)Final"')
     coupling = Path(CASES, "cavityRegularised", "system", "fvSolution").read_text()
     sol.write_text(text[:text.index("PIMPLE")] + coupling[coupling.index("PIMPLE"):])
-    coeffs = toCoeffsDict(model(threeD, ell))
+    coeffs = toCoeffsDict(model(ell, threeD))
     coeffs["wallGradient"] = wallGradient
     # the stabilisation pair's explicit side: the compact face gradient cancels the implicit side
     # exactly at a steady state, the default wide cell gradient only to the scheme's order away
@@ -113,7 +108,7 @@ def runDuct(dest, n, np_=1, timeout=3600, start="newtonian", noise=0.0, **kw):
     case = ductCase(dest, n, **kw)
     run("rm -rf 0 && cp -r 0.orig 0 && blockMesh > log.blockMesh 2>&1", case)
     if start == "newtonian":
-        p = model(kw.get("threeD", True), kw.get("ell", 0.02))
+        p = model(kw.get("ell", 0.02), kw.get("threeD", True))
         eta = 1.0 + protocols.flowCurve(p, 1e-3)[0]["eta_r"]
         U = np.zeros((n * n * kw.get("nx", 1), 3))
         U[:, 0] = newtonianProfile(cellCentres(case), kw.get("G", 2.0), eta)
