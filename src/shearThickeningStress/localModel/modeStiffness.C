@@ -436,26 +436,47 @@ scalar searchK
             bk = k;
         }
     };
+    // the grid's directions, computed once (its sines and cosines were a
+    // tenth of a check's cost)
+    static const struct grid
+    {
+        scalar c12[12], s12[12];
+        vector k3[19];
+        grid()
+        {
+            const scalar pi = constant::mathematical::pi;
+            for (label i = 0; i < 12; ++i)
+            {
+                c12[i] = Foam::cos(pi*i/12);
+                s12[i] = Foam::sin(pi*i/12);
+            }
+            k3[0] = vector(0, 0, 1);
+            for (label i = 1; i < 4; ++i)
+            {
+                const scalar st = Foam::sin(pi*i/6), ct = Foam::cos(pi*i/6);
+                for (label j = 0; j < 6; ++j)
+                {
+                    k3[6*(i - 1) + j + 1] =
+                        vector(st*Foam::cos(pi*j/6), st*Foam::sin(pi*j/6), ct);
+                }
+            }
+        }
+    } dirs;
     if (nk == 2)
     {
         for (label i = 0; i < 12; ++i)
         {
             vector k(Zero);
-            k[ax[0]] = Foam::cos(pi*i/12);
-            k[ax[1]] = Foam::sin(pi*i/12);
+            k[ax[0]] = dirs.c12[i];
+            k[ax[1]] = dirs.s12[i];
             tryK(k);
         }
     }
     else
     {
-        tryK(vector(0, 0, 1));
-        for (label i = 1; i < 4; ++i)
+        for (const vector& k : dirs.k3)
         {
-            const scalar st = Foam::sin(pi*i/6), ct = Foam::cos(pi*i/6);
-            for (label j = 0; j < 6; ++j)
-            {
-                tryK(vector(st*Foam::cos(pi*j/6), st*Foam::sin(pi*j/6), ct));
-            }
+            tryK(k);
         }
     }
     if (!exact && (best < 0 || positive))

@@ -62,10 +62,11 @@ struct pressureFunction
         return G(Foam::exp(u), j);
     }
 
-    // Root in [ua, ub] (sign change) by Newton safeguarded with bisection
-    scalar root(scalar ua, scalar ub, scalar ga) const
+    // Root in [ua, ub] (sign change) by Newton safeguarded with bisection,
+    // from uStart where it lies inside (a Newton estimate), else the middle
+    scalar root(scalar ua, scalar ub, scalar ga, const scalar uStart = -GREAT) const
     {
-        scalar u = 0.5*(ua + ub);
+        scalar u = ((uStart - ua)*(uStart - ub) < 0) ? uStart : 0.5*(ua + ub);
         for (label iter = 0; iter < 200; ++iter)
         {
             bool jam;
@@ -234,13 +235,21 @@ pressureState solvePressure
     {
         // Nearest root: expand symmetric steps around ln PiPrev
         const scalar u0 = min(max(Foam::log(PiPrev), uLo), uHi);
-        const scalar g0 = pf.Gu(u0);
+        bool jam0;
+        scalar d0 = 0;
+        const scalar g0 = pf.Gd(Foam::exp(u0), jam0, d0);
         if (g0 == 0)
         {
             return finish(Foam::exp(u0));
         }
+        // The first window is twice Newton's distance from u0 (the root has
+        // moved that far in one step), so that one pair of evaluations
+        // usually brackets it and Newton starts next to it; without a slope,
+        // 1e-4.  Nearest root as before: both sides, the same 1 % cap
+        const bool slope = !jam0 && d0 != 0;
+        const scalar uNewton = slope ? u0 - g0/d0 : u0;
+        scalar h = slope ? min(max(2*mag(uNewton - u0), 1e-10), 0.01) : 1e-4;
         scalar uUp = u0, gUp = g0, uDn = u0, gDn = g0;
-        scalar h = 1e-4;
         while (uUp < uHi || uDn > uLo)
         {
             scalar rootUp = -1, rootDn = -1;
@@ -251,7 +260,7 @@ pressureState solvePressure
                 const scalar g1 = pf.Gu(u1);
                 if ((g1 < 0) != (gUp < 0) || g1 == 0)
                 {
-                    rootUp = pf.root(uUp, u1, gUp);
+                    rootUp = pf.root(uUp, u1, gUp, uNewton);
                     foundUp = true;
                 }
                 uUp = u1;
@@ -263,7 +272,7 @@ pressureState solvePressure
                 const scalar g1 = pf.Gu(u1);
                 if ((g1 < 0) != (gDn < 0) || g1 == 0)
                 {
-                    rootDn = pf.root(u1, uDn, g1);
+                    rootDn = pf.root(u1, uDn, g1, uNewton);
                     foundDn = true;
                 }
                 uDn = u1;
