@@ -85,9 +85,10 @@ def parts(counts):
                              r"const&, Foam::SymmTensor", f))
     if given:
         got["    M(L), s(L) [a]"] = given
-    exact = sum(n for f, n in counts.items()
-                if re.search(r"shearThickeningLocal::advanceExact(Xi)?\(", f))
-    got["    exponential, rest of update [a]"] = exact - got["    M(L), s(L) [a]"]
+    # the update less M(L), s(L): since the split of E is done once per step
+    # before the update (cellSplit, in "rest of correct()"), nothing else
+    got["    exponential, rest of update [a]"] = (got["  local update (advanceLocal)"]
+                                                 - got["    M(L), s(L) [a]"])
     got["  rest of correct()"] = got["correct() of the model"] - sum(got[p] for p in UNDER_CORRECT)
     return got
 
@@ -205,7 +206,8 @@ def main():
         row = "".join(f"{got[n][p]/cellSteps:20.0f}" for n in models)
         print(f"{p:40s}{row}   {est.get(p, '')}")
     print("[a] from commit de0650c M(L), s(L) without the split of E, which the update "
-          "then counts; before, with it")
+          "then counts; before, with it; since the shared split (cellSplit) the split is "
+          "done once per step before the update and counted in rest of correct()")
     print("the diagnostic runs at steps 1, 2, 4, 8, 10, 20, ...: "
           + ", ".join(f"{n} {got[n]['  ill-posedness diagnostic']/8000/6 if args.steps == 20 else float('nan'):.0f}"
                       for n in models) + " instructions per cell and check (20 steps: 6 checks)")

@@ -288,9 +288,27 @@ symmTensor advanceExact
     const symmTensor& source
 )
 {
+    symmTensor Ec, Ee;
+    splitE(symm(L), p, Ec, Ee);
+    return advanceExact(A0, L, Ec, Ee, dt, p, dAds, source);
+}
+
+
+symmTensor advanceExact
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
+    const scalar dt,
+    const parameters& p,
+    symmTensor* dAds,
+    const symmTensor& source
+)
+{
     Mat6 M;
     Vec6 s;
-    microstructureSystem(L, p, M, s);
+    microstructureSystem(L, Ec, Ee, p, M, s);
 
     // [[M s+source],[0 0]] dt: its exponential carries the forced response too
     Mat6 X;
@@ -333,9 +351,27 @@ symmTensor advanceImplicit
     const symmTensor& source
 )
 {
+    symmTensor Ec, Ee;
+    splitE(symm(L), p, Ec, Ee);
+    return advanceImplicit(A0, L, Ec, Ee, dt, p, dAds, source);
+}
+
+
+symmTensor advanceImplicit
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
+    const scalar dt,
+    const parameters& p,
+    symmTensor* dAds,
+    const symmTensor& source
+)
+{
     Mat6 M;
     Vec6 s;
-    microstructureSystem(L, p, M, s);
+    microstructureSystem(L, Ec, Ee, p, M, s);
 
     scalar a[36], b[6], x[6];
     for (label i = 0; i < 6; ++i)

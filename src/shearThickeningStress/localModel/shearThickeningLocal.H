@@ -253,6 +253,22 @@ symmTensor advanceExactXi
     const scalar sourceXi = 0
 );
 
+//- advanceExactXi with the split of E = symm(L) given (Ec, Ee: splitE's)
+symmTensor advanceExactXi
+(
+    const symmTensor& A0,
+    const scalar xi0,
+    const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
+    const scalar dt,
+    const parameters& p,
+    scalar& xi,
+    symmTensor* dAds = nullptr,
+    const symmTensor& sourceA = symmTensor::zero,
+    const scalar sourceXi = 0
+);
+
 //- The relaxation rate r = gammaDot/gammaXi for the strain rate E
 scalar xiRelaxationRate(const symmTensor& E, const parameters& p);
 
@@ -348,6 +364,19 @@ symmTensor advanceExact
     const symmTensor& source = symmTensor::zero
 );
 
+//- advanceExact with the split of E = symm(L) given (Ec, Ee: splitE's)
+symmTensor advanceExact
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
+    const scalar dt,
+    const parameters& p,
+    symmTensor* dAds = nullptr,
+    const symmTensor& source = symmTensor::zero
+);
+
 //- Backward-Euler update: (I - dt M) A = A0 + dt s
 //  Both updates optionally return dAds, the response of the update to
 //  L -> sL at s = 1 (M and s are linear in L): exact: dt (M A + s);
@@ -362,6 +391,19 @@ symmTensor advanceImplicit
 (
     const symmTensor& A0,
     const tensor& L,
+    const scalar dt,
+    const parameters& p,
+    symmTensor* dAds = nullptr,
+    const symmTensor& source = symmTensor::zero
+);
+
+//- advanceImplicit with the split of E = symm(L) given (Ec, Ee: splitE's)
+symmTensor advanceImplicit
+(
+    const symmTensor& A0,
+    const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
     const scalar dt,
     const parameters& p,
     symmTensor* dAds = nullptr,

@@ -160,10 +160,29 @@ symmTensor advanceExactXi
     const scalar sourceXi
 )
 {
-    // one split of E for M, s and xi's direction
-    const symmTensor E(symm(L));
     symmTensor Ec, Ee;
-    splitE(E, p, Ec, Ee);
+    splitE(symm(L), p, Ec, Ee);
+    return advanceExactXi(A0, xi0, L, Ec, Ee, dt, p, xi, dAds, sourceA, sourceXi);
+}
+
+
+symmTensor advanceExactXi
+(
+    const symmTensor& A0,
+    const scalar xi0,
+    const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
+    const scalar dt,
+    const parameters& p,
+    scalar& xi,
+    symmTensor* dAds,
+    const symmTensor& sourceA,
+    const scalar sourceXi
+)
+{
+    // one split of E (the caller's) for M, s and xi's direction
+    const symmTensor E(symm(L));
     Mat6 M;
     Vec6 s;
     microstructureSystem(L, Ec, Ee, p, M, s);

@@ -306,7 +306,7 @@ void shearThickening<BasicTurbulenceModel>::validate()
     initialiseXi();
     tmp<volTensorField> tgradU(velocityGradient());
     checkInputs(tgradU(), this->nu()(), this->runTime_.deltaTValue());
-    evaluateStress(tgradU(), dnnds_, PiRead_);
+    evaluateStress(tgradU(), cellSplit(tgradU(), params_), dnnds_, PiRead_);
 }
 
 
@@ -325,6 +325,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
     const volTensorField& gradU = tgradU();
     checkInputs(gradU, this->nu()(), dt);
     resetStepState(havePrev);
+    const cellSplit split(gradU, params_);
 
     // The old state's transports: the balanced split's sources (and nn's,
     // the steady path's right-hand side)
@@ -340,7 +341,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
         // Steady path (simpleFoam): nn at its local steady state replaces
         // steps 1 and 2, so each iteration is a fixed-point step
         steadyLocal(gradU, tadv0);
-        evaluateStress(gradU, dnnds_, havePrev);
+        evaluateStress(gradU, split, dnnds_, havePrev);
         return;
     }
 
@@ -350,7 +351,8 @@ void shearThickening<BasicTurbulenceModel>::correct()
     auto xiLocal(stepField<scalar>("xiLocal", this->mesh_));
     advanceLocal
     (
-        gradU, dt, nnLocal, dnnds_, xiLocal, orNull(tadv0), orNull(txiT0)
+        gradU, split, dt, nnLocal, dnnds_, xiLocal, orNull(tadv0),
+        orNull(txiT0)
     );
 
     // 2. Transport of nn and xi from the local state: implicit, so no
@@ -363,13 +365,13 @@ void shearThickening<BasicTurbulenceModel>::correct()
 
     // 3. Stress and nuStab from the new nn, in cells and on non-coupled
     //    boundary faces, so that wall stresses are the model's
-    evaluateStress(gradU, dnnds_, havePrev);
+    evaluateStress(gradU, split, dnnds_, havePrev);
 
     // 4. Where grid-scale modes can grow (the ill-posedness diagnostic),
     //    at the steps it is due
     if (wellPosednessDue(this->runTime_.timeIndex()))
     {
-        checkWellPosedness(gradU);
+        checkWellPosedness(gradU, split);
     }
 }
 

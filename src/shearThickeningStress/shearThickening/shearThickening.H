@@ -331,9 +331,39 @@ protected:
     // Whether step 4 (checkWellPosedness) runs at time index n
     bool wellPosednessDue(const label n) const;
 
+    // E = symm(L) of each cell split into Ec and Ee (splitE), once per
+    // correct() for the update, the stress and the diagnostic (the split
+    // was a tenth of the model's cost per cell and step when each did it)
+    struct cellSplit
+    {
+        symmTensorField Ec, Ee;
+
+        cellSplit
+        (
+            const volTensorField& gradU,
+            const shearThickeningLocal::parameters& p
+        )
+        :
+            Ec(gradU.size()),
+            Ee(gradU.size())
+        {
+            forAll(gradU, celli)
+            {
+                shearThickeningLocal::splitE
+                (
+                    symm(gradU[celli]), p, Ec[celli], Ee[celli]
+                );
+            }
+        }
+    };
+
     // Every illPosedCheck steps: the smallest mode stiffness per cell,
     // the count of cells with a negative one, warn or stop
-    void checkWellPosedness(const volTensorField& gradU);
+    void checkWellPosedness
+    (
+        const volTensorField& gradU,
+        const cellSplit& split
+    );
 
     // Stop if backward Euler's expected error exceeds implicitMaxStrainStep
     void checkImplicitStep(const volTensorField& gradU, const scalar dt) const;
@@ -373,6 +403,7 @@ protected:
     void advanceLocal
     (
         const volTensorField& gradU,
+        const cellSplit& split,
         const scalar dt,
         DimensionedField<symmTensor, volMesh>& nnLocal,
         DimensionedField<symmTensor, volMesh>& dAds,
@@ -460,6 +491,8 @@ protected:
     (
         const symmTensor& A,
         const tensor& L,
+        const symmTensor& Ec,
+        const symmTensor& Ee,
         const scalar nuS,
         const scalar PiPrev,
         const bool havePrev,
@@ -479,6 +512,7 @@ protected:
     void evaluateStress
     (
         const volTensorField& gradU,
+        const cellSplit& split,
         const DimensionedField<symmTensor, volMesh>& dAds,
         const bool havePrev
     );

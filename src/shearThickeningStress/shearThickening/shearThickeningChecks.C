@@ -94,12 +94,25 @@ void shearThickening<BasicTurbulenceModel>::checkInputs
 
     scalar gdtMax = -1;     // the largest strain per step, and where
     label gdtCell = -1;
-    auto checkPoint = [&](const tensor& G, const scalar nuS, const string& at)
+    // where a cell (patchi < 0) or boundary face is: built for a message
+    // only (a string per cell and step cost as much as the checks)
+    auto where = [&](const label patchi, const label i) -> string
+    {
+        return patchi < 0
+          ? "cell " + Foam::name(globalCell(i))
+          : "face " + Foam::name(i) + " of patch "
+          + this->mesh_.boundary()[patchi].name();
+    };
+    auto checkPoint = [&]
+    (
+        const tensor& G, const scalar nuS, const label patchi, const label i
+    )
     {
         if (!(nuS >= 1/maxMagnitude && nuS <= maxMagnitude))
         {
             FatalErrorInFunction
-                << "Solvent viscosity nu = " << nuS << " at " << at.c_str()
+                << "Solvent viscosity nu = " << nuS << " at "
+                << where(patchi, i).c_str()
                 << proc.c_str() << " at time " << runTime.timeName()
                 << "; allowed: 1e-50 <= nu <= 1e50 (transportProperties)"
                 << exit(FatalError);
@@ -113,7 +126,7 @@ void shearThickening<BasicTurbulenceModel>::checkInputs
         if (!(g <= maxMagnitude) || (spatial && !(g*dt <= 1e6)))
         {
             FatalErrorInFunction
-                << "Velocity gradient diverging at " << at.c_str()
+                << "Velocity gradient diverging at " << where(patchi, i).c_str()
                 << proc.c_str() << " at time " << runTime.timeName()
                 << ": max |dU_i/dx_j| = " << g << ", times deltaT " << g*dt
                 << " (allowed: |dU_i/dx_j| <= 1e50"
@@ -128,7 +141,7 @@ void shearThickening<BasicTurbulenceModel>::checkInputs
         {
             FatalErrorInFunction
                 << "Strain per step max |dU_i/dx_j| deltaT = " << g*dt
-                << " at " << at.c_str() << proc.c_str() << " at time "
+                << " at " << where(patchi, i).c_str() << proc.c_str() << " at time "
                 << runTime.timeName() << " is beyond 1e100 (the steady state"
                 << " is reached after a strain of about 10/beta: use a"
                 << " smaller deltaT)" << exit(FatalError);
@@ -137,7 +150,7 @@ void shearThickening<BasicTurbulenceModel>::checkInputs
 
     forAll(gradU, celli)
     {
-        checkPoint(gradU[celli], nu[celli], "cell " + Foam::name(globalCell(celli)));
+        checkPoint(gradU[celli], nu[celli], -1, celli);
         const scalar gdt = cmptMax(cmptMag(gradU[celli]))*dt;
         if (gdt > gdtMax)
         {
@@ -159,11 +172,7 @@ void shearThickening<BasicTurbulenceModel>::checkInputs
         const fvPatchScalarField& nup = nu.boundaryField()[patchi];
         forAll(gp, facei)
         {
-            checkPoint
-            (
-                gp[facei], nup[facei],
-                "face " + Foam::name(facei) + " of patch " + gp.patch().name()
-            );
+            checkPoint(gp[facei], nup[facei], patchi, facei);
         }
     }
 }

@@ -89,6 +89,7 @@ template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::advanceLocal
 (
     const volTensorField& gradU,
+    const cellSplit& split,
     const scalar dt,
     DimensionedField<symmTensor, volMesh>& nnLocal,
     DimensionedField<symmTensor, volMesh>& dAds,
@@ -116,7 +117,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
             symmTensor* d = consistent ? &dAds[celli] : nullptr;
             nnLocal[celli] = advanceExactXi
             (
-                nn0[celli], xi0[celli], L, dt, params_, xiLocal[celli], d,
+                nn0[celli], xi0[celli], L, split.Ec[celli], split.Ee[celli],
+                dt, params_, xiLocal[celli], d,
                 adv0 ? symmTensor(-(*adv0)[celli]) : symmTensor::zero,
                 xiT0 ? -(*xiT0)[celli] : 0
             );
@@ -128,10 +130,12 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
         const tensor L(gradU[celli].T());
         symmTensor* d = consistent ? &dAds[celli] : nullptr;
         const symmTensor c(adv0 ? -(*adv0)[celli] : symmTensor::zero);
+        const symmTensor& Ec = split.Ec[celli];
+        const symmTensor& Ee = split.Ee[celli];
         nnLocal[celli] =
             exact
-          ? advanceExact(nn0[celli], L, dt, params_, d, c)
-          : advanceImplicit(nn0[celli], L, dt, params_, d, c);
+          ? advanceExact(nn0[celli], L, Ec, Ee, dt, params_, d, c)
+          : advanceImplicit(nn0[celli], L, Ec, Ee, dt, params_, d, c);
     }
 }
 
@@ -174,6 +178,8 @@ bool shearThickening<BasicTurbulenceModel>::evaluatePoint
 (
     const symmTensor& A,
     const tensor& L,
+    const symmTensor& Ec,
+    const symmTensor& Ee,
     const scalar nuS,
     const scalar PiPrev,
     const bool havePrev,
@@ -191,8 +197,6 @@ bool shearThickening<BasicTurbulenceModel>::evaluatePoint
     using namespace shearThickeningLocal;
 
     const symmTensor E(symm(L));
-    symmTensor Ec, Ee;
-    splitE(E, params_, Ec, Ee);
     // regularised: xi comes in as the state; published: xi_inst goes out
     const scalar* xiState = regularised() ? &xi : nullptr;
     if (!xiState)
@@ -234,6 +238,7 @@ template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::evaluateStress
 (
     const volTensorField& gradU,
+    const cellSplit& split,
     const DimensionedField<symmTensor, volMesh>& dAds,
     const bool havePrev
 )
@@ -301,7 +306,8 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
         bool limited;
         const bool ok = evaluatePoint
         (
-            nn_[celli], gradU[celli].T(), nu[celli], Pi0[celli], havePrev,
+            nn_[celli], gradU[celli].T(), split.Ec[celli], split.Ee[celli],
+            nu[celli], Pi0[celli], havePrev,
             dAds[celli], S, Pi, xi, f, chi, nuP, nuStab, limited
         );
         if (!ok)
@@ -336,11 +342,12 @@ void shearThickening<BasicTurbulenceModel>::evaluateStress
         {
             scalar Pi, xi = xi_.boundaryField()[patchi][facei];
             scalar f, chi, nuP, nuStab;
-            symmTensor S;
+            symmTensor S, Ec, Ee;
             bool limited;
+            splitE(symm(gUp[facei].T()), params_, Ec, Ee);
             const bool ok = evaluatePoint
             (
-                nnp[facei], gUp[facei].T(), nup[facei], Pi0p[facei],
+                nnp[facei], gUp[facei].T(), Ec, Ee, nup[facei], Pi0p[facei],
                 havePrev, dAds[faceCells[facei]],
                 S, Pi, xi, f, chi, nuP, nuStab, limited
             );
@@ -403,7 +410,10 @@ void shearThickening<BasicTurbulenceModel>::updateStress
         this->mesh_,
         dimensionedSymmTensor(dimless, Zero)
     );
-    evaluateStress(tgradU(), frozen, continueBranch);
+    evaluateStress
+    (
+        tgradU(), cellSplit(tgradU(), params_), frozen, continueBranch
+    );
 }
 
 } // End namespace laminarModels

@@ -84,7 +84,8 @@ void shearThickening<BasicTurbulenceModel>::readIllPosed(coeffReader& d)
 template<class BasicTurbulenceModel>
 void shearThickening<BasicTurbulenceModel>::checkWellPosedness
 (
-    const volTensorField& gradU
+    const volTensorField& gradU,
+    const cellSplit& split
 )
 {
     using namespace shearThickeningLocal;
@@ -100,8 +101,7 @@ void shearThickening<BasicTurbulenceModel>::checkWellPosedness
     auto frozen = [&](const label celli)
     {
         const symmTensor E(symm(gradU[celli]));
-        symmTensor Ec, Ee;
-        splitE(E, params_, Ec, Ee);
+        const symmTensor& Ec = split.Ec[celli];
         const scalar f = f_[celli];
         // the state the stress was just evaluated at (a jammed cell has
         // stopped the run already; limited ones are capped)
