@@ -282,22 +282,6 @@ symmTensor advanceExact
 (
     const symmTensor& A0,
     const tensor& L,
-    const scalar dt,
-    const parameters& p,
-    symmTensor* dAds,
-    const symmTensor& source
-)
-{
-    symmTensor Ec, Ee;
-    splitE(symm(L), p, Ec, Ee);
-    return advanceExact(A0, L, Ec, Ee, dt, p, dAds, source);
-}
-
-
-symmTensor advanceExact
-(
-    const symmTensor& A0,
-    const tensor& L,
     const symmTensor& Ec,
     const symmTensor& Ee,
     const scalar dt,
@@ -338,22 +322,6 @@ symmTensor advanceExact
         }
     }
     return A;
-}
-
-
-symmTensor advanceImplicit
-(
-    const symmTensor& A0,
-    const tensor& L,
-    const scalar dt,
-    const parameters& p,
-    symmTensor* dAds,
-    const symmTensor& source
-)
-{
-    symmTensor Ec, Ee;
-    splitE(symm(L), p, Ec, Ee);
-    return advanceImplicit(A0, L, Ec, Ee, dt, p, dAds, source);
 }
 
 

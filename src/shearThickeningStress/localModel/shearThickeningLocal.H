@@ -239,21 +239,8 @@ scalar tangentViscosity
 //  [[M, 0, s + sourceA], [r c, -r, sourceXi], [0, 0, 0]], with constant
 //  sources (the balanced split's old transport; zero: the local model
 //  alone, bit for bit).  At E = 0, r = 0 and xi moves by sourceXi dt only.
-//  Returns A (as advanceExact, with dAds likewise) and sets xi.
-symmTensor advanceExactXi
-(
-    const symmTensor& A0,
-    const scalar xi0,
-    const tensor& L,
-    const scalar dt,
-    const parameters& p,
-    scalar& xi,
-    symmTensor* dAds = nullptr,
-    const symmTensor& sourceA = symmTensor::zero,
-    const scalar sourceXi = 0
-);
-
-//- advanceExactXi with the split of E = symm(L) given (Ec, Ee: splitE's)
+//  Returns A (as advanceExact, with dAds likewise) and sets xi.  Ec, Ee:
+//  splitE of E = symm(L), which the caller does once per step.
 symmTensor advanceExactXi
 (
     const symmTensor& A0,
@@ -354,17 +341,7 @@ symmTensor microstructureRate
 //- Exact update over dt with L frozen (augmented 7x7 matrix exponential;
 //  valid for singular M, e.g. E = 0).  source: a constant rate added to
 //  dA/dt over the step (the balancing term of the split with advection)
-symmTensor advanceExact
-(
-    const symmTensor& A0,
-    const tensor& L,
-    const scalar dt,
-    const parameters& p,
-    symmTensor* dAds = nullptr,
-    const symmTensor& source = symmTensor::zero
-);
-
-//- advanceExact with the split of E = symm(L) given (Ec, Ee: splitE's)
+//  Ec, Ee: splitE of E = symm(L), which the caller does once per step
 symmTensor advanceExact
 (
     const symmTensor& A0,
@@ -387,17 +364,7 @@ symmTensor advanceExact
 //  depend on dt there; with it, the stabilisation pair (which does not
 //  cancel exactly with the wide stencil) left an O(dt) steady error
 //  (docs/numerics.md).
-symmTensor advanceImplicit
-(
-    const symmTensor& A0,
-    const tensor& L,
-    const scalar dt,
-    const parameters& p,
-    symmTensor* dAds = nullptr,
-    const symmTensor& source = symmTensor::zero
-);
-
-//- advanceImplicit with the split of E = symm(L) given (Ec, Ee: splitE's)
+//  Ec, Ee: splitE of E = symm(L), which the caller does once per step
 symmTensor advanceImplicit
 (
     const symmTensor& A0,

@@ -152,25 +152,6 @@ symmTensor advanceExactXi
     const symmTensor& A0,
     const scalar xi0,
     const tensor& L,
-    const scalar dt,
-    const parameters& p,
-    scalar& xi,
-    symmTensor* dAds,
-    const symmTensor& sourceA,
-    const scalar sourceXi
-)
-{
-    symmTensor Ec, Ee;
-    splitE(symm(L), p, Ec, Ee);
-    return advanceExactXi(A0, xi0, L, Ec, Ee, dt, p, xi, dAds, sourceA, sourceXi);
-}
-
-
-symmTensor advanceExactXi
-(
-    const symmTensor& A0,
-    const scalar xi0,
-    const tensor& L,
     const symmTensor& Ec,
     const symmTensor& Ee,
     const scalar dt,
