@@ -87,6 +87,13 @@ void shearThickening<BasicTurbulenceModel>::transportNN
         nnEqn -= adv0();    // onto the right-hand side
     }
     nnEqn.relax();
+    // Start the solver from the local update, one step's transport from
+    // the solution, instead of the old state (the matrix, and any limiter
+    // in its scheme, stay the old state's).  The boundary values follow,
+    // so that a processor patch's explicit coupling, which the solver
+    // cancels with the internal values, is the new start's too
+    nn_.primitiveFieldRef() = nnLocal;
+    nn_.correctBoundaryConditions();
     nnEqn.solve();
 }
 
