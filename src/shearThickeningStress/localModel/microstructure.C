@@ -223,6 +223,9 @@ void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
 }
 
 
+} // End anonymous namespace
+
+
 // exp([[X, x], [0, 0]]) [a0; 1]: the new state without forming the
 // exponential where that is cheaper (norm <= maxVectorNorm, denseI.H):
 // m Horner steps w <- a + (Y w + y)/k on the 6-vector, Y = X/m, y = x/m
@@ -274,8 +277,6 @@ void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
     }
     for (label i = 0; i < n; ++i) a[i] = v[i];
 }
-
-} // End anonymous namespace
 
 
 symmTensor advanceExact

@@ -144,6 +144,63 @@ void propagateXiSquaring
     }
 }
 
+
+// Where only xi's row is stiff (r dt = gammaDot dt/gammaXi large: strain
+// steps of gammaXi and more, as in the contraction), A by the published
+// update (A does not depend on xi) and xi from the resolvent: with
+// G = [[M dt, x], [0, 0]] (x = (s + sA) dt), q = e^rho (rho = -r dt) and
+// the state y = [A, 1],
+//     xi1 = q xi0 + [wv, sx].w,  (G - rho I) w = y1 - q y0
+// (the integral of e^(rho (1 - u)) e^(G u) over the step): one 6x6 solve in
+// place of the squarings of the 8x8 blocks.  The caller takes it for
+// -rho >= 2 |M dt|_1: then (G - rho I)^-1 is at most 2/|rho| (no eigenvalue
+// of M dt near rho) and 1 - q has no cancellation (|rho| > 4.5 there).
+// Returns false (nothing set) if the solve fails.
+bool propagateXiResolvent
+(
+    const Mat6& M,
+    const Vec6& s,
+    const symmTensor& sourceA,
+    const Vec6& wv,
+    const scalar rho,
+    const scalar sx,
+    const scalar dt,
+    const symmTensor& A0,
+    const scalar xi0,
+    symmTensor& A,
+    scalar& xi
+)
+{
+    constexpr label n = 6;
+    Mat6 X;
+    Vec6 x, a0, a1;
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) X[i][j] = M[i][j]*dt;
+        x[i] = (s[i] + sourceA.component(i))*dt;
+        a0[i] = A0.component(i);
+    }
+    expmAugmented6Apply(X, x, a0, a1);
+
+    const scalar q = Foam::exp(rho);
+    const scalar w7 = (1 - q)/(-rho);
+    scalar K[n*n], b[n], w[n];
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) K[i*n + j] = X[i][j] - (i == j ? rho : 0);
+        b[i] = a1[i] - q*a0[i] - x[i]*w7;
+    }
+    if (!solveDense(K, b, w, n))
+    {
+        return false;
+    }
+    scalar sum = q*xi0 + sx*w7;
+    for (label j = 0; j < n; ++j) sum += wv[j]*w[j];
+    xi = sum;
+    for (direction i = 0; i < 6; ++i) A.component(i) = a1[i];
+    return true;
+}
+
 } // End anonymous namespace
 
 
@@ -214,6 +271,14 @@ symmTensor advanceExactXi
         for (label i = 0; i < n; ++i) c += mag((s[i] + sourceA.component(i))*dt);
         nrm = max(nrm, c);
     }
+    // 1-norm of M dt alone (the A block)
+    scalar nrmM = 0;
+    for (label j = 0; j < n; ++j)
+    {
+        scalar c = 0;
+        for (label i = 0; i < n; ++i) c += mag(M[i][j]*dt);
+        nrmM = max(nrmM, c);
+    }
     symmTensor A(Zero);
     label m, degree;
     if (substepsAndDegree(nrm, m, degree))
@@ -258,7 +323,13 @@ symmTensor advanceExactXi
         for (direction i = 0; i < 6; ++i) A.component(i) = v[i];
         xi = vx;
     }
-    else
+    else if
+    (
+        !(
+            -rho >= 2*nrmM
+         && propagateXiResolvent(M, s, sourceA, wv, rho, sx, dt, A0, xi0, A, xi)
+        )
+    )
     {
         propagateXiSquaring
         (
