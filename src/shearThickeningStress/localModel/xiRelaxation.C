@@ -152,10 +152,13 @@ void propagateXiSquaring
 // the state y = [A, 1],
 //     xi1 = q xi0 + [wv, sx].w,  (G - rho I) w = y1 - q y0
 // (the integral of e^(rho (1 - u)) e^(G u) over the step): one 6x6 solve in
-// place of the squarings of the 8x8 blocks.  The caller takes it for
-// -rho >= 2 |M dt|_1: then (G - rho I)^-1 is at most 2/|rho| (no eigenvalue
-// of M dt near rho) and 1 - q has no cancellation (|rho| > 4.5 there).
-// Returns false (nothing set) if the solve fails.
+// place of the substeps on the 7-vector (r dt above 1.5) or the squarings
+// of the 8x8 blocks (above 4.5).  The caller takes it for -rho >= 2 |M dt|_1,
+// where the inverse of M dt - rho I is at most 2/|rho| (no eigenvalue of
+// M dt near rho), and -rho >= resolventMinRate, where 1 - q >= 0.78.
+// Returns false (nothing set) on a zero or non-finite pivot.
+static const scalar resolventMinRate = 1.5;
+
 bool propagateXiResolvent
 (
     const Mat6& M,
@@ -184,15 +187,33 @@ bool propagateXiResolvent
 
     const scalar q = Foam::exp(rho);
     const scalar w7 = (1 - q)/(-rho);
-    scalar K[n*n], b[n], w[n];
+    scalar K[n][n], w[n];
     for (label i = 0; i < n; ++i)
     {
-        for (label j = 0; j < n; ++j) K[i*n + j] = X[i][j] - (i == j ? rho : 0);
-        b[i] = a1[i] - q*a0[i] - x[i]*w7;
+        for (label j = 0; j < n; ++j) K[i][j] = X[i][j] - (i == j ? rho : 0);
+        w[i] = a1[i] - q*a0[i] - x[i]*w7;
     }
-    if (!solveDense(K, b, w, n))
+    // Elimination without pivoting: K is strictly diagonally dominant by
+    // columns here (|M dt|_1 <= -rho/2), for which it needs none and is
+    // stable (Golub & Van Loan, Matrix Computations, 3.4.3)
+    for (label c = 0; c < n; ++c)
     {
-        return false;
+        if (!(mag(K[c][c]) > 0))
+        {
+            return false;
+        }
+        for (label i = c + 1; i < n; ++i)
+        {
+            const scalar f = K[i][c]/K[c][c];
+            for (label j = c + 1; j < n; ++j) K[i][j] -= f*K[c][j];
+            w[i] -= f*w[c];
+        }
+    }
+    for (label i = n - 1; i >= 0; --i)
+    {
+        scalar sum = w[i];
+        for (label j = i + 1; j < n; ++j) sum -= K[i][j]*w[j];
+        w[i] = sum/K[i][i];
     }
     scalar sum = q*xi0 + sx*w7;
     for (label j = 0; j < n; ++j) sum += wv[j]*w[j];
@@ -281,7 +302,15 @@ symmTensor advanceExactXi
     }
     symmTensor A(Zero);
     label m, degree;
-    if (substepsAndDegree(nrm, m, degree))
+    if
+    (
+        -rho >= max(resolventMinRate, 2*nrmM)
+     && propagateXiResolvent(M, s, sourceA, wv, rho, sx, dt, A0, xi0, A, xi)
+    )
+    {
+        // xi's row alone stiff: done
+    }
+    else if (substepsAndDegree(nrm, m, degree))
     {
         // [a, xi] without forming the exponential (as advanceExact, see
         // expmAugmented6Apply): m Horner steps on the 7-vector, each
@@ -323,13 +352,7 @@ symmTensor advanceExactXi
         for (direction i = 0; i < 6; ++i) A.component(i) = v[i];
         xi = vx;
     }
-    else if
-    (
-        !(
-            -rho >= 2*nrmM
-         && propagateXiResolvent(M, s, sourceA, wv, rho, sx, dt, A0, xi0, A, xi)
-        )
-    )
+    else
     {
         propagateXiSquaring
         (
