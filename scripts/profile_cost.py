@@ -11,6 +11,9 @@ a shared machine do).  Two profiles:
                cell and step, beside the run's total against Newtonian's
   homogeneous  the driver on cases/homogeneous (one cell, 3000 steps): the
                local model alone, per step
+  contraction  (--contraction STEPS, instead of the two) the regularised
+               contraction tutorial's first STEPS steps: large strain steps,
+               where the regularised update and the pressure root cost most
 
 Each part is the inclusive count of its functions (callgrind_annotate
 --inclusive), so a part contains what it calls; "rest of correct()" is
@@ -21,6 +24,7 @@ from the algorithm (see docs/cost.md for how each is counted).
 
     .venv/bin/python scripts/profile_cost.py [--steps 20] [--build TREE]
                                              [--keep DIR] [--reuse]
+    .venv/bin/python scripts/profile_cost.py --contraction 200 [--build TREE]
 
 Needs valgrind.  Takes about 4 minutes per box variant on an idle core.
 """
@@ -150,6 +154,30 @@ def run_box(args, work, variants):
     return results
 
 
+def run_contraction(work, steps, reuse):
+    """pimpleFoam on a copy of cases/contraction (the regularised model, 1296 cells, strain steps
+    of order 0.1, so r dt = gammaDot dt/gammaXi of order 20), its first STEPS steps."""
+    case = work / "contraction"
+    if reuse and (case / "callgrind.out").exists():
+        return inclusive(case / "callgrind.out")
+    if case.exists():
+        shutil.rmtree(case)
+    shutil.copytree(ROOT / "cases" / "contraction", case,
+                    ignore=shutil.ignore_patterns("postProcessing", "log.*", "[1-9]*", "0"))
+    shutil.copytree(case / "0.orig", case / "0")
+    env = {**bench_cost.foam_env(), "PWD": str(case)}   # else OpenFOAM warns on stdout
+    subprocess.run(["blockMesh"], cwd=case, env=env, check=True, capture_output=True)
+    dt = float(subprocess.run(["foamDictionary", "-entry", "deltaT", "-value", "system/controlDict"],
+                              cwd=case, env=env, check=True, capture_output=True, text=True).stdout)
+    subprocess.run(["foamDictionary", "-entry", "endTime", "-set", repr(steps*dt),
+                    "system/controlDict"], cwd=case, env=env, check=True, capture_output=True)
+    with open(case / "log.run", "w") as log:
+        subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=callgrind.out",
+                        "pimpleFoam"], cwd=case, env=env, stdout=log, stderr=subprocess.STDOUT,
+                       check=True)
+    return inclusive(case / "callgrind.out")
+
+
 def run_homogeneous(work, reuse):
     case = work / "homogeneous"
     if reuse and (case / "callgrind.out").exists():
@@ -179,10 +207,24 @@ def main():
                     help="read the callgrind.out files already in --keep instead of running")
     ap.add_argument("--variants", nargs="+",
                     default=["Newtonian", "Maxwell", "ST exact", "ST regularised ell"])
+    ap.add_argument("--contraction", type=int, metavar="STEPS",
+                    help="instead: the contraction tutorial's first STEPS steps (about 65 s "
+                    "for 200), its parts per cell and step")
     args = ap.parse_args()
     bench_cost.BUILD = args.build.resolve()
     work = args.keep.resolve()
     work.mkdir(parents=True, exist_ok=True)
+
+    if args.contraction:
+        total, counts = run_contraction(work, args.contraction, args.reuse)
+        got = parts(counts)
+        cellSteps = 1296*args.contraction
+        print(f"contraction tutorial, 1296 cells, first {args.contraction} steps: {total:,d} "
+              f"instructions in all ({total/cellSteps:.0f} per cell-step)")
+        for p in [p for p, _ in PARTS] + ["  rest of correct()"]:
+            if p != "    exponential, rest of update [a]":
+                print(f"  {p:40s}{got[p]/cellSteps:12.0f} per cell and step")
+        return
 
     box = run_box(args, work, args.variants)
     hom_total, hom = run_homogeneous(work, args.reuse)

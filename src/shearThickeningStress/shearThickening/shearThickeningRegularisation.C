@@ -147,9 +147,6 @@ void shearThickening<BasicTurbulenceModel>::transportXi
     {
         xiEqn -= *transport0;   // onto the right-hand side
     }
-    // from the local update, as nn (transportNN)
-    xi_.primitiveFieldRef() = xiLocal;
-    xi_.correctBoundaryConditions();
     xiEqn.solve();
 
     // An unbounded scheme for div(phi,xi) (linearUpwind, say) or a large ell
