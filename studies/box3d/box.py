@@ -48,10 +48,13 @@ def writePerturbedShear(case, gammaDot_r=1.0, ampNN=1e-3, seed=1, phi=0.56):
 
 
 def setup(case, n=20, endTime=6.0, deltaT=0.01, gammaXi=0.005, ell=1.0, nCorrectors=4, threeD=False,
-          planar=False):
+          planar=False, monitorEvery=10, writeInterval=None, coeffs=None, stencil="wide"):
     """Set the mesh (n^3; planar: n^2 x 1 with empty front and back, the 2D box), the run length
     and step, the model (gammaXi None: the published model; threeD: regularisation
-    xiRelaxation3D) and the pressure correctors of a copy of cases/box3d."""
+    xiRelaxation3D), the pressure correctors, the steps between fieldMinMax records, the
+    time between field writes (None: only the end), further shearThickeningCoeffs entries
+    (coeffs, e.g. {"stabilisation": 2}) and the stabilisation stencil (numerics { }) of a copy
+    of cases/box3d."""
     bm = Path(case, "system", "blockMeshDict")
     text = re.sub(r"\(20 20 20\)", f"({n} {n} {1 if planar else n})", bm.read_text())
     if planar:
@@ -61,13 +64,20 @@ def setup(case, n=20, endTime=6.0, deltaT=0.01, gammaXi=0.005, ell=1.0, nCorrect
                                                '"(left|right)" { type cyclic; }\n    frontAndBack { type empty; }'))
     bm.write_text(text)
     setEntries(Path(case, "system", "controlDict"), {"endTime": float(endTime), "deltaT": float(deltaT),
-                                                     "writeInterval": float(endTime)})
+                                                     "writeInterval": float(writeInterval or endTime),
+                                                     "functions/fieldMinMax/writeInterval": int(monitorEvery)})
     setEntries(Path(case, "system", "fvSolution"), {"PIMPLE/nCorrectors": int(nCorrectors)})
     model = toCoeffsDict(Parameters(gammaXi=float(gammaXi), ell=float(ell), threeD=threeD) if gammaXi
                          else Parameters())
     setEntries(Path(case, "constant", "turbulenceProperties"),
                {f"laminar/shearThickeningCoeffs/{k}": model.get(k)   # None: removed
                 for k in ("regularisation", "gammaXi", "ell", "splitWidth")})
+    tp = Path(case, "constant", "turbulenceProperties")
+    if coeffs:
+        setEntries(tp, {f"laminar/shearThickeningCoeffs/{k}": v for k, v in coeffs.items()})
+    if stencil != "wide":
+        tp.write_text(re.sub(r"shearThickeningCoeffs\s*\{", "shearThickeningCoeffs\n    {\n        numerics { "
+                             f"stabilisationStencil {stencil}; }}", tp.read_text(), count=1))
     if not gammaXi:
         Path(case, "0", "xi").unlink()
 
@@ -88,15 +98,16 @@ def results(case):
     return out
 
 
-def runBox(dest, np_=1, timeout=900, gammaDot_r=1.0, **settings):
-    """Copy cases/box3d to dest, set it up (setup's keywords), the top wall at gammaDot_r, run it
-    as its Allrun does, on np_ ranks; returns (pimpleFoam's exit status, its log text)."""
+def runBox(dest, np_=1, timeout=900, gammaDot_r=1.0, ampNN=1e-3, **settings):
+    """Copy cases/box3d to dest, set it up (setup's keywords), the top wall at gammaDot_r, the
+    noise ampNN in nn (writePerturbedShear), run it as its Allrun does, on np_ ranks; returns
+    (pimpleFoam's exit status, its log text)."""
     case = copyCase(CASES / "box3d", dest)
     setup(case, **settings)
     u = Path(case, "0", "U")
     u.write_text(re.sub(r"uniform \(1 0 0\)", f"uniform ({gammaDot_r!r} 0 0)", u.read_text()))
     run("blockMesh > log.blockMesh 2>&1", case)
-    writePerturbedShear(case, gammaDot_r)
+    writePerturbedShear(case, gammaDot_r, ampNN)
     if np_ > 1:
         run("decomposePar > log.decomposePar 2>&1", case)
         cmd = f"mpirun --allow-run-as-root -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1"
