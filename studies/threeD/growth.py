@@ -4,7 +4,7 @@ against the linear theory of the regularised equations (docs/threeD.md, section 
     .venv/bin/python -m studies.threeD.growth theory [--ells 0.02 0.05 0.1] [--N 40]
     .venv/bin/python -m studies.threeD.growth cfd [--ells 0.02] [--meshes 24 48] [--steps 0.02 2.5e-4]
                                                   [--amp 1e-7] [--stabilisation 1] [--stencil wide|compact]
-                                                  [--out DIR]
+                                                  [--strain S] [--correctors 4] [--extrapolate] [--out DIR]
     .venv/bin/python -m studies.threeD.growth figure docs/threeD_growthBox.png
 
 Theory: the exact linearisation of plane Couette flow (walls y = 0, 1, top wall at gammaDot_r, nu =
@@ -81,7 +81,7 @@ def _operator(J, kx, ell, D, y, rho):
             A[r, M * (1 + b):M * (2 + b)] = J["Rx"][a, b] * I
         A[r, r] -= ik * gd * Y
         B[r, r] = I
-    xi = slice(M * 7, M * 8)
+    xi = slice(M * 7, M * 8)     # the state: vec(A), then xi
     A[xi, xi] += gd / T.CHOSEN.gammaXi * ell ** 2 * (D2 - kx * kx * I)
     return A, B
 
@@ -122,7 +122,7 @@ def theory(ells, N=40):
     J = jacobians()
     ky = np.pi * np.arange(1, 41)
     print(f"\n## Theory, gammaDot_r {RATE:g}: largest s/gammaDot of the box's modes (walls, N {N} and {N + 16}) "
-          "| unbounded estimate, k_y = pi j, largest over j >= 1 (j of it)")
+          "| unbounded estimate, k_y = pi j, largest over j >= 1 (j of it); m 1 with its imaginary part")
     print("| ell | " + " | ".join(f"m {m}: box | unbounded" for m in MODES) + " |")
     print("|---|" + "---|---|" * len(MODES))
     for ell in ells:
@@ -131,10 +131,13 @@ def theory(ells, N=40):
             s = [boxRates(J, m, ell, n)[0] for n in (N, N + 16)]
             su = [unboundedRate(J, 2 * np.pi * m, k, ell) for k in ky]
             j = int(np.argmax(su))
-            cells.append(f"{s[0].real:.1f} ({s[1].real:.1f}) | {su[j]:.1f} (j {j + 1})")
+            im = f" {s[0].imag:+.1f}i" if m == 1 else ""
+            cells.append(f"{s[0].real:.1f}{im} ({s[1].real:.1f}) | {su[j]:.1f} (j {j + 1})")
         print(f"| {ell:g} | " + " | ".join(cells) + " |")
     print(f"every box mode decays for ell > {marginalEll(J, N=N):.4f} (m 1 alone: {marginalEll(J, (1,), N):.4f}); "
           f"Stokes (rho 0), ell 0.02, m 1: {boxRates(J, 1, 0.02, N, rho=0.0)[0].real:.1f}")
+    print("unbounded, ell 0.02, k (2 pi, pi) and its mirror (2 pi, -pi): "
+          f"{unboundedRate(J, 2 * np.pi, np.pi, 0.02):.1f}, {unboundedRate(J, 2 * np.pi, -np.pi, 0.02):.1f}")
     kyU = np.linspace(1, 40, 391) * np.pi
     f = lambda e: max(unboundedRate(J, 2 * np.pi * m, k, e) for m in MODES for k in kyU)  # noqa: E731
     print(f"unbounded estimate, k_y >= pi: every mode decays for ell > {brentq(f, 0.05, 0.5, xtol=1e-3):.3f}")
@@ -152,17 +155,20 @@ def caseDir(out, ell, n, step, stabilisation=1.0, stencil="wide"):
     return Path(out) / f"ell{ell:g}-n{n}-s{step:g}-stab{stabilisation:g}-{stencil}"
 
 
-def ensureCase(case, n, ell, step, amp=1e-7, stabilisation=1.0, stencil="wide", writes=60):
-    """Run the planar box n^2 at RATE into case unless a finished run is there; fields written
-    about `writes` times (a multiple of the step). Returns pimpleFoam's exit status (0 if reused)."""
+def ensureCase(case, n, ell, step, amp=1e-7, stabilisation=1.0, stencil="wide", writes=60, strain=None,
+               correctors=4):
+    """Run the planar box n^2 at RATE into case unless a finished run is there, to the strain
+    (None: strainFor), with `correctors` pressure correctors (the case's 4 by default); fields
+    written about `writes` times (a multiple of the step). Returns pimpleFoam's exit status (0 if
+    reused)."""
     log = Path(case, "log.pimpleFoam")
     if log.exists() and "\nEnd" in log.read_text():
         return 0
-    strain = strainFor(ell, step)
+    strain = strain or strainFor(ell, step)
     every = max(1, round(strain / writes / step)) * step
     status, _ = box.runBox(case, 1, 7200, gammaDot_r=RATE, ampNN=amp, n=n, endTime=strain / RATE,
                            deltaT=step / RATE, ell=ell, threeD=True, planar=True, gammaXi=T.CHOSEN.gammaXi,
-                           monitorEvery=1, writeInterval=every / RATE, stencil=stencil,
+                           monitorEvery=1, writeInterval=every / RATE, stencil=stencil, nCorrectors=correctors,
                            coeffs=None if stabilisation == 1 else {"stabilisation": float(stabilisation)})
     return status
 
@@ -199,7 +205,14 @@ def measure(case, n):
                 tEnd=tEnd, nonlinear=bool(len(over)))
 
 
-def cfd(ells, meshes, steps, amp, stabilisation, stencil, out):
+def extrapolate(s):
+    """Limit of s1, s2, s3 (steps in a constant ratio) whose changes shrink by a constant factor q:
+    s3 + (s3 - s2) q/(1 - q), q = (s3 - s2)/(s2 - s1)."""
+    q = (s[2] - s[1]) / (s[1] - s[0])
+    return s[2] + (s[2] - s[1]) * q / (1 - q)
+
+
+def cfd(ells, meshes, steps, amp, stabilisation, stencil, out, extrapolated=False, strain=None, correctors=4):
     print(f"\n## CFD, planar box, gammaDot_r {RATE:g}, noise {amp:g} in nn, stabilisation {stabilisation:g}, "
           f"stencil {stencil}: growth rate per unit strain in the linear phase (largest |U_y| < {CAP:g})")
     print("| ell | mesh | strain step | largest U_y | " + " | ".join(f"mode m {m}" for m in MODES)
@@ -207,9 +220,15 @@ def cfd(ells, meshes, steps, amp, stabilisation, stencil, out):
     print("|---|---|---|---|" + "---|" * len(MODES) + "---|---|")
     for ell in ells:
         for n in meshes:
+            m1 = []
             for step in steps:
                 case = caseDir(out, ell, n, step, stabilisation, stencil)
-                status = ensureCase(case, n, ell, step, amp, stabilisation, stencil)
+                if strain:
+                    case = case.with_name(case.name + f"-strain{strain:g}")
+                if correctors != 4:
+                    case = case.with_name(case.name + f"-corr{correctors}")
+                status = ensureCase(case, n, ell, step, amp, stabilisation, stencil, strain=strain,
+                                    correctors=correctors)
                 r = measure(case, n)
                 end = f"{r['tEnd']:.3g}" + ("" if r["nonlinear"] else " (run end, still linear)")
                 if status:
@@ -217,6 +236,9 @@ def cfd(ells, meshes, steps, amp, stabilisation, stencil, out):
                 cpu = re.findall(r"ExecutionTime = ([0-9.e+-]+) s", Path(case, "log.pimpleFoam").read_text())
                 print(f"| {ell:g} | {n}^2 | {step:g} | {r['Uy']:.1f} | " + " | ".join(f"{x:.1f}" for x in r["modes"])
                       + f" | {end} | {float(cpu[-1]) if cpu else float('nan'):.0f} |", flush=True)
+                m1.append(r["modes"][0])
+            if extrapolated and len(m1) >= 3:
+                print(f"  ell {ell:g}, {n}^2, mode m 1, step to 0: {extrapolate(m1[-3:]):.1f} (from the last three)")
 
 
 # ---------------------------------------------------------------- figure
@@ -271,12 +293,16 @@ def main(argv=None):
     ap.add_argument("--stabilisation", type=float, default=1.0, help="cfd: the factor on nuStab")
     ap.add_argument("--stencil", default="wide", choices=("wide", "compact"),
                     help="cfd: numerics { stabilisationStencil } (default wide, the library's)")
+    ap.add_argument("--correctors", type=int, default=4, help="cfd: PISO pressure correctors (the case's 4)")
+    ap.add_argument("--strain", type=float, help="cfd: the run's strain (default: strainFor)")
+    ap.add_argument("--extrapolate", action="store_true",
+                    help="cfd: the step -> 0 limit of mode m 1 from the last three steps (a constant ratio)")
     ap.add_argument("--out", default=str(ROOT / "output" / "threeD-growth"), help="where the cases run")
     a = ap.parse_args(argv)
     if a.what == "theory":
         theory(a.ells, a.N)
     elif a.what == "cfd":
-        cfd(a.ells, a.meshes, a.steps, a.amp, a.stabilisation, a.stencil, a.out)
+        cfd(a.ells, a.meshes, a.steps, a.amp, a.stabilisation, a.stencil, a.out, a.extrapolate, a.strain, a.correctors)
     else:
         if not a.png:
             ap.error("figure: give the PNG to write")
