@@ -156,7 +156,7 @@ void propagateXiSquaring
 // of the 8x8 blocks (above 4.5).  The caller takes it for -rho >= 2 |M dt|_1,
 // where the inverse of M dt - rho I is at most 2/|rho| (no eigenvalue of
 // M dt near rho), and -rho >= resolventMinRate, where 1 - q >= 0.78.
-// Returns false (nothing set) on a zero or non-finite pivot.
+// Returns false (nothing set) on a zero or NaN pivot.
 static const scalar resolventMinRate = 1.5;
 
 bool propagateXiResolvent

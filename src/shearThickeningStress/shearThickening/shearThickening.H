@@ -332,8 +332,8 @@ protected:
     bool wellPosednessDue(const label n) const;
 
     // E = symm(L) of each cell split into Ec and Ee (splitE), once per
-    // correct() for the update, the stress and the diagnostic (the split
-    // was a tenth of the model's cost per cell and step when each did it)
+    // correct() for the update, the stress and the diagnostic (each doing
+    // its own split cost 7 % of correct(), docs/cost.md)
     struct cellSplit
     {
         symmTensorField Ec, Ee;
