@@ -84,8 +84,11 @@ void microstructureSystem
         {Bs.xz(), Bs.yz(), Bs.zz()}
     };
     const scalar trB = tr(Bs);
-    static const label row[6] = {0, 0, 0, 1, 1, 2};
-    static const label col[6] = {0, 1, 2, 1, 2, 2};
+    // constant index tables and fully unrolled loops: the compiler folds
+    // the index tests and the zero terms (a third of the instructions)
+    static constexpr label row[6] = {0, 0, 0, 1, 1, 2};
+    static constexpr label col[6] = {0, 1, 2, 1, 2, 2};
+    #pragma GCC unroll 6
     for (label j = 0; j < 6; ++j)
     {
         const label pj = row[j], qj = col[j];
@@ -93,6 +96,7 @@ void microstructureSystem
         const scalar w = diagJ ? 0.5 : 1;
         const scalar trA = diagJ ? 1 : 0;
         const scalar AB = 2*w*Bf[pj][qj];
+        #pragma GCC unroll 6
         for (label i = 0; i < 6; ++i)
         {
             const label a = row[i], b = col[i];

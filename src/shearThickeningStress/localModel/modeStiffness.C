@@ -233,13 +233,17 @@ struct acousticForm
     {
         // vec index of (i, j); d vec_a/d(u_i k_j) is 1 on the diagonal and
         // 1/2 off it; Q = sum_a weight[a] vec_a (C vec)_a, symmetrised
-        static const label ix[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
-        static const label il[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+        // (constant index tables, fully unrolled: the compiler folds them)
+        static constexpr label ix[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+        static constexpr label il[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+        #pragma GCC unroll 6
         for (label p = 0; p < 6; ++p)
         {
             const label i = il[p][0], l = il[p][1];
+            #pragma GCC unroll 3
             for (label j = 0; j < 3; ++j)
             {
+                #pragma GCC unroll 3
                 for (label m = 0; m < 3; ++m)
                 {
                     const label a = ix[i][j], b = ix[l][m];
