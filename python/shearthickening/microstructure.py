@@ -128,7 +128,9 @@ def propagateLinear(M, s, x0, times):
     if np.all(lam != 0) and np.linalg.cond(V) < 1e3:
         xss = np.linalg.solve(M, -s)
         c = np.linalg.solve(V, x0 - xss)
-        return xss + ((np.exp(np.outer(times, lam)) * c) @ V.T).real
+        x = xss + ((np.exp(np.outer(times, lam)) * c) @ V.T).real
+        x[times == 0] = x0  # no time, no change: x0 itself, not xss + V c (round-off on some CPUs)
+        return x
     x = np.append(x0, 1.0)
     out = np.empty((times.size, len(x0)))
     dts = np.diff(np.concatenate([[0.0], times]))
