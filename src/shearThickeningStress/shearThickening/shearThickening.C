@@ -18,6 +18,7 @@
 #include "fvm.H"
 #include "wordRes.H"
 #include "gaussGrad.H"
+#include "linear.H"
 #include "coeffReader.H"
 #include "functionObject.H"
 

@@ -479,6 +479,14 @@ protected:
     // Names of the patches quadraticWall applies on
     wordList quadraticWallPatches() const;
 
+    // The solvent's laplacian plus the stabilisation's implicit side
+    tmp<fvVectorMatrix> viscousLaplacian
+    (
+        const tmp<volScalarField>& tgamma,
+        const surfaceScalarField& nuPf,
+        volVectorField& U
+    ) const;
+
     // Explicit side of the stabilisation pair, div(nuPf grad U)
     tmp<volVectorField> stabilisationExplicit
     (

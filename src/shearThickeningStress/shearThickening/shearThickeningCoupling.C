@@ -135,6 +135,39 @@ tmp<volVectorField> shearThickening<BasicTurbulenceModel>::stabilisationExplicit
 
 
 template<class BasicTurbulenceModel>
+tmp<fvVectorMatrix> shearThickening<BasicTurbulenceModel>::viscousLaplacian
+(
+    const tmp<volScalarField>& tgamma,
+    const surfaceScalarField& nuPf,
+    volVectorField& U
+) const
+{
+    // laplacian(gamma, U) + laplacian(nuPf, U), under the solvent's scheme.
+    // Where that scheme interpolates gamma linearly (Gauss linear ...), as
+    // one matrix with the face viscosity interpolate(gamma) + nuPf: one
+    // assembly and one non-orthogonal correction (a gradient of U) instead
+    // of two, equal to round-off
+    const volScalarField& gamma = tgamma();
+    const word name("laplacian(" + gamma.name() + ',' + U.name() + ')');
+    const ITstream& scheme = this->mesh_.laplacianScheme(name);
+    if
+    (
+        scheme.size() > 1 && scheme[1].isWord()
+     && scheme[1].wordToken() == "linear"
+    )
+    {
+        return fvm::laplacian
+        (
+            surfaceScalarField("nuStabEff", linearInterpolate(gamma) + nuPf),
+            U,
+            name
+        );
+    }
+    return fvm::laplacian(gamma, U) + fvm::laplacian(nuPf, U);
+}
+
+
+template<class BasicTurbulenceModel>
 tmp<fvVectorMatrix>
 shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
 {
@@ -148,8 +181,7 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
     (
       - fvc::div(this->alpha_*this->rho_*dev(Sigma_), "div(Sigma)")
       - fvc::div((this->alpha_*this->rho_*this->nuEff())*dev2(T(fvc::grad(U))))
-      - fvm::laplacian(this->alpha_*this->rho_*this->nuEff(), U)
-      - fvm::laplacian(nuPf, U)
+      - viscousLaplacian(this->alpha_*this->rho_*this->nuEff(), nuPf, U)
       + stabilisationExplicit(nuPf, U)
     );
     if (wallGradient_ == wallGradientType::quadratic)
@@ -178,8 +210,7 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff
     (
       - fvc::div(this->alpha_*rho*dev(Sigma_), "div(Sigma)")
       - fvc::div((this->alpha_*rho*this->nuEff())*dev2(T(fvc::grad(U))))
-      - fvm::laplacian(this->alpha_*rho*this->nuEff(), U)
-      - fvm::laplacian(nuPf, U)
+      - viscousLaplacian(this->alpha_*rho*this->nuEff(), nuPf, U)
       + stabilisationExplicit(nuPf, U)
     );
     if (wallGradient_ == wallGradientType::quadratic)
