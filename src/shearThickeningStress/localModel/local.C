@@ -55,16 +55,14 @@ void eigenDecompose(const symmTensor& E, scalar lambda[3], tensor& V)
                 {
                     continue;
                 }
-                const scalar theta = (a[q][q] - a[p][p])/(2.0*apq);
-                scalar t;
-                if (mag(theta) > 1e150)
-                {
-                    t = 0.5/theta;
-                }
-                else
-                {
-                    t = sign(theta)/(mag(theta) + Foam::sqrt(sqr(theta) + 1));
-                }
+                // t = tan of the rotation, the smaller root of
+                // t^2 + 2 theta t - 1 = 0, theta = d/(2 apq), in a form
+                // with one division (E is scaled: d^2 cannot overflow)
+                const scalar d = a[q][q] - a[p][p];
+                const scalar t =
+                    d == 0 ? 1
+                  : (d > 0 ? 2 : -2)*apq
+                   /(mag(d) + Foam::sqrt(sqr(d) + 4*sqr(apq)));
                 const scalar c = 1.0/Foam::sqrt(sqr(t) + 1);
                 const scalar s = t*c;
 

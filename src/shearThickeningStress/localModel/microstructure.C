@@ -271,8 +271,12 @@ void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
             const scalar rk = 1.0/k;
             for (label i = 0; i < n; ++i)
             {
-                scalar sum = y[i];
-                for (label j = 0; j < n; ++j) sum += Y[i][j]*w[j];
+                // summed in pairs: three short chains instead of one of
+                // six (the latency of the adds bounds this loop)
+                const scalar sum =
+                    (y[i] + Y[i][0]*w[0])
+                  + (Y[i][1]*w[1] + Y[i][2]*w[2])
+                  + (Y[i][3]*w[3] + Y[i][4]*w[4] + Y[i][5]*w[5]);
                 t[i] = v[i] + sum*rk;
             }
             for (label i = 0; i < n; ++i) w[i] = t[i];

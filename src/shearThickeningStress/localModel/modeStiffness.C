@@ -220,7 +220,10 @@ inline scalar min2(const scalar a, const scalar b, const scalar c)
 // minModeStiffness), i.e. (k.e)/2 (Rk e + e Rk) to K.
 struct acousticForm
 {
-    scalar H[6][9];     // K_(il), il = xx xy xz yy yz zz, over k_j k_m
+    // K_(il), il = xx xy xz yy yz zz, over the six distinct k_j k_m (jm =
+    // xx xy xz yy yz zz: K is a quadratic form in k, so H's (j, m) and
+    // (m, j) entries are summed)
+    scalar H[6][6];
     bool kink;
     vector e;
     symmTensor R;
@@ -240,6 +243,7 @@ struct acousticForm
         for (label p = 0; p < 6; ++p)
         {
             const label i = il[p][0], l = il[p][1];
+            scalar Hp[9];
             #pragma GCC unroll 3
             for (label j = 0; j < 3; ++j)
             {
@@ -251,30 +255,48 @@ struct acousticForm
                     // the symmetric part in i <-> l as well (u.K.u only)
                     const label a2 = ix[l][j], b2 = ix[i][m];
                     const scalar pa2 = (l == j) ? 1 : 0.5, pb2 = (i == m) ? 1 : 0.5;
-                    H[p][3*j + m] = 0.25*
+                    Hp[3*j + m] = 0.25*
                     (
                         pa*pb*(weight[a]*C[a][b] + weight[b]*C[b][a])
                       + pa2*pb2*(weight[a2]*C[a2][b2] + weight[b2]*C[b2][a2])
                     );
                 }
             }
+            H[p][0] = Hp[0];
+            H[p][1] = Hp[1] + Hp[3];
+            H[p][2] = Hp[2] + Hp[6];
+            H[p][3] = Hp[4];
+            H[p][4] = Hp[5] + Hp[7];
+            H[p][5] = Hp[8];
         }
     }
 
-    // Smallest u.K.u over the unit u of span(b[0..n-1]), both branches
-    scalar minOver(const vector& k, const vector b[2], const label n) const
+    // k_j k_m over jm = xx xy xz yy yz zz
+    static void kProducts(const vector& k, scalar kk[6])
     {
-        const scalar kk[9] =
-        {
-            k.x()*k.x(), k.x()*k.y(), k.x()*k.z(),
-            k.y()*k.x(), k.y()*k.y(), k.y()*k.z(),
-            k.z()*k.x(), k.z()*k.y(), k.z()*k.z()
-        };
+        kk[0] = k.x()*k.x();
+        kk[1] = k.x()*k.y();
+        kk[2] = k.x()*k.z();
+        kk[3] = k.y()*k.y();
+        kk[4] = k.y()*k.z();
+        kk[5] = k.z()*k.z();
+    }
+
+    // Smallest u.K.u over the unit u of span(b[0..n-1]), both branches,
+    // with kk = kProducts(k)
+    scalar minOver
+    (
+        const vector& k,
+        const scalar kk[6],
+        const vector b[2],
+        const label n
+    ) const
+    {
         symmTensor K;
         for (label p = 0; p < 6; ++p)
         {
             scalar s = 0;
-            for (label q = 0; q < 9; ++q)
+            for (label q = 0; q < 6; ++q)
             {
                 s += H[p][q]*kk[q];
             }
@@ -394,7 +416,9 @@ inline scalar minOverU(const acousticForm& C, const vector& k, const modeSpace& 
 {
     vector b[2];
     const label n = uBasis(k, modes, b);
-    return n ? C.minOver(k, b, n) : GREAT;
+    scalar kk[6];
+    acousticForm::kProducts(k, kk);
+    return n ? C.minOver(k, kk, b, n) : GREAT;
 }
 
 // Smallest Q over k: a grid (every 30 degrees over a hemisphere, 15 over
@@ -442,10 +466,14 @@ scalar searchK
     };
     // the grid's directions, computed once (its sines and cosines were a
     // tenth of a check's cost)
+    // (and, for 3D, each direction's k_j k_m and, with every velocity
+    // component solved, its u basis: the same values minOverU computes)
     static const struct grid
     {
         scalar c12[12], s12[12];
         vector k3[19];
+        scalar kk3[19][6];
+        vector b3[19][2];
         grid()
         {
             const scalar pi = constant::mathematical::pi;
@@ -464,6 +492,12 @@ scalar searchK
                         vector(st*Foam::cos(pi*j/6), st*Foam::sin(pi*j/6), ct);
                 }
             }
+            const modeSpace all{{true, true, true}, {true, true, true}};
+            for (label d = 0; d < 19; ++d)
+            {
+                acousticForm::kProducts(k3[d], kk3[d]);
+                uBasis(k3[d], all, b3[d]);
+            }
         }
     } dirs;
     if (nk == 2)
@@ -474,6 +508,18 @@ scalar searchK
             k[ax[0]] = dirs.c12[i];
             k[ax[1]] = dirs.s12[i];
             tryK(k);
+        }
+    }
+    else if (modes.uAxis[0] && modes.uAxis[1] && modes.uAxis[2])
+    {
+        for (label d = 0; d < 19; ++d)
+        {
+            const scalar q = C.minOver(dirs.k3[d], dirs.kk3[d], dirs.b3[d], 2);
+            if (q < best)
+            {
+                best = q;
+                bk = dirs.k3[d];
+            }
         }
     }
     else

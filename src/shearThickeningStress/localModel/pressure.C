@@ -20,6 +20,10 @@ struct pressureFunction
     scalar c0, c1, xi;
     const parameters& p;
 
+    // root()'s last evaluation: u, Pi = e^u and f(Pi), so that the caller
+    // finishes at the point already evaluated instead of evaluating again
+    mutable scalar uLast, PiLast, fLast;
+
     // value of G; jammed (chi infinite) returns a negative sentinel
     scalar G(const scalar Pi, bool& jammed) const
     {
@@ -35,6 +39,8 @@ struct pressureFunction
     scalar Gd(const scalar Pi, bool& jammed, scalar& dGdu) const
     {
         const scalar f = frictionFraction(Pi, p.PiStar);
+        PiLast = Pi;
+        fLast = f;
         const scalar xiJ = jammingPoint(f, p);
         const scalar chi = contactStiffness(xi, xiJ, p.chi0);
         const scalar capped = p.limit ? min(chi, p.chiMax) : chi;
@@ -73,6 +79,7 @@ struct pressureFunction
             scalar d = 0;
             const scalar Pi = Foam::exp(u);
             const scalar g = Gd(Pi, jam, d);
+            uLast = u;
             if (g == 0)
             {
                 return u;
@@ -101,7 +108,8 @@ struct pressureFunction
                         uNew = uN;
                         if (mag(uN - u) < 1e-15*max(1, mag(u)))
                         {
-                            return uN;
+                            // converged to round-off: the evaluated point
+                            return u;
                         }
                     }
                 }
@@ -180,7 +188,7 @@ pressureState solvePressure
         scalar a = min(c0 + c1*chiAt0, c0 + c1*chiAt1);
         scalar b = max(c0 + c1*chiAt0, c0 + c1*chiAt1);
         bool j;
-        pressureFunction pf{c0, c1, xi, p};
+        pressureFunction pf{c0, c1, xi, p, -GREAT, 0, 0};
         for (label i = 0; i < 200 && b - a > 1e-15*max(mag(a), mag(b)); ++i)
         {
             const scalar m = 0.5*(a + b);
@@ -226,7 +234,19 @@ pressureState solvePressure
     // Pm0 <= 0, G > 0 wherever f(Pi) is negligible
     const scalar PiLo = (Pm0 > 0) ? Pm0*(1 - 1e-10) : 1e-3*p.PiStar;
 
-    pressureFunction pf{c0, c1, xi, p};
+    pressureFunction pf{c0, c1, xi, p, -GREAT, 0, 0};
+    // at a root u: its Pi and f as root() evaluated them when it ended
+    // there (the same values finish would compute)
+    auto finishRoot = [&](const scalar u)
+    {
+        if (u != pf.uLast)
+        {
+            return finish(Foam::exp(u));
+        }
+        st.Pi = pf.PiLast;
+        setFriction(pf.fLast);
+        return st;
+    };
     bool haveBracket = (PiHi > PiLo);
     const scalar uLo = haveBracket ? Foam::log(PiLo) : 0;
     const scalar uHi = haveBracket ? Foam::log(PiHi) : 0;
@@ -289,7 +309,7 @@ pressureState solvePressure
                 {
                     u = foundUp ? rootUp : rootDn;
                 }
-                return finish(Foam::exp(u));
+                return finishRoot(u);
             }
             // growing steps find a far root fast; the cap (1 % in Pi) keeps
             // two roots near the fold of an S-curve from sharing one step
@@ -312,7 +332,7 @@ pressureState solvePressure
             const scalar gb = pf.Gu(ub);
             if ((gb < 0) != (ga < 0) || gb == 0)
             {
-                return finish(Foam::exp(pf.root(ua, ub, ga)));
+                return finishRoot(pf.root(ua, ub, ga));
             }
             ua = ub;
             ga = gb;
