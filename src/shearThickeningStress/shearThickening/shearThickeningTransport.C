@@ -87,29 +87,12 @@ void shearThickening<BasicTurbulenceModel>::transportNN
         nnEqn -= adv0();    // onto the right-hand side
     }
     nnEqn.relax();
-    // Start the solver from the explicit Euler step of the same equation
-    // from the local update, nnLocal - dt [adv(nnLocal) - adv0], whose
-    // error is second order in the Courant number (the local update's is
-    // first order), so that fewer iterations reach the tolerance; the
-    // matrix, and any limiter in its scheme, stay the old state's.  The
-    // boundary values follow each change, so that a processor patch's
-    // explicit coupling, which the solver cancels with the internal
-    // values, is the start's too
+    // Start the solver from the local update, one step's transport from
+    // the solution, instead of the old state (the matrix, and any limiter
+    // in its scheme, stay the old state's).  The boundary values follow,
+    // so that a processor patch's explicit coupling, which the solver
+    // cancels with the internal values, is the new start's too
     nn_.primitiveFieldRef() = nnLocal;
-    nn_.correctBoundaryConditions();
-    {
-        const tmp<volSymmTensorField> tadv
-        (
-            fvc::div(phi, nn_, scheme) - fvc::div(phi)*nn_
-        );
-        symmTensorField& nnI = nn_.primitiveFieldRef();
-        const scalar dt = this->runTime_.deltaTValue();
-        nnI -= dt*tadv().primitiveField();
-        if (adv0.valid())
-        {
-            nnI += dt*adv0().primitiveField();
-        }
-    }
     nn_.correctBoundaryConditions();
     nnEqn.solve();
 }
