@@ -425,12 +425,13 @@ inline scalar minOverU(const acousticForm& C, const vector& k, const modeSpace& 
 // half a circle: k and -k are the same mode), then a pattern search down
 // to a step of 0.1 degree: Q is quadratic near its minimum, so within
 // about 1e-5 of it
+template<class Positive>
 scalar searchK
 (
     const acousticForm& C,
     const modeSpace& modes,
     const bool exact,
-    const bool positive
+    const Positive& positive
 )
 {
     label ax[3];
@@ -529,7 +530,7 @@ scalar searchK
             tryK(k);
         }
     }
-    if (!exact && (best < 0 || positive))
+    if (!exact && (best < 0 || positive()))
     {
         return best;    // the sign is certain: the grid's value will do
     }
@@ -640,22 +641,26 @@ scalar minModeStiffness
         es.kink ? tb.dSigma(symmTensor::zero, symmTensor(sqr(e))) : symmTensor::zero
     );
     // Positive definite on traceless tensors (both branches): every mode is
-    // stiff, and without exact the grid's value is returned unrefined
-    bool positive = false;
-    if (!exact)
+    // stiff, and without exact the grid's value is returned unrefined.
+    // Asked only where the grid found no negative mode
+    auto positive = [&]()
     {
-        positive = deviatoricPositive(C);
-        if (positive && es.kink)
+        if (!deviatoricPositive(C))
         {
-            Mat6 Cm;
-            for (label b = 0; b < 6; ++b)
-            {
-                const scalar dmm = e & (basis[b] & e);
-                for (label a = 0; a < 6; ++a) Cm[a][b] = C[a][b] + R[a]*dmm;
-            }
-            positive = deviatoricPositive(Cm);
+            return false;
         }
-    }
+        if (!es.kink)
+        {
+            return true;
+        }
+        Mat6 Cm;
+        for (label b = 0; b < 6; ++b)
+        {
+            const scalar dmm = e & (basis[b] & e);
+            for (label a = 0; a < 6; ++a) Cm[a][b] = C[a][b] + R[a]*dmm;
+        }
+        return deviatoricPositive(Cm);
+    };
     const scalar best =
         searchK(acousticForm(C, es.kink, e, R), modes, exact, positive);
     return best;

@@ -33,6 +33,40 @@ scalar stiffnessSlope(const pressureState& st, const scalar xi, const parameters
 }
 
 
+namespace
+{
+
+// B:Q_A:E for symmetric B and E without forming Q_A(B) (closureContract):
+// with S = symm(A.E), twoSymm(B.A):E = 2 B:S, so
+// B:Q_A:E = (-tr A/35)(tr B tr E + 2 B:E) + (tr B A:E + 4 B:S + (A:B) tr E)/7
+struct closureAlong
+{
+    const symmTensor& A;
+    scalar trA, trE, AE;
+    symmTensor E, S;
+
+    closureAlong(const symmTensor& Av, const symmTensor& Ev)
+    :
+        A(Av),
+        trA(tr(Av)),
+        trE(tr(Ev)),
+        AE(Av && Ev),
+        E(Ev),
+        S(symm(Av & Ev))
+    {}
+
+    scalar operator()(const symmTensor& B) const
+    {
+        const scalar trB = tr(B);
+        return
+            (-trA/35.0)*(trB*trE + 2.0*(B && E))
+          + (1.0/7.0)*(trB*AE + 4.0*(B && S) + (A && B)*trE);
+    }
+};
+
+} // End anonymous namespace
+
+
 scalar tangentViscosity
 (
     const symmTensor& A,
@@ -51,10 +85,10 @@ scalar tangentViscosity
     {
         return 0;
     }
-    const symmTensor EcQ(closureContract(Ec, A));
-    const scalar EcQE = EcQ && E;
+    const closureAlong QA(A, E);
+    const scalar EcQE = QA(Ec);
     const scalar tauSecant =
-        nuS*((p.alpha == 0 ? 0 : p.alpha*(closureContract(E, A) && E)) + st.chi*EcQE);
+        nuS*((p.alpha == 0 ? 0 : p.alpha*QA(E)) + st.chi*EcQE);
 
     // d/ds of nuS s [alpha E:Q(A) + chi Ec:Q(A)]
     //   = Sigma + nuS [alpha E:Q(dA) + chi Ec:Q(dA)] + nuS dchi Ec:Q(A)
@@ -63,11 +97,8 @@ scalar tangentViscosity
     if (!frozen)
     {
         // E:Q(dA):E and Ec:Q(dA):E without forming Q(dA)
-        dTau += nuS*
-        (
-            p.alpha*(closureContract(E, dA) && E)
-          + st.chi*(closureContract(Ec, dA) && E)
-        );
+        const closureAlong QdA(dA, E);
+        dTau += nuS*(p.alpha*QdA(E) + st.chi*QdA(Ec));
     }
 
     const scalar magEc = Foam::sqrt(Ec && Ec);
