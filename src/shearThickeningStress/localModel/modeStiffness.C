@@ -328,31 +328,39 @@ struct acousticForm
 // mode, dE = sym(u k) being traceless, has Q > 0
 bool deviatoricPositive(const Mat6& C)
 {
+    // The orthonormal basis of traceless tensors, written by its non-zero
+    // entries (B0 = (xx - yy)/sqrt 2, B1 = (xx + yy - 2 zz)/sqrt 6, B2..B4
+    // the shears xy, xz, yz over sqrt 2): the products with its zeros,
+    // which the compiler may not drop, left out (the same sums)
     const scalar r2 = 1/Foam::sqrt(2.0), r6 = 1/Foam::sqrt(6.0);
-    const symmTensor B[5] =
-    {
-        symmTensor(r2, 0, 0, -r2, 0, 0),
-        symmTensor(r6, 0, 0, r6, 0, -2*r6),
-        symmTensor(0, r2, 0, 0, 0, 0),
-        symmTensor(0, 0, r2, 0, 0, 0),
-        symmTensor(0, 0, 0, 0, r2, 0)
-    };
+    // C B_b
     symmTensor CB[5];
-    for (label b = 0; b < 5; ++b)
+    for (label a = 0; a < 6; ++a)
     {
-        for (label a = 0; a < 6; ++a)
-        {
-            scalar sum = 0;
-            for (label c = 0; c < 6; ++c) sum += C[a][c]*B[b][c];
-            CB[b][a] = sum;
-        }
+        CB[0][a] = C[a][0]*r2 + C[a][3]*(-r2);
+        CB[1][a] = C[a][0]*r6 + C[a][3]*r6 + C[a][5]*(-2*r6);
+        CB[2][a] = C[a][1]*r2;
+        CB[3][a] = C[a][2]*r2;
+        CB[4][a] = C[a][4]*r2;
     }
+    // B_b && X (symmTensor &&: off-diagonal entries count twice)
+    auto Bdot = [&](const label b, const symmTensor& X)
+    {
+        switch (b)
+        {
+            case 0: return r2*X.xx() + (-r2)*X.yy();
+            case 1: return r6*X.xx() + r6*X.yy() + (-2*r6)*X.zz();
+            case 2: return 2*r2*X.xy();
+            case 3: return 2*r2*X.xz();
+            default: return 2*r2*X.yz();
+        }
+    };
     scalar K[5][5];
     for (label a = 0; a < 5; ++a)
     {
         for (label b = 0; b <= a; ++b)
         {
-            K[a][b] = 0.5*((B[a] && CB[b]) + (B[b] && CB[a]));
+            K[a][b] = 0.5*(Bdot(a, CB[b]) + Bdot(b, CB[a]));
         }
     }
     // Cholesky: every pivot positive
