@@ -254,13 +254,18 @@ pressureState solvePressure
     if (haveBracket && havePrev && PiPrev > 0)
     {
         // Nearest root: expand symmetric steps around ln PiPrev
-        const scalar u0 = min(max(Foam::log(PiPrev), uLo), uHi);
+        // (at PiPrev itself where it lies in the bracket: e^(ln PiPrev) is
+        // PiPrev to round-off; likewise the probes below step Pi by the
+        // factor e^(+-h), one exponential for both sides)
+        const scalar lnPrev = Foam::log(PiPrev);
+        const scalar u0 = min(max(lnPrev, uLo), uHi);
+        const scalar Pi0 = (u0 == lnPrev) ? PiPrev : Foam::exp(u0);
         bool jam0;
         scalar d0 = 0;
-        const scalar g0 = pf.Gd(Foam::exp(u0), jam0, d0);
+        const scalar g0 = pf.Gd(Pi0, jam0, d0);
         if (g0 == 0)
         {
-            return finish(Foam::exp(u0));
+            return finish(Pi0);
         }
         // The first window is twice Newton's distance from u0 (the root has
         // moved that far in one step), so that one pair of evaluations
@@ -270,14 +275,18 @@ pressureState solvePressure
         const scalar uNewton = slope ? u0 - g0/d0 : u0;
         scalar h = slope ? min(max(2*mag(uNewton - u0), 1e-10), 0.01) : 1e-4;
         scalar uUp = u0, gUp = g0, uDn = u0, gDn = g0;
+        scalar PiUp = Pi0, PiDn = Pi0;
+        bool jam;
         while (uUp < uHi || uDn > uLo)
         {
             scalar rootUp = -1, rootDn = -1;
             bool foundUp = false, foundDn = false;
+            const scalar eh = Foam::exp(h);
             if (uUp < uHi)
             {
                 const scalar u1 = min(uUp + h, uHi);
-                const scalar g1 = pf.Gu(u1);
+                PiUp = (u1 == uUp + h) ? PiUp*eh : Foam::exp(u1);
+                const scalar g1 = pf.G(PiUp, jam);
                 if ((g1 < 0) != (gUp < 0) || g1 == 0)
                 {
                     rootUp = pf.root(uUp, u1, gUp, uNewton);
@@ -289,7 +298,8 @@ pressureState solvePressure
             if (uDn > uLo)
             {
                 const scalar u1 = max(uDn - h, uLo);
-                const scalar g1 = pf.Gu(u1);
+                PiDn = (u1 == uDn - h) ? PiDn/eh : Foam::exp(u1);
+                const scalar g1 = pf.G(PiDn, jam);
                 if ((g1 < 0) != (gDn < 0) || g1 == 0)
                 {
                     rootDn = pf.root(u1, uDn, g1, uNewton);
