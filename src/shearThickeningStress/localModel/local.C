@@ -57,13 +57,20 @@ void eigenDecompose(const symmTensor& E, scalar lambda[3], tensor& V)
                 }
                 // t = tan of the rotation, the smaller root of
                 // t^2 + 2 theta t - 1 = 0, theta = d/(2 apq), in a form
-                // with one division (E is scaled: d^2 cannot overflow)
+                // with one division (E is scaled: d^2 cannot overflow).
+                // A rotation of round-off size (the later ones in simple
+                // shear) skips the square roots that would return |d| and
+                // 1 (sqrt of a rounded square is exact in binary floating
+                // point): the same t and c
                 const scalar d = a[q][q] - a[p][p];
+                const scalar d2 = sqr(d);
+                const scalar r2 = d2 + 4*sqr(apq);
                 const scalar t =
                     d == 0 ? 1
-                  : (d > 0 ? 2 : -2)*apq
-                   /(mag(d) + Foam::sqrt(sqr(d) + 4*sqr(apq)));
-                const scalar c = 1.0/Foam::sqrt(sqr(t) + 1);
+                  : r2 == d2 ? apq/d
+                  : (d > 0 ? 2 : -2)*apq/(mag(d) + Foam::sqrt(r2));
+                const scalar tt = sqr(t) + 1;
+                const scalar c = (tt == 1) ? 1 : 1.0/Foam::sqrt(tt);
                 const scalar s = t*c;
 
                 // a <- J^T a J on rows/columns p, q
