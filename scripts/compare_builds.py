@@ -29,9 +29,11 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def with_build(tree, cmd):
-    """cmd with tree's binaries and library ahead of this checkout's."""
+    """cmd in OpenFOAM's environment (this checkout's etc/bashrc), with tree's binaries and library
+    ahead of this checkout's."""
     p = Path(tree).resolve() / "platforms"
-    return f"export PATH='{p}/bin':$PATH LD_LIBRARY_PATH='{p}/lib':$LD_LIBRARY_PATH && {cmd}"
+    return (f"set +u; . '{ROOT}/etc/bashrc' && "
+            f"export PATH='{p}/bin':$PATH LD_LIBRARY_PATH='{p}/lib':$LD_LIBRARY_PATH && {cmd}")
 
 
 def outputs(tree, work):
