@@ -464,15 +464,15 @@ scalar searchK
     const scalar pi = constant::mathematical::pi;
     scalar best = GREAT;
     vector bk(Zero);
-    auto tryK = [&](const vector& k)
+    auto keep = [&](const scalar q, const vector& k)
     {
-        const scalar q = minOverU(C, k, modes);
         if (q < best)
         {
             best = q;
             bk = k;
         }
     };
+    auto tryK = [&](const vector& k) { keep(minOverU(C, k, modes), k); };
     // the grid's directions, computed once (its sines and cosines were a
     // tenth of a check's cost)
     // (and, for 3D, each direction's k_j k_m and, with every velocity
@@ -523,12 +523,7 @@ scalar searchK
     {
         for (label d = 0; d < 19; ++d)
         {
-            const scalar q = C.minOver(dirs.k3[d], dirs.kk3[d], dirs.b3[d], 2);
-            if (q < best)
-            {
-                best = q;
-                bk = dirs.k3[d];
-            }
+            keep(C.minOver(dirs.k3[d], dirs.kk3[d], dirs.b3[d], 2), dirs.k3[d]);
         }
     }
     else
