@@ -29,9 +29,11 @@ def compare(foam, segs, dt, A0, p=P):
     return e_eta, e_xi, e_nn
 
 
-# r dt = strainStep/gammaXi: 1 (substeps on the vector), 2, 5, 20 and 200 (the resolvent of xi's
-# row: r dt >= 1.5 and twice |M dt|_1), 20 with |M dt|_1 about 36 (the squaring of the 8x8 blocks)
-@pytest.mark.parametrize("gr, strainStep, gx", [(0.1, 0.005, 0.005), (0.1, 0.01, 0.005), (0.03, 0.01, 0.002),
+# r dt = strainStep/gammaXi: 0.4 (substeps on the vector), 1, 2, 5, 20 and 200 (the resolvent of
+# xi's row: r dt >= 0.5 and twice |M dt|_1), 20 with |M dt|_1 about 36 (the squaring of the 8x8
+# blocks)
+@pytest.mark.parametrize("gr, strainStep, gx", [(0.1, 0.002, 0.005), (0.1, 0.005, 0.005),
+                                                (0.1, 0.01, 0.005), (0.03, 0.01, 0.002),
                                                 (1.0, 0.1, 0.005), (1.0, 1.0, 0.005), (1.0, 1.0, 0.05)])
 def test_reversal_exact(tmp_path, gr, strainStep, gx):
     """Reversal from the steady state, every step against the reference (xi, nn, eta_r): exact

@@ -2,9 +2,9 @@
 """Outputs of two builds of the library on the homogeneous and Couette tutorials.
 
 A change made for speed must leave the results unchanged to round-off.
-This runs cases/homogeneous (the driver, a shear reversal) and
-cases/couette (pimpleFoam, 20 cells, 2000 steps) once with each build and
-prints, per output, the largest difference relative to that output's
+This runs cases/homogeneous (the driver, a shear reversal; published, and
+regularised with gammaXi the strain step) and cases/couette (pimpleFoam,
+20 cells, 2000 steps) once with each build and prints, per output, the largest difference relative to that output's
 largest magnitude, and the largest pointwise relative difference (over
 entries above 1e-12 of that magnitude):
 
@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shearthickening.foamcase import copyCase, latestTime, readCsv, readField, run
+from shearthickening.foamcase import addCoeff, copyCase, latestTime, readCsv, readField, run
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -39,12 +39,19 @@ def with_build(tree, cmd):
 def outputs(tree, work):
     """{name: array} of the two tutorials run with tree's build."""
     out = {}
-    hom = copyCase(ROOT / "cases" / "homogeneous", work / "homogeneous")
-    run(with_build(tree, "blockMesh > log.blockMesh 2>&1 && "
-                   "shearThickeningHomogeneousFoam > log.run 2>&1"), hom)
-    for k, v in readCsv(hom / "postProcessing" / "homogeneous.csv").items():
-        if k != "time":
-            out["homogeneous " + k] = v
+    # the published tutorial, and the regularised model with gammaXi the strain step
+    # (r dt = 1: the exact update's resolvent of xi's row)
+    for name, coeffs in (("homogeneous", ()),
+                         ("homogeneous regularised", ("regularisation xiRelaxation;",
+                                                      "gammaXi 0.001;", "ell 0;"))):
+        hom = copyCase(ROOT / "cases" / "homogeneous", work / name.replace(" ", "_"))
+        for entry in coeffs:
+            addCoeff(hom / "constant" / "turbulenceProperties", entry)
+        run(with_build(tree, "blockMesh > log.blockMesh 2>&1 && "
+                       "shearThickeningHomogeneousFoam > log.run 2>&1"), hom)
+        for k, v in readCsv(hom / "postProcessing" / "homogeneous.csv").items():
+            if k != "time":
+                out[f"{name} {k}"] = v
     cou = copyCase(ROOT / "cases" / "couette", work / "couette")
     run(with_build(tree, "blockMesh > log.blockMesh 2>&1 && pimpleFoam > log.pimpleFoam 2>&1"), cou)
     t = latestTime(cou)

@@ -116,13 +116,19 @@ def flops(rate, dt, gammaXi):
     nrm = max(np.abs(M*dt).sum(0).max(), np.abs(s*dt).sum())
     m, d = taylor(nrm)
     Mx, sx = operatorXi(L, 0.56, 50, gammaXi)
-    nrmx = max(np.abs(Mx*dt).sum(0).max(), np.abs(sx*dt).sum())
-    mx, dx = taylor(nrmx)
+    rdt = rate*dt/gammaXi
+    if rdt >= max(0.5, 2*np.abs(M*dt).sum(0).max()):
+        # xiRelaxation.C: the published update, then the resolvent of xi's row: a 6x6
+        # elimination (2n^3/3) and back substitution (n^2), its right side and the dot product
+        reg = f"{2*m*d*(36 + 6) + 144 + 36 + 18 + 12:d} (resolvent, r dt {rdt:g})"
+    else:
+        nrmx = max(np.abs(Mx*dt).sum(0).max(), np.abs(sx*dt).sum())
+        mx, dx = taylor(nrmx)
+        reg = f"{2*mx*dx*(42 + 7):d} (m {mx}, degree {dx})"
     return {
         # m*d Horner steps, each a 6x6 (7x7) matrix-vector product plus 6 (7) adds
         "    exponential, rest of update [a]":
-            f"{2*m*d*(36 + 6):d} (m {m}, degree {d}); regularised {2*mx*dx*(42 + 7):d}"
-            f" (m {mx}, degree {dx})",
+            f"{2*m*d*(36 + 6):d} (m {m}, degree {d}); regularised {reg}",
         # 36 entries of about 12 multiply-adds, plus the split (below)
         "    M(L), s(L) [a]": "about 900",
         # Jacobi: about 3 sweeps of 3 rotations of 3x3 rows, columns, vectors

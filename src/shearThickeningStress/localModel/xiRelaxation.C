@@ -152,12 +152,17 @@ void propagateXiSquaring
 // the state y = [A, 1],
 //     xi1 = q xi0 + [wv, sx].w,  (G - rho I) w = y1 - q y0
 // (the integral of e^(rho (1 - u)) e^(G u) over the step): one 6x6 solve in
-// place of the substeps on the 7-vector (r dt above 1.5) or the squarings
+// place of the substeps on the 7-vector (r dt above 0.5) or the squarings
 // of the 8x8 blocks (above 4.5).  The caller takes it for -rho >= 2 |M dt|_1,
 // where the inverse of M dt - rho I is at most 2/|rho| (no eigenvalue of
-// M dt near rho), and -rho >= resolventMinRate, where 1 - q >= 0.78.
-// Returns false (nothing set) on a zero or NaN pivot.
-static const scalar resolventMinRate = 1.5;
+// M dt near rho): the round-off of y1 - q y0, eps |y| a component, then
+// reaches xi through wv.w as at most 6 (2 |rho|) (2 eps |y|/|rho|) = 24 eps
+// |y| (each |wv_j| <= 2 |rho|), whatever rho.
+// The floor resolventMinRate is one of cost: below it the substeps' degree
+// is hardly higher than the published update's, and the 6x6 solve would
+// cost more than it saves.  Returns false (nothing set) on a zero or NaN
+// pivot
+static const scalar resolventMinRate = 0.5;
 
 bool propagateXiResolvent
 (
@@ -195,23 +200,29 @@ bool propagateXiResolvent
     }
     // Elimination without pivoting: K is strictly diagonally dominant by
     // columns here (|M dt|_1 <= -rho/2), for which it needs none and is
-    // stable (Golub & Van Loan, Matrix Computations, 3.4.3)
+    // stable (Golub & Van Loan, Matrix Computations, 3.4.3).  Unrolled:
+    // the loops' bookkeeping cost more than their 70 multiply-adds
+    #pragma GCC unroll 6
     for (label c = 0; c < n; ++c)
     {
         if (!(mag(K[c][c]) > 0))
         {
             return false;
         }
+        #pragma GCC unroll 6
         for (label i = c + 1; i < n; ++i)
         {
             const scalar f = K[i][c]/K[c][c];
+            #pragma GCC unroll 6
             for (label j = c + 1; j < n; ++j) K[i][j] -= f*K[c][j];
             w[i] -= f*w[c];
         }
     }
+    #pragma GCC unroll 6
     for (label i = n - 1; i >= 0; --i)
     {
         scalar sum = w[i];
+        #pragma GCC unroll 6
         for (label j = i + 1; j < n; ++j) sum -= K[i][j]*w[j];
         w[i] = sum/K[i][i];
     }
@@ -280,18 +291,21 @@ symmTensor advanceExactXi
     const scalar sx = sourceXi*dt;
 
     constexpr label n = 6;
-    scalar nrm = mag(rho);
-    for (label j = 0; j < n; ++j)
+    // the 1-norm of G, which sets the substeps' or the squaring's degree
+    // (the resolvent needs only that of the A block)
+    auto normG = [&]()
     {
-        scalar c = mag(wv[j]);
-        for (label i = 0; i < n; ++i) c += mag(M[i][j]*dt);
-        nrm = max(nrm, c);
-    }
-    {
+        scalar nrm = mag(rho);
+        for (label j = 0; j < n; ++j)
+        {
+            scalar c = mag(wv[j]);
+            for (label i = 0; i < n; ++i) c += mag(M[i][j]*dt);
+            nrm = max(nrm, c);
+        }
         scalar c = mag(sx);
         for (label i = 0; i < n; ++i) c += mag((s[i] + sourceA.component(i))*dt);
-        nrm = max(nrm, c);
-    }
+        return max(nrm, c);
+    };
     // 1-norm of M dt alone (the A block)
     scalar nrmM = 0;
     for (label j = 0; j < n; ++j)
@@ -310,7 +324,7 @@ symmTensor advanceExactXi
     {
         // xi's row alone stiff: done
     }
-    else if (substepsAndDegree(nrm, m, degree))
+    else if (substepsAndDegree(normG(), m, degree))
     {
         // [a, xi] without forming the exponential (as advanceExact, see
         // expmAugmented6Apply): m Horner steps on the 7-vector, each
@@ -356,7 +370,7 @@ symmTensor advanceExactXi
     {
         propagateXiSquaring
         (
-            M, s, sourceA, wv, rho, sx, dt, nrm, A0, xi0, A, xi
+            M, s, sourceA, wv, rho, sx, dt, normG(), A0, xi0, A, xi
         );
     }
 
