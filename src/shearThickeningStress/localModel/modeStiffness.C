@@ -88,52 +88,72 @@ inline scalar gc(const strainEigen& es, const label k, const label branch, scala
 }
 
 // dEc along dE: in the eigenbasis, diagonal entries times the slope of g,
-// off-diagonal ones times the divided difference of g (Daleckii-Krein)
-symmTensor compressiveDerivative
-(
-    const strainEigen& es,
-    const symmTensor& dE,
-    const label branch
-)
+// off-diagonal ones times the divided difference of g (Daleckii-Krein).
+// What does not depend on dE (the slopes, the divided differences, the
+// products of the eigenvectors) is formed once for the tangent's columns
+struct compressiveDerivative
 {
-    scalar g[3], s[3];
-    for (label k = 0; k < 3; ++k)
+    const strainEigen& es;
+    scalar s[3];            // slope of g at each eigenvalue
+    scalar c[3][3];         // divided differences of g, i < j
+    symmTensor ee[3];       // e_i e_i
+    symmTensor eij[3][3];   // e_i e_j + e_j e_i, i < j
+
+    compressiveDerivative(const strainEigen& es0, const label branch)
+    :
+        es(es0)
     {
-        g[k] = gc(es, k, branch, s[k]);
-    }
-    symmTensor dEc(Zero);
-    // smooth split: delta = width |E| moves with E, d delta = width E:dE/|E|,
-    // dg/d delta = x^2 (1 - tanh^2 x)/2 on each eigenvalue
-    scalar dDelta = 0;
-    if (es.width > 0)
-    {
+        scalar g[3];
+        for (label k = 0; k < 3; ++k)
+        {
+            g[k] = gc(es, k, branch, s[k]);
+            ee[k] = sqr(es.e[k]);
+        }
         for (label i = 0; i < 3; ++i)
         {
-            dDelta += es.lambda[i]*(es.e[i] & dE & es.e[i]);
-        }
-        dDelta *= es.width/es.magE;
-    }
-    for (label i = 0; i < 3; ++i)
-    {
-        if (dDelta != 0)
-        {
-            const scalar x = es.lambda[i]/es.delta;
-            dEc += (0.5*sqr(x)*(1 - sqr(Foam::tanh(x)))*dDelta)*sqr(es.e[i]);
-        }
-        const vector dEi(dE & es.e[i]);
-        dEc += (s[i]*(es.e[i] & dEi))*sqr(es.e[i]);
-        for (label j = i + 1; j < 3; ++j)
-        {
-            const scalar dl = es.lambda[i] - es.lambda[j];
-            const scalar c = (dl != 0) ? (g[i] - g[j])/dl : 0.5*(s[i] + s[j]);
-            if (c != 0)
+            for (label j = i + 1; j < 3; ++j)
             {
-                dEc += (c*(es.e[j] & dEi))*twoSymm(es.e[i]*es.e[j]);
+                const scalar dl = es.lambda[i] - es.lambda[j];
+                c[i][j] = (dl != 0) ? (g[i] - g[j])/dl : 0.5*(s[i] + s[j]);
+                eij[i][j] = twoSymm(es.e[i]*es.e[j]);
             }
         }
     }
-    return dEc;
-}
+
+    symmTensor operator()(const symmTensor& dE) const
+    {
+        symmTensor dEc(Zero);
+        // smooth split: delta = width |E| moves with E, d delta = width
+        // E:dE/|E|, dg/d delta = x^2 (1 - tanh^2 x)/2 on each eigenvalue
+        scalar dDelta = 0;
+        if (es.width > 0)
+        {
+            for (label i = 0; i < 3; ++i)
+            {
+                dDelta += es.lambda[i]*(es.e[i] & dE & es.e[i]);
+            }
+            dDelta *= es.width/es.magE;
+        }
+        for (label i = 0; i < 3; ++i)
+        {
+            if (dDelta != 0)
+            {
+                const scalar x = es.lambda[i]/es.delta;
+                dEc += (0.5*sqr(x)*(1 - sqr(Foam::tanh(x)))*dDelta)*ee[i];
+            }
+            const vector dEi(dE & es.e[i]);
+            dEc += (s[i]*(es.e[i] & dEi))*ee[i];
+            for (label j = i + 1; j < 3; ++j)
+            {
+                if (c[i][j] != 0)
+                {
+                    dEc += (c[i][j]*(es.e[j] & dEi))*eij[i][j];
+                }
+            }
+        }
+        return dEc;
+    }
+};
 
 // Everything of the base state the derivative needs
 struct tangentBase
@@ -187,10 +207,10 @@ struct tangentBase
           + 2*fs.nuS*dE;
     }
 
-    // dSigma along dE on a branch of the eigen-split
-    symmTensor dSigma(const strainEigen& es, const symmTensor& dE, const label branch) const
+    // dSigma along dE on a branch of the eigen-split (dEc = P(dE))
+    symmTensor dSigma(const compressiveDerivative& P, const symmTensor& dE) const
     {
-        return dSigma(dE, compressiveDerivative(es, dE, branch));
+        return dSigma(dE, P(dE));
     }
 };
 
@@ -320,6 +340,84 @@ struct acousticForm
             return qa;
         }
         return min2(qa, b[1] & (K & b[1]), b[1] & Kb0);
+    }
+
+    // minOver(k, kk, b, 2) for the N directions of a grid at once, with the
+    // directions innermost (k[c][d] = k_c of direction d, kk[jm][d], b[v][c]
+    // [d]): the same products and sums in the same order as minOver, bit for
+    // bit, in loops the compiler can vectorise across directions
+    template<label N>
+    void minOverGrid
+    (
+        const scalar k[3][N],
+        const scalar kk[6][N],
+        const scalar b[2][3][N],
+        scalar q[N]
+    ) const
+    {
+        scalar K[6][N];
+        for (label p = 0; p < 6; ++p)
+        {
+            for (label d = 0; d < N; ++d) K[p][d] = 0;
+            for (label j = 0; j < 6; ++j)
+            {
+                const scalar h = H[p][j];
+                for (label d = 0; d < N; ++d) K[p][d] += h*kk[j][d];
+            }
+        }
+        // u.K.u over span(b0, b1), the operators of minOf and min2 written
+        // out; the square roots in a loop of their own (the others then
+        // vectorise)
+        auto form = [&b](const scalar X[6][N], scalar qMin[N])
+        {
+            scalar mid[N], rad[N];
+            for (label d = 0; d < N; ++d)
+            {
+                const scalar b00 = b[0][0][d], b01 = b[0][1][d], b02 = b[0][2][d];
+                const scalar b10 = b[1][0][d], b11 = b[1][1][d], b12 = b[1][2][d];
+                const scalar v0 = X[0][d]*b00 + X[1][d]*b01 + X[2][d]*b02;
+                const scalar v1 = X[1][d]*b00 + X[3][d]*b01 + X[4][d]*b02;
+                const scalar v2 = X[2][d]*b00 + X[4][d]*b01 + X[5][d]*b02;
+                const scalar w0 = X[0][d]*b10 + X[1][d]*b11 + X[2][d]*b12;
+                const scalar w1 = X[1][d]*b10 + X[3][d]*b11 + X[4][d]*b12;
+                const scalar w2 = X[2][d]*b10 + X[4][d]*b11 + X[5][d]*b12;
+                const scalar qa = b00*v0 + b01*v1 + b02*v2;
+                const scalar qb = b10*w0 + b11*w1 + b12*w2;
+                const scalar qc = b10*v0 + b11*v1 + b12*v2;
+                mid[d] = 0.5*(qa + qb);
+                rad[d] = sqr(0.5*(qa - qb)) + sqr(qc);
+            }
+            for (label d = 0; d < N; ++d)
+            {
+                qMin[d] = mid[d] - Foam::sqrt(rad[d]);
+            }
+        };
+        form(K, q);
+        if (!kink)
+        {
+            return;
+        }
+        // the other branch: K + (0.5 (k.e)) twoSymm(Rk e), Rk = R.k
+        scalar K2[6][N], q2[N];
+        for (label d = 0; d < N; ++d)
+        {
+            const scalar kx = k[0][d], ky = k[1][d], kz = k[2][d];
+            const scalar r0 = R.xx()*kx + R.xy()*ky + R.xz()*kz;
+            const scalar r1 = R.xy()*kx + R.yy()*ky + R.yz()*kz;
+            const scalar r2 = R.xz()*kx + R.yz()*ky + R.zz()*kz;
+            const scalar c = 0.5*(kx*e.x() + ky*e.y() + kz*e.z());
+            K2[0][d] = K[0][d] + c*(2*(r0*e.x()));
+            K2[1][d] = K[1][d] + c*(r0*e.y() + r1*e.x());
+            K2[2][d] = K[2][d] + c*(r0*e.z() + r2*e.x());
+            K2[3][d] = K[3][d] + c*(2*(r1*e.y()));
+            K2[4][d] = K[4][d] + c*(r1*e.z() + r2*e.y());
+            K2[5][d] = K[5][d] + c*(2*(r2*e.z()));
+        }
+        form(K2, q2);
+        for (label d = 0; d < N; ++d)
+        {
+            q[d] = min(q[d], q2[d]);
+        }
     }
 };
 
@@ -481,8 +579,8 @@ scalar searchK
     {
         scalar c12[12], s12[12];
         vector k3[19];
-        scalar kk3[19][6];
-        vector b3[19][2];
+        // the same, directions innermost (acousticForm::minOverGrid)
+        scalar k3T[3][19], kk3T[6][19], b3T[2][3][19];
         grid()
         {
             const scalar pi = constant::mathematical::pi;
@@ -504,8 +602,17 @@ scalar searchK
             const modeSpace all{{true, true, true}, {true, true, true}};
             for (label d = 0; d < 19; ++d)
             {
-                acousticForm::kProducts(k3[d], kk3[d]);
-                uBasis(k3[d], all, b3[d]);
+                scalar kk[6];
+                vector b[2];
+                acousticForm::kProducts(k3[d], kk);
+                uBasis(k3[d], all, b);
+                for (label c = 0; c < 3; ++c)
+                {
+                    k3T[c][d] = k3[d][c];
+                    b3T[0][c][d] = b[0][c];
+                    b3T[1][c][d] = b[1][c];
+                }
+                for (label j = 0; j < 6; ++j) kk3T[j][d] = kk[j];
             }
         }
     } dirs;
@@ -521,9 +628,11 @@ scalar searchK
     }
     else if (modes.uAxis[0] && modes.uAxis[1] && modes.uAxis[2])
     {
+        scalar q[19];
+        C.minOverGrid<19>(dirs.k3T, dirs.kk3T, dirs.b3T, q);
         for (label d = 0; d < 19; ++d)
         {
-            keep(C.minOver(dirs.k3[d], dirs.kk3[d], dirs.b3[d], 2), dirs.k3[d]);
+            keep(q[d], dirs.k3[d]);
         }
     }
     else
@@ -617,8 +726,9 @@ scalar minModeStiffness
         const symmTensor D2(twoSymm(ei*ej));
         // in-plane perturbations leave the out-of-plane eigenvalue alone:
         // no kink to resolve, either branch is the tangent
-        const symmTensor S1(tb.dSigma(es, D1, -1));
-        const symmTensor S2(tb.dSigma(es, D2, -1));
+        const compressiveDerivative P(es, -1);
+        const symmTensor S1(tb.dSigma(P, D1));
+        const symmTensor S2(tb.dSigma(P, D2));
         const scalar q11 = D1 && S1, q22 = D2 && S2;
         const scalar q12 = 0.5*((D1 && S2) + (D2 && S1));
         return 0.25*min2(q11, q22, q12);
@@ -630,9 +740,10 @@ scalar minModeStiffness
     // dEc(-) = dEc(+) + (e.dE.e) e e, so dSigma(-) = dSigma(+) + (e.dE.e) R
     // with R the response to dEc = e e alone
     Mat6 C;
+    const compressiveDerivative P(es, 1);
     for (label b = 0; b < 6; ++b)
     {
-        const symmTensor S(tb.dSigma(es, basis[b], 1));
+        const symmTensor S(tb.dSigma(P, basis[b]));
         for (label a = 0; a < 6; ++a)
         {
             C[a][b] = S[a];
