@@ -255,35 +255,42 @@ void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
         return;
     }
 
+    // Rows in pairs, two to a vector register (GCC's vector extension:
+    // the same operations on each row as scalar code, so the same bits)
+    typedef scalar pair __attribute__((vector_size(2*sizeof(scalar))));
     const scalar h = 1.0/m;
-    scalar Y[n][n], y[n], v[n], w[n], t[n];
-    for (label i = 0; i < n; ++i)
+    pair Y[n][3], y[3], v[3], t[3];
+    scalar w[n];
+    for (label r = 0; r < 3; ++r)
     {
-        for (label j = 0; j < n; ++j) Y[i][j] = X[i][j]*h;
-        y[i] = x[i]*h;
-        v[i] = a0[i];
+        for (label j = 0; j < n; ++j)
+        {
+            Y[j][r] = pair{X[2*r][j]*h, X[2*r + 1][j]*h};
+        }
+        y[r] = pair{x[2*r]*h, x[2*r + 1]*h};
+        v[r] = pair{a0[2*r], a0[2*r + 1]};
     }
     for (label step = 0; step < m; ++step)
     {
-        for (label i = 0; i < n; ++i) w[i] = v[i];
+        for (label i = 0; i < n; ++i) w[i] = v[i/2][i%2];
         for (label k = degree; k >= 1; --k)
         {
             const scalar rk = 1.0/k;
-            for (label i = 0; i < n; ++i)
+            for (label r = 0; r < 3; ++r)
             {
                 // summed in pairs: three short chains instead of one of
                 // six (the latency of the adds bounds this loop)
-                const scalar sum =
-                    (y[i] + Y[i][0]*w[0])
-                  + (Y[i][1]*w[1] + Y[i][2]*w[2])
-                  + (Y[i][3]*w[3] + Y[i][4]*w[4] + Y[i][5]*w[5]);
-                t[i] = v[i] + sum*rk;
+                const pair sum =
+                    (y[r] + Y[0][r]*w[0])
+                  + (Y[1][r]*w[1] + Y[2][r]*w[2])
+                  + (Y[3][r]*w[3] + Y[4][r]*w[4] + Y[5][r]*w[5]);
+                t[r] = v[r] + sum*rk;
             }
-            for (label i = 0; i < n; ++i) w[i] = t[i];
+            for (label i = 0; i < n; ++i) w[i] = t[i/2][i%2];
         }
-        for (label i = 0; i < n; ++i) v[i] = w[i];
+        for (label r = 0; r < 3; ++r) v[r] = t[r];
     }
-    for (label i = 0; i < n; ++i) a[i] = v[i];
+    for (label i = 0; i < n; ++i) a[i] = v[i/2][i%2];
 }
 
 
