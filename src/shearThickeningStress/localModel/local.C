@@ -73,19 +73,20 @@ void eigenDecompose(const symmTensor& E, scalar lambda[3], tensor& V)
                 const scalar c = (tt == 1) ? 1 : 1.0/Foam::sqrt(tt);
                 const scalar s = t*c;
 
-                // a <- J^T a J on rows/columns p, q
-                for (label k = 0; k < 3; ++k)
-                {
-                    const scalar akp = a[k][p], akq = a[k][q];
-                    a[k][p] = c*akp - s*akq;
-                    a[k][q] = s*akp + c*akq;
-                }
-                for (label k = 0; k < 3; ++k)
-                {
-                    const scalar apk = a[p][k], aqk = a[q][k];
-                    a[p][k] = c*apk - s*aqk;
-                    a[q][k] = s*apk + c*aqk;
-                }
+                // a <- J^T a J on rows/columns p, q: the columns, then the
+                // rows.  a stays exactly symmetric, so the third row's new
+                // entries are its column's (the same products) and of the
+                // (p, q) block only the diagonal is needed (the off-diagonal
+                // is set to zero)
+                const label r = 3 - p - q;
+                const scalar app = a[p][p], aqq = a[q][q];
+                const scalar cpp = c*app - s*apq, cpq = s*app + c*apq;
+                const scalar cqp = c*apq - s*aqq, cqq = s*apq + c*aqq;
+                const scalar arp = a[r][p], arq = a[r][q];
+                a[r][p] = a[p][r] = c*arp - s*arq;
+                a[r][q] = a[q][r] = s*arp + c*arq;
+                a[p][p] = c*cpp - s*cqp;
+                a[q][q] = s*cpq + c*cqq;
                 a[p][q] = a[q][p] = 0;
                 for (label k = 0; k < 3; ++k)
                 {
