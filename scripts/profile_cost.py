@@ -126,9 +126,10 @@ def flops(rate, dt, gammaXi):
         mx, dx = taylor(nrmx)
         reg = f"{2*mx*dx*(42 + 7):d} (m {mx}, degree {dx})"
     return {
-        # m*d Horner steps, each a 6x6 (7x7) matrix-vector product plus 6 (7) adds
+        # m*d terms, each a 6x6 (7x7) matrix-vector product plus 6 (7) adds; the published
+        # update's series stops once its remainder is below round-off (a steady state: a few)
         "    exponential, rest of update [a]":
-            f"{2*m*d*(36 + 6):d} (m {m}, degree {d}); regularised {reg}",
+            f"at most {2*m*d*(36 + 6):d} (m {m}, degree {d}); regularised {reg}",
         # 36 entries of about 12 multiply-adds, plus the split (below)
         "    M(L), s(L) [a]": "about 900",
         # Jacobi: about 3 sweeps of 3 rotations of 3x3 rows, columns, vectors

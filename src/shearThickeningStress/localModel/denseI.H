@@ -46,8 +46,10 @@ inline void scalingAndDegree(scalar nrm, label& sq, scalar& scale, label& degree
 
 
 // The exponential applied to one vector, exp(X) v, as m steps of the
-// Taylor polynomial of exp(X/m) applied to the vector (Horner; a product
-// costs n^2 multiply-adds on a vector against n^3 on a matrix).  m =
+// Taylor polynomial of exp(X/m) applied to the vector (a product costs
+// n^2 multiply-adds on a vector against n^3 on a matrix; Horner, or
+// summed forward to the term where the remainder falls below round-off,
+// expmAugmented6Apply, never beyond this degree).  m =
 // ceil(nrm/1.5) keeps each step's norm theta <= 1.5 (the sum's largest term
 // is then below e^1.5 = 4.5 times the result's, a round-off of a few eps);
 // the degree is the smallest d whose first neglected term

@@ -232,10 +232,15 @@ void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
 
 // exp([[X, x], [0, 0]]) [a0; 1]: the new state without forming the
 // exponential where that is cheaper (norm <= maxVectorNorm, denseI.H):
-// m Horner steps w <- a + (Y w + y)/k on the 6-vector, Y = X/m, y = x/m
-// (the augmented last component stays 1).  A strain step of order one
-// takes one step of degree <= 20, 36 multiply-adds each, against 12
-// products of 6x6 matrices for expmAugmented6; larger norms use it
+// m steps of the Taylor series of exp(G/m), G = [[X, x], [0, 0]], applied
+// to the 6-vector (the augmented last component stays 1), 36
+// multiply-adds a term, against 12 products of 6x6 matrices for
+// expmAugmented6; larger norms use it.  The series is summed forward and
+// stops where its remainder is certainly below round-off: after term t_j,
+// |t_(j+i)| <= |t_j| theta^i/(j+1)^i (1-norms, theta = |G/m|_1), so the
+// rest is at most |t_j| theta/(j + 1 - theta).  Near a steady state
+// (G [a; 1] = 0: the local rate vanishes) the terms vanish at once and a
+// few are summed; never more than the degree the norm alone would need
 void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
 {
     constexpr label n = 6;
@@ -256,11 +261,12 @@ void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
     }
 
     // Rows in pairs, two to a vector register (GCC's vector extension:
-    // the same operations on each row as scalar code, so the same bits)
+    // the same operations on each row as scalar code)
     typedef scalar pair __attribute__((vector_size(2*sizeof(scalar))));
     const scalar h = 1.0/m;
+    const scalar theta = nrm*h;
     pair Y[n][3], y[3], v[3], t[3];
-    scalar w[n];
+    scalar u[n];
     for (label r = 0; r < 3; ++r)
     {
         for (label j = 0; j < n; ++j)
@@ -270,25 +276,52 @@ void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
         y[r] = pair{x[2*r]*h, x[2*r + 1]*h};
         v[r] = pair{a0[2*r], a0[2*r + 1]};
     }
+    // Y u (+ y for the first term, the only one with the augmented 1),
+    // summed in pairs: three short chains instead of one of six
+    auto product = [&](const label r, const pair& first)
+    {
+        return
+            (first + Y[0][r]*u[0])
+          + (Y[1][r]*u[1] + Y[2][r]*u[2])
+          + (Y[3][r]*u[3] + Y[4][r]*u[4] + Y[5][r]*u[5]);
+    };
+    const pair zero = {0, 0};
     for (label step = 0; step < m; ++step)
     {
-        for (label i = 0; i < n; ++i) w[i] = v[i/2][i%2];
-        for (label k = degree; k >= 1; --k)
+        scalar size = 1;    // |[v; 1]|_1
+        for (label i = 0; i < n; ++i)
         {
+            u[i] = v[i/2][i%2];
+            size += mag(u[i]);
+        }
+        // the terms summed apart and added to v once (v's rounding once,
+        // not once a term)
+        pair sum[3];
+        for (label r = 0; r < 3; ++r)
+        {
+            t[r] = product(r, y[r]);
+            sum[r] = t[r];
+        }
+        for (label k = 2; k <= degree; ++k)
+        {
+            scalar tk = 0;
+            for (label i = 0; i < n; ++i)
+            {
+                u[i] = t[i/2][i%2];
+                tk += mag(u[i]);
+            }
+            if (tk*theta <= 1e-17*size*(k - theta))
+            {
+                break;
+            }
             const scalar rk = 1.0/k;
             for (label r = 0; r < 3; ++r)
             {
-                // summed in pairs: three short chains instead of one of
-                // six (the latency of the adds bounds this loop)
-                const pair sum =
-                    (y[r] + Y[0][r]*w[0])
-                  + (Y[1][r]*w[1] + Y[2][r]*w[2])
-                  + (Y[3][r]*w[3] + Y[4][r]*w[4] + Y[5][r]*w[5]);
-                t[r] = v[r] + sum*rk;
+                t[r] = product(r, zero)*rk;
+                sum[r] += t[r];
             }
-            for (label i = 0; i < n; ++i) w[i] = t[i/2][i%2];
         }
-        for (label r = 0; r < 3; ++r) v[r] = t[r];
+        for (label r = 0; r < 3; ++r) v[r] += sum[r];
     }
     for (label i = 0; i < n; ++i) a[i] = v[i/2][i%2];
 }
