@@ -42,7 +42,7 @@ Writes output/bench_cost.csv and prints a table.
     .venv/bin/python scripts/bench_cost.py [--cells 20 20 20] [--steps 40]
                                            [--repeat 3] [--callgrind STEPS]
                                            [--build OTHER_TREE] [--work DIR]
-                                           [--compare OTHER_TREE]
+                                           [--compare OTHER_TREE] [--fixed-work]
 
 --callgrind STEPS runs only the default variant (ST exact; or each of
 --variants), once, for STEPS steps under valgrind's callgrind and prints
@@ -123,7 +123,37 @@ def write(path, text):
     path.write_text(text)
 
 
-def make_case(case, model, coeffs, n, steps, dt, rate, write_end, correctors=2):
+# The linear solvers' settings.  TOLERANCE: every solve to an absolute residual
+# of 1e-10, the default.  In this box that chases round-off (U and p are the
+# linear shear but for it; the published model's noise grows), so the number
+# of iterations, above all p's, follows the round-off of each variant: p took
+# 1 440 to 1 670 GAMG cycles in 40 steps, up to 2.5 % of a run's CPU, between
+# variants and builds.  FIXED (--fixed-work): each solve does the iterations
+# it needs here by the default (p 18 per solve, U at most 34, Ux none, nn and
+# sigma 3 per component, xi 10), so that every variant's solvers do the same
+# work and a ratio is the model's alone
+SOLVERS = {
+    "tolerance": """
+    p { solver GAMG; smoother GaussSeidel; tolerance 1e-10; relTol 0; }
+    pFinal { $p; relTol 0; }
+    "(U|nn|sigma|xi)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-10; relTol 0; }
+    "(U|nn|sigma|xi)Final" { $U; }
+""",
+    "fixed": """
+    p { solver GAMG; smoother GaussSeidel; tolerance 0; relTol 0; minIter 18; maxIter 18; }
+    pFinal { $p; }
+    U { solver PBiCGStab; preconditioner DILU; tolerance 1e-10; relTol 0; maxIter 34; }
+    UFinal { $U; }
+    "(nn|sigma)(Final)?" { solver PBiCGStab; preconditioner DILU; tolerance 0; relTol 0;
+                           minIter 3; maxIter 3; }
+    "xi(Final)?" { solver PBiCGStab; preconditioner DILU; tolerance 0; relTol 0;
+                   minIter 10; maxIter 10; }
+""",
+}
+
+
+def make_case(case, model, coeffs, n, steps, dt, rate, write_end, correctors=2,
+              solvers="tolerance"):
     nx, ny, nz = n
     if case.exists():
         shutil.rmtree(case)
@@ -163,12 +193,7 @@ snGradSchemes { default corrected; }
 """)
     write(sysd / "fvSolution", HEADER.format(cls="dictionary", obj="fvSolution") + """
 solvers
-{
-    p { solver GAMG; smoother GaussSeidel; tolerance 1e-10; relTol 0; }
-    pFinal { $p; relTol 0; }
-    "(U|nn|sigma|xi)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-10; relTol 0; }
-    "(U|nn|sigma|xi)Final" { $U; }
-}
+{""" + SOLVERS[solvers] + """}
 PIMPLE { nOuterCorrectors 1; nCorrectors """ + str(correctors) + """; nNonOrthogonalCorrectors 0;
          pRefCell 0; pRefValue 0; }
 """)
@@ -295,6 +320,9 @@ def main():
     ap.add_argument("--compare", type=Path, metavar="OTHER_TREE",
                     help="also run each shearThickening variant with OTHER_TREE's "
                     "library, interleaved with this one's (rows marked [other])")
+    ap.add_argument("--fixed-work", action="store_true",
+                    help="every linear solve a fixed number of iterations (SOLVERS), the "
+                    "same in every variant: ratios free of the round-off's say in them")
     ap.add_argument("--build", type=Path, default=ROOT,
                     help="project tree whose platforms/lib to run (another "
                     "checkout's build, to compare two commits with this script)")
@@ -314,13 +342,15 @@ def main():
         case = work / name.replace(" ", "_")
         make_case(case, model, coeffs, args.cells, args.steps,
                   args.strain_step/args.rate, args.rate,
-                  write_end="writeFields all" in name, correctors=args.correctors)
+                  write_end="writeFields all" in name, correctors=args.correctors,
+                  solvers="fixed" if args.fixed_work else "tolerance")
         cases[name] = case
         if args.compare and model == "shearThickening":
             twin = work / (name.replace(" ", "_") + "_other")
             make_case(twin, model, coeffs, args.cells, args.steps,
                       args.strain_step/args.rate, args.rate,
-                      write_end="writeFields all" in name, correctors=args.correctors)
+                      write_end="writeFields all" in name, correctors=args.correctors,
+                      solvers="fixed" if args.fixed_work else "tolerance")
             cases[name + " [other]"] = twin
     trees = {name: (args.compare.resolve() if name.endswith("[other]") else None)
              for name in cases}

@@ -23,7 +23,7 @@ floating-point operations (flop) per cell and step for the box's state,
 from the algorithm (see docs/cost.md for how each is counted).
 
     .venv/bin/python scripts/profile_cost.py [--steps 20] [--build TREE]
-                                             [--keep DIR] [--reuse]
+                                             [--keep DIR] [--reuse] [--fixed-work]
     .venv/bin/python scripts/profile_cost.py --contraction 200 [--build TREE]
 
 Needs valgrind.  Takes about 4 minutes per box variant on an idle core.
@@ -152,7 +152,8 @@ def run_box(args, work, variants):
             results[name] = inclusive(case / "callgrind.out")
             continue
         bench_cost.make_case(case, model, coeffs, [20, 20, 20], args.steps, 0.5, 0.01,
-                             write_end=False)
+                             write_end=False,
+                             solvers="fixed" if args.fixed_work else "tolerance")
         total, steps = bench_cost.instructions(case)
         if steps != args.steps:
             sys.exit(f"profile_cost: {name} ran {steps} of {args.steps} steps")
@@ -214,6 +215,9 @@ def main():
                     help="read the callgrind.out files already in --keep instead of running")
     ap.add_argument("--variants", nargs="+",
                     default=["Newtonian", "Maxwell", "ST exact", "ST regularised ell"])
+    ap.add_argument("--fixed-work", action="store_true",
+                    help="the box's linear solves at fixed iteration counts "
+                    "(bench_cost.SOLVERS): whole runs free of the round-off's say")
     ap.add_argument("--contraction", type=int, metavar="STEPS",
                     help="instead: the contraction tutorial's first STEPS steps (about 65 s "
                     "for 200), its parts per cell and step")
