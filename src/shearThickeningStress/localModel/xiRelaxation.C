@@ -326,12 +326,13 @@ symmTensor advanceExactXi
     }
     else if (substepsAndDegree(normG(), m, degree))
     {
-        // [a, xi] without forming the exponential (as advanceExact, see
-        // expmAugmented6Apply): m Horner steps on the 7-vector, each
-        // w <- v + G w/k with G = [[Y, 0, y], [yw, yq, ys]] / m applied to
-        // [w, 1]
+        // [a, xi] without forming the exponential, as advanceExact (see
+        // expmAugmented6Apply): m steps of the series of exp(G/m), G =
+        // [[Y, 0, y], [yw, yq, ys]] on [a, xi, 1], summed forward to the
+        // term where the remainder is below round-off
         const scalar h = 1.0/m;
-        scalar Y[n][n], y[n], yw[n], v[n], w[n], t[n];
+        const scalar theta = normG()*h;
+        scalar Y[n][n], y[n], yw[n], v[n], t[n], u[n], sum[n];
         const scalar yq = rho*h;
         const scalar ys = sx*h;
         for (label i = 0; i < n; ++i)
@@ -342,26 +343,56 @@ symmTensor advanceExactXi
             v[i] = A0.component(i);
         }
         scalar vx = xi0;
+        // t <- G [u, ux, first]: the first term alone has the augmented 1
+        auto apply = [&](const scalar ux, const bool first, scalar& tx)
+        {
+            scalar sumx = yq*ux + (first ? ys : 0);
+            for (label j = 0; j < n; ++j) sumx += yw[j]*u[j];
+            for (label i = 0; i < n; ++i)
+            {
+                scalar si = first ? y[i] : 0;
+                for (label j = 0; j < n; ++j) si += Y[i][j]*u[j];
+                t[i] = si;
+            }
+            tx = sumx;
+        };
         for (label step = 0; step < m; ++step)
         {
-            for (label i = 0; i < n; ++i) w[i] = v[i];
-            scalar wx = vx;
-            for (label k = degree; k >= 1; --k)
+            scalar size = 1 + mag(vx);
+            for (label i = 0; i < n; ++i)
             {
-                const scalar rk = 1.0/k;
-                scalar sumx = yq*wx + ys;
-                for (label j = 0; j < n; ++j) sumx += yw[j]*w[j];
+                u[i] = v[i];
+                size += mag(v[i]);
+            }
+            scalar tx, sumx;
+            apply(vx, true, tx);
+            for (label i = 0; i < n; ++i) sum[i] = t[i];
+            sumx = tx;
+            for (label k = 2; k <= degree; ++k)
+            {
+                scalar tk = mag(tx);
                 for (label i = 0; i < n; ++i)
                 {
-                    scalar sum = y[i];
-                    for (label j = 0; j < n; ++j) sum += Y[i][j]*w[j];
-                    t[i] = v[i] + sum*rk;
+                    u[i] = t[i];
+                    tk += mag(t[i]);
                 }
-                for (label i = 0; i < n; ++i) w[i] = t[i];
-                wx = vx + sumx*rk;
+                if (tk*theta <= 1e-17*size*(k - theta))
+                {
+                    break;
+                }
+                const scalar rk = 1.0/k;
+                const scalar ux = tx;
+                apply(ux, false, tx);
+                for (label i = 0; i < n; ++i)
+                {
+                    t[i] *= rk;
+                    sum[i] += t[i];
+                }
+                tx *= rk;
+                sumx += tx;
             }
-            for (label i = 0; i < n; ++i) v[i] = w[i];
-            vx = wx;
+            for (label i = 0; i < n; ++i) v[i] += sum[i];
+            vx += sumx;
         }
         for (direction i = 0; i < 6; ++i) A.component(i) = v[i];
         xi = vx;
