@@ -80,6 +80,21 @@ inline bool substepsAndDegree(const scalar nrm, label& m, label& degree)
     return true;
 }
 
+// Whether the series of exp(X) v summed forward can stop before term k:
+// after term t_(k-1), |t_(k-1+i)| <= |t_(k-1)| theta^i/k^i (1-norms, theta =
+// |X|_1 < k), so the rest is at most |t_(k-1)| theta/(k - theta); below a
+// tenth of the unit round-off of |v|_1 (size) it changes nothing
+inline bool seriesConverged
+(
+    const scalar tPrev,
+    const scalar theta,
+    const scalar size,
+    const label k
+)
+{
+    return tPrev*theta <= 1e-17*size*(k - theta);
+}
+
 } // End namespace shearThickeningLocal
 } // End namespace Foam
 

@@ -310,7 +310,7 @@ void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
                 u[i] = t[i/2][i%2];
                 tk += mag(u[i]);
             }
-            if (tk*theta <= 1e-17*size*(k - theta))
+            if (seriesConverged(tk, theta, size, k))
             {
                 break;
             }

@@ -303,7 +303,7 @@ struct acousticForm
     }
 
     // Smallest u.K.u over the unit u of span(b[0..n-1]), both branches,
-    // with kk = kProducts(k)
+    // with kk = kProducts(k): minOverGrid for the one direction
     scalar minOver
     (
         const vector& k,
@@ -312,46 +312,29 @@ struct acousticForm
         const label n
     ) const
     {
-        symmTensor K;
-        for (label p = 0; p < 6; ++p)
+        scalar k1[3][1], kk1[6][1], b1[2][3][1], q[1];
+        for (label c = 0; c < 3; ++c)
         {
-            scalar s = 0;
-            for (label q = 0; q < 6; ++q)
-            {
-                s += H[p][q]*kk[q];
-            }
-            K[p] = s;
+            k1[c][0] = k[c];
+            b1[0][c][0] = b[0][c];
+            b1[1][c][0] = (n == 2) ? b[1][c] : 0;
         }
-        scalar q = minOf(K, b, n);
-        if (kink)
-        {
-            const vector Rk(R & k);
-            q = min(q, minOf(K + (0.5*(k & e))*twoSymm(Rk*e), b, n));
-        }
-        return q;
+        for (label j = 0; j < 6; ++j) kk1[j][0] = kk[j];
+        minOverGrid<1>(k1, kk1, b1, n, q);
+        return q[0];
     }
 
-    static scalar minOf(const symmTensor& K, const vector b[2], const label n)
-    {
-        const vector Kb0(K & b[0]);
-        const scalar qa = b[0] & Kb0;
-        if (n == 1)
-        {
-            return qa;
-        }
-        return min2(qa, b[1] & (K & b[1]), b[1] & Kb0);
-    }
-
-    // minOver(k, kk, b, 2) for the N directions of a grid at once, with the
-    // directions innermost (k[c][d] = k_c of direction d, kk[jm][d], b[v][c]
-    // [d]): the same products and sums in the same order as minOver, bit for
-    // bit, in loops the compiler can vectorise across directions
+    // The smallest u.K.u over the unit u of span(b0[, b1]) (n = 1 or 2),
+    // both branches, for N directions at once, the directions innermost
+    // (k[c][d] = k_c of direction d, kk[jm][d], b[v][c][d]): loops the
+    // compiler can vectorise across directions
     template<label N>
     void minOverGrid
     (
         const scalar k[3][N],
         const scalar kk[6][N],
         const scalar b[2][3][N],
+        const label n,
         scalar q[N]
     ) const
     {
@@ -365,11 +348,23 @@ struct acousticForm
                 for (label d = 0; d < N; ++d) K[p][d] += h*kk[j][d];
             }
         }
-        // u.K.u over span(b0, b1), the operators of minOf and min2 written
-        // out; the square roots in a loop of their own (the others then
+        // u.K.u over span(b0[, b1]), the operators of symmTensor & vector and
+        // min2 written out; the square roots in a loop of their own (the others then
         // vectorise)
-        auto form = [&b](const scalar X[6][N], scalar qMin[N])
+        auto form = [&b, n](const scalar X[6][N], scalar qMin[N])
         {
+            if (n == 1)
+            {
+                for (label d = 0; d < N; ++d)
+                {
+                    const scalar b00 = b[0][0][d], b01 = b[0][1][d], b02 = b[0][2][d];
+                    qMin[d] =
+                        b00*(X[0][d]*b00 + X[1][d]*b01 + X[2][d]*b02)
+                      + b01*(X[1][d]*b00 + X[3][d]*b01 + X[4][d]*b02)
+                      + b02*(X[2][d]*b00 + X[4][d]*b01 + X[5][d]*b02);
+                }
+                return;
+            }
             scalar mid[N], rad[N];
             for (label d = 0; d < N; ++d)
             {
@@ -629,7 +624,7 @@ scalar searchK
     else if (modes.uAxis[0] && modes.uAxis[1] && modes.uAxis[2])
     {
         scalar q[19];
-        C.minOverGrid<19>(dirs.k3T, dirs.kk3T, dirs.b3T, q);
+        C.minOverGrid<19>(dirs.k3T, dirs.kk3T, dirs.b3T, 2, q);
         for (label d = 0; d < 19; ++d)
         {
             keep(q[d], dirs.k3[d]);

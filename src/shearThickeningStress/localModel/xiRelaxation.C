@@ -376,7 +376,7 @@ symmTensor advanceExactXi
                     u[i] = t[i];
                     tk += mag(t[i]);
                 }
-                if (tk*theta <= 1e-17*size*(k - theta))
+                if (seriesConverged(tk, theta, size, k))
                 {
                     break;
                 }
