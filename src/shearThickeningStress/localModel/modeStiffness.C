@@ -120,6 +120,32 @@ struct compressiveDerivative
         }
     }
 
+    // dEc of the six basis tensors of dE (the tangent's columns): with
+    // the published kink, e_i.B_b.e_i = w_b (e_i e_i)_b and e_j.B_b.e_i =
+    // (w_b/2) (e_i e_j + e_j e_i)_b (w_b the weight of component b), so each
+    // column is a sum of the same six rank-one terms
+    void basisColumns(const symmTensor B[6], const scalar w[6], symmTensor dEc[6]) const
+    {
+        if (es.width > 0)
+        {
+            for (label b = 0; b < 6; ++b) dEc[b] = (*this)(B[b]);
+            return;
+        }
+        for (label b = 0; b < 6; ++b)
+        {
+            symmTensor col(Zero);
+            for (label i = 0; i < 3; ++i)
+            {
+                col += (s[i]*w[b]*ee[i][b])*ee[i];
+                for (label j = i + 1; j < 3; ++j)
+                {
+                    col += (c[i][j]*0.5*w[b]*eij[i][j][b])*eij[i][j];
+                }
+            }
+            dEc[b] = col;
+        }
+    }
+
     symmTensor operator()(const symmTensor& dE) const
     {
         symmTensor dEc(Zero);
@@ -202,8 +228,9 @@ struct tangentBase
             (fs.nuS/3.0)*(-p.alpha*(A && dE) - chi*(A && dEc)) + Pchi*CXi*dxi;
         const scalar dPi = R/den;
         const scalar dchi = CXi*dxi + CPi*dPi;
+        // closureContract is linear in its first argument: one contraction
         return
-            fs.nuS*(p.alpha*closureContract(dE, A) + dchi*EcQ + chi*closureContract(dEc, A))
+            fs.nuS*(closureContract(p.alpha*dE + chi*dEc, A) + dchi*EcQ)
           + 2*fs.nuS*dE;
     }
 
@@ -233,6 +260,14 @@ inline scalar min2(const scalar a, const scalar b, const scalar c)
     return 0.5*(a + b) - Foam::sqrt(sqr(0.5*(a - b)) + sqr(c));
 }
 
+// Two values to a vector register (GCC's vector extension), for the grid of
+// directions two at a time; the square root and the minimum lane by lane
+typedef scalar lanes __attribute__((vector_size(2*sizeof(scalar))));
+inline scalar laneSqrt(const scalar x) { return Foam::sqrt(x); }
+inline lanes laneSqrt(const lanes x) { return lanes{Foam::sqrt(x[0]), Foam::sqrt(x[1])}; }
+inline scalar laneMin(const scalar a, const scalar b) { return min(a, b); }
+inline lanes laneMin(const lanes a, const lanes b) { return lanes{min(a[0], b[0]), min(a[1], b[1])}; }
+
 // The mode stiffness as a quartic form in (u, k): Q = u_i k_j H_ijlm u_l k_m
 // with H from the tangent C (vec coordinates, column b: dSigma of
 // basis[b]); for a given k the acoustic tensor K_il = H_ijlm k_j k_m gives
@@ -244,6 +279,7 @@ struct acousticForm
     // xx xy xz yy yz zz: K is a quadratic form in k, so H's (j, m) and
     // (m, j) entries are summed)
     scalar H[6][6];
+    lanes HL[6][6];     // H's entries, each in both lanes (the grid's products)
     bool kink;
     vector e;
     symmTensor R;
@@ -288,8 +324,13 @@ struct acousticForm
             H[p][3] = Hp[4];
             H[p][4] = Hp[5] + Hp[7];
             H[p][5] = Hp[8];
+            for (label j = 0; j < 6; ++j) HL[p][j] = lanes{H[p][j], H[p][j]};
         }
     }
+
+    // H[p][j] as the lane type T
+    scalar coeff(scalar, const label p, const label j) const { return H[p][j]; }
+    const lanes& coeff(lanes, const label p, const label j) const { return HL[p][j]; }
 
     // k_j k_m over jm = xx xy xz yy yz zz
     static void kProducts(const vector& k, scalar kk[6])
@@ -303,7 +344,7 @@ struct acousticForm
     }
 
     // Smallest u.K.u over the unit u of span(b[0..n-1]), both branches,
-    // with kk = kProducts(k): minOverGrid for the one direction
+    // with kk = kProducts(k): minOverLanes for the one direction
     scalar minOver
     (
         const vector& k,
@@ -312,107 +353,84 @@ struct acousticForm
         const label n
     ) const
     {
-        scalar k1[3][1], kk1[6][1], b1[2][3][1], q[1];
+        scalar k1[3], b1[2][3];
         for (label c = 0; c < 3; ++c)
         {
-            k1[c][0] = k[c];
-            b1[0][c][0] = b[0][c];
-            b1[1][c][0] = (n == 2) ? b[1][c] : 0;
+            k1[c] = k[c];
+            b1[0][c] = b[0][c];
+            b1[1][c] = (n == 2) ? b[1][c] : 0;
         }
-        for (label j = 0; j < 6; ++j) kk1[j][0] = kk[j];
-        minOverGrid<1>(k1, kk1, b1, n, q);
-        return q[0];
+        return minOverLanes<scalar>(k1, kk, b1, n);
     }
 
     // The smallest u.K.u over the unit u of span(b0[, b1]) (n = 1 or 2),
-    // both branches, for N directions at once, the directions innermost
-    // (k[c][d] = k_c of direction d, kk[jm][d], b[v][c][d]): loops the
-    // compiler can vectorise across directions
-    template<label N>
-    void minOverGrid
+    // both branches, for one direction (T = scalar) or one per lane of a
+    // vector register (T = lanes: GCC's vector extension, each lane's
+    // operations those of the scalar code, so either gives the same bits)
+    template<class T>
+    T minOverLanes
     (
-        const scalar k[3][N],
-        const scalar kk[6][N],
-        const scalar b[2][3][N],
-        const label n,
-        scalar q[N]
+        const T k[3],
+        const T kk[6],
+        const T b[2][3],
+        const label n
     ) const
     {
-        scalar K[6][N];
+        T K[6];
         for (label p = 0; p < 6; ++p)
         {
-            for (label d = 0; d < N; ++d) K[p][d] = 0;
-            for (label j = 0; j < 6; ++j)
-            {
-                const scalar h = H[p][j];
-                for (label d = 0; d < N; ++d) K[p][d] += h*kk[j][d];
-            }
+            K[p] = kk[0]*coeff(T(), p, 0);
+            for (label j = 1; j < 6; ++j) K[p] += kk[j]*coeff(T(), p, j);
         }
-        // u.K.u over span(b0[, b1]), the operators of symmTensor & vector and
-        // min2 written out; the square roots in a loop of their own (the others then
-        // vectorise)
-        auto form = [&b, n](const scalar X[6][N], scalar qMin[N])
+        // u.K.u over span(b0[, b1]): the 2x2 form b_v.K.b_w (qa, qb, qc) and
+        // its smaller eigenvalue (min2 written out)
+        const T b00 = b[0][0], b01 = b[0][1], b02 = b[0][2];
+        const T b10 = b[1][0], b11 = b[1][1], b12 = b[1][2];
+        const T v0 = K[0]*b00 + K[1]*b01 + K[2]*b02;
+        const T v1 = K[1]*b00 + K[3]*b01 + K[4]*b02;
+        const T v2 = K[2]*b00 + K[4]*b01 + K[5]*b02;
+        const T qa = b00*v0 + b01*v1 + b02*v2;
+        T qb = qa, qc = qa;
+        if (n == 2)
+        {
+            const T w0 = K[0]*b10 + K[1]*b11 + K[2]*b12;
+            const T w1 = K[1]*b10 + K[3]*b11 + K[4]*b12;
+            const T w2 = K[2]*b10 + K[4]*b11 + K[5]*b12;
+            qb = b10*w0 + b11*w1 + b12*w2;
+            qc = b10*v0 + b11*v1 + b12*v2;
+        }
+        auto smaller = [n](const T& xa, const T& xb, const T& xc)
         {
             if (n == 1)
             {
-                for (label d = 0; d < N; ++d)
-                {
-                    const scalar b00 = b[0][0][d], b01 = b[0][1][d], b02 = b[0][2][d];
-                    qMin[d] =
-                        b00*(X[0][d]*b00 + X[1][d]*b01 + X[2][d]*b02)
-                      + b01*(X[1][d]*b00 + X[3][d]*b01 + X[4][d]*b02)
-                      + b02*(X[2][d]*b00 + X[4][d]*b01 + X[5][d]*b02);
-                }
-                return;
+                return xa;
             }
-            scalar mid[N], rad[N];
-            for (label d = 0; d < N; ++d)
-            {
-                const scalar b00 = b[0][0][d], b01 = b[0][1][d], b02 = b[0][2][d];
-                const scalar b10 = b[1][0][d], b11 = b[1][1][d], b12 = b[1][2][d];
-                const scalar v0 = X[0][d]*b00 + X[1][d]*b01 + X[2][d]*b02;
-                const scalar v1 = X[1][d]*b00 + X[3][d]*b01 + X[4][d]*b02;
-                const scalar v2 = X[2][d]*b00 + X[4][d]*b01 + X[5][d]*b02;
-                const scalar w0 = X[0][d]*b10 + X[1][d]*b11 + X[2][d]*b12;
-                const scalar w1 = X[1][d]*b10 + X[3][d]*b11 + X[4][d]*b12;
-                const scalar w2 = X[2][d]*b10 + X[4][d]*b11 + X[5][d]*b12;
-                const scalar qa = b00*v0 + b01*v1 + b02*v2;
-                const scalar qb = b10*w0 + b11*w1 + b12*w2;
-                const scalar qc = b10*v0 + b11*v1 + b12*v2;
-                mid[d] = 0.5*(qa + qb);
-                rad[d] = sqr(0.5*(qa - qb)) + sqr(qc);
-            }
-            for (label d = 0; d < N; ++d)
-            {
-                qMin[d] = mid[d] - Foam::sqrt(rad[d]);
-            }
+            const T h = 0.5*(xa - xb);
+            return 0.5*(xa + xb) - laneSqrt(h*h + xc*xc);
         };
-        form(K, q);
+        const T q = smaller(qa, qb, qc);
         if (!kink)
         {
-            return;
+            return q;
         }
-        // the other branch: K + (0.5 (k.e)) twoSymm(Rk e), Rk = R.k
-        scalar K2[6][N], q2[N];
-        for (label d = 0; d < N; ++d)
-        {
-            const scalar kx = k[0][d], ky = k[1][d], kz = k[2][d];
-            const scalar r0 = R.xx()*kx + R.xy()*ky + R.xz()*kz;
-            const scalar r1 = R.xy()*kx + R.yy()*ky + R.yz()*kz;
-            const scalar r2 = R.xz()*kx + R.yz()*ky + R.zz()*kz;
-            const scalar c = 0.5*(kx*e.x() + ky*e.y() + kz*e.z());
-            K2[0][d] = K[0][d] + c*(2*(r0*e.x()));
-            K2[1][d] = K[1][d] + c*(r0*e.y() + r1*e.x());
-            K2[2][d] = K[2][d] + c*(r0*e.z() + r2*e.x());
-            K2[3][d] = K[3][d] + c*(2*(r1*e.y()));
-            K2[4][d] = K[4][d] + c*(r1*e.z() + r2*e.y());
-            K2[5][d] = K[5][d] + c*(2*(r2*e.z()));
-        }
-        form(K2, q2);
-        for (label d = 0; d < N; ++d)
-        {
-            q[d] = min(q[d], q2[d]);
-        }
+        // the other branch: K + c (r e + e r), r = R.k, c = (k.e)/2, whose
+        // form is the first's plus c times that of the rank-two term
+        const T kx = k[0], ky = k[1], kz = k[2];
+        const T r0 = R.xx()*kx + R.xy()*ky + R.xz()*kz;
+        const T r1 = R.xy()*kx + R.yy()*ky + R.yz()*kz;
+        const T r2 = R.xz()*kx + R.yz()*ky + R.zz()*kz;
+        const T c = 0.5*(kx*e.x() + ky*e.y() + kz*e.z());
+        const T br0 = b00*r0 + b01*r1 + b02*r2, be0 = b00*e.x() + b01*e.y() + b02*e.z();
+        const T br1 = b10*r0 + b11*r1 + b12*r2, be1 = b10*e.x() + b11*e.y() + b12*e.z();
+        return laneMin
+        (
+            q,
+            smaller
+            (
+                qa + 2*c*(br0*be0), qb + 2*c*(br1*be1),
+                qc + c*(br1*be0 + br0*be1)
+            )
+        );
     }
 };
 
@@ -574,8 +592,9 @@ scalar searchK
     {
         scalar c12[12], s12[12];
         vector k3[19];
-        // the same, directions innermost (acousticForm::minOverGrid)
-        scalar k3T[3][19], kk3T[6][19], b3T[2][3][19];
+        // the same, two directions to a register (acousticForm::minOverLanes;
+        // a 20th direction repeats the 19th)
+        lanes kL[10][3], kkL[10][6], bL[10][2][3];
         grid()
         {
             const scalar pi = constant::mathematical::pi;
@@ -601,13 +620,16 @@ scalar searchK
                 vector b[2];
                 acousticForm::kProducts(k3[d], kk);
                 uBasis(k3[d], all, b);
-                for (label c = 0; c < 3; ++c)
+                for (label g = d/2, l = d%2, rep = 0; rep < 1 + (d == 18); ++rep, ++l)
                 {
-                    k3T[c][d] = k3[d][c];
-                    b3T[0][c][d] = b[0][c];
-                    b3T[1][c][d] = b[1][c];
+                    for (label c = 0; c < 3; ++c)
+                    {
+                        kL[g][c][l] = k3[d][c];
+                        bL[g][0][c][l] = b[0][c];
+                        bL[g][1][c][l] = b[1][c];
+                    }
+                    for (label j = 0; j < 6; ++j) kkL[g][j][l] = kk[j];
                 }
-                for (label j = 0; j < 6; ++j) kk3T[j][d] = kk[j];
             }
         }
     } dirs;
@@ -623,8 +645,13 @@ scalar searchK
     }
     else if (modes.uAxis[0] && modes.uAxis[1] && modes.uAxis[2])
     {
-        scalar q[19];
-        C.minOverGrid<19>(dirs.k3T, dirs.kk3T, dirs.b3T, 2, q);
+        scalar q[20];
+        for (label g = 0; g < 10; ++g)
+        {
+            const lanes qg = C.minOverLanes<lanes>(dirs.kL[g], dirs.kkL[g], dirs.bL[g], 2);
+            q[2*g] = qg[0];
+            q[2*g + 1] = qg[1];
+        }
         for (label d = 0; d < 19; ++d)
         {
             keep(q[d], dirs.k3[d]);
@@ -736,9 +763,11 @@ scalar minModeStiffness
     // with R the response to dEc = e e alone
     Mat6 C;
     const compressiveDerivative P(es, 1);
+    symmTensor dEc[6];
+    P.basisColumns(basis, weight, dEc);
     for (label b = 0; b < 6; ++b)
     {
-        const symmTensor S(tb.dSigma(P, basis[b]));
+        const symmTensor S(tb.dSigma(basis[b], dEc[b]));
         for (label a = 0; a < 6; ++a)
         {
             C[a][b] = S[a];
