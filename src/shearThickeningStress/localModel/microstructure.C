@@ -35,6 +35,23 @@ inline symmTensor sourceRate(const symmTensor& Ec, const parameters& p)
     return (-p.beta*p.phi/15.0)*(2.0*Ec + tr(Ec)*symmTensor::I);
 }
 
+// A sum of terms some of which are absent (known at compile time once the
+// loops are unrolled), added in order
+struct termSum
+{
+    scalar v = 0;
+    bool any = false;
+    void add(const bool present, const scalar x)
+    {
+        if (present)
+        {
+            v = any ? v + x : x;
+            any = true;
+        }
+    }
+    scalar value() const { return v; }
+};
+
 } // End anonymous namespace
 
 
@@ -85,7 +102,9 @@ void microstructureSystem
     };
     const scalar trB = tr(Bs);
     // constant index tables and fully unrolled loops: the compiler folds
-    // the index tests and the zero terms (a third of the instructions)
+    // the index tests, and the terms a zero Kronecker delta removes are
+    // not formed at all (x*0 and x + 0 are not foldable in IEEE
+    // arithmetic; leaving them out changes at most the sign of a zero)
     static constexpr label row[6] = {0, 0, 0, 1, 1, 2};
     static constexpr label col[6] = {0, 1, 2, 1, 2, 2};
     #pragma GCC unroll 6
@@ -94,23 +113,37 @@ void microstructureSystem
         const label pj = row[j], qj = col[j];
         const bool diagJ = (pj == qj);
         const scalar w = diagJ ? 0.5 : 1;
-        const scalar trA = diagJ ? 1 : 0;
         const scalar AB = 2*w*Bf[pj][qj];
         #pragma GCC unroll 6
         for (label i = 0; i < 6; ++i)
         {
             const label a = row[i], b = col[i];
-            const scalar dab = (a == b) ? 1 : 0;
-            const scalar dbq = (b == qj) ? 1 : 0, dbp = (b == pj) ? 1 : 0;
-            const scalar dap = (a == pj) ? 1 : 0, daq = (a == qj) ? 1 : 0;
-            const scalar LA =
-                w*(Lf[a][pj]*dbq + Lf[a][qj]*dbp + dap*Lf[b][qj] + daq*Lf[b][pj]);
-            const scalar BA =
-                w*(Bf[a][pj]*dbq + Bf[a][qj]*dbp + dap*Bf[b][qj] + daq*Bf[b][pj]);
-            const scalar Aab = w*(dap*dbq + daq*dbp);
-            const scalar BQ =
-                -(trA/35.0)*(trB*dab + 2*Bf[a][b])
-              + (1.0/7.0)*(trB*Aab + 2*BA + AB*dab);
+            const bool dab = (a == b);
+            const bool dbq = (b == qj), dbp = (b == pj);
+            const bool dap = (a == pj), daq = (a == qj);
+            // w (X_a,pj d_bq + X_a,qj d_bp + d_ap X_b,qj + d_aq X_b,pj)
+            auto pairs = [&](const scalar X[3][3])
+            {
+                termSum t;
+                t.add(dbq, X[a][pj]);
+                t.add(dbp, X[a][qj]);
+                t.add(dap, X[b][qj]);
+                t.add(daq, X[b][pj]);
+                return w*t.value();
+            };
+            const scalar LA = pairs(Lf);
+            const scalar BA = pairs(Bf);
+            const scalar Aab = w*((dap && dbq ? 1 : 0) + (daq && dbp ? 1 : 0));
+            // -(trA/35)(trB d_ab + 2 B_ab) + (trB A_ab + 2 B.A + A:B d_ab)/7
+            termSum t2;
+            t2.add(Aab != 0, trB*Aab);
+            t2.add(true, 2*BA);
+            t2.add(dab, AB);
+            scalar BQ = (1.0/7.0)*t2.value();
+            if (diagJ)
+            {
+                BQ = -(1.0/35.0)*(dab ? trB + 2*Bf[a][b] : 2*Bf[a][b]) + BQ;
+            }
             M[i][j] = LA - BQ;
         }
     }
