@@ -244,12 +244,8 @@ symmTensor particleStress
     const parameters& p
 )
 {
-    // alpha = 0: no lubrication term, one closure contraction fewer
-    if (p.alpha == 0)
-    {
-        return nuS*chi*closureContract(Ec, A);
-    }
-    return nuS*(p.alpha*closureContract(E, A) + chi*closureContract(Ec, A));
+    // closureContract is linear in B: one contraction of alpha E + chi Ec
+    return nuS*closureContract(p.alpha*E + chi*Ec, A);
 }
 
 
