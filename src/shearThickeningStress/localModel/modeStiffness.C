@@ -16,6 +16,9 @@
 #include "shearThickeningLocal.H"
 #include "mathematicalConstants.H"
 #include <cmath>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace Foam
 {
@@ -264,7 +267,12 @@ inline scalar min2(const scalar a, const scalar b, const scalar c)
 // directions two at a time; the square root and the minimum lane by lane
 typedef scalar lanes __attribute__((vector_size(2*sizeof(scalar))));
 inline scalar laneSqrt(const scalar x) { return Foam::sqrt(x); }
+#ifdef __SSE2__
+// both lanes in one instruction (IEEE square roots: the bits of the scalar's)
+inline lanes laneSqrt(const lanes x) { return lanes(_mm_sqrt_pd(__m128d(x))); }
+#else
 inline lanes laneSqrt(const lanes x) { return lanes{Foam::sqrt(x[0]), Foam::sqrt(x[1])}; }
+#endif
 inline scalar laneMin(const scalar a, const scalar b) { return min(a, b); }
 inline lanes laneMin(const lanes a, const lanes b) { return lanes{min(a[0], b[0]), min(a[1], b[1])}; }
 
