@@ -287,7 +287,6 @@ struct acousticForm
     // xx xy xz yy yz zz: K is a quadratic form in k, so H's (j, m) and
     // (m, j) entries are summed)
     scalar H[6][6];
-    lanes HL[6][6];     // H's entries, each in both lanes (the grid's products)
     bool kink;
     vector e;
     symmTensor R;
@@ -332,13 +331,8 @@ struct acousticForm
             H[p][3] = Hp[4];
             H[p][4] = Hp[5] + Hp[7];
             H[p][5] = Hp[8];
-            for (label j = 0; j < 6; ++j) HL[p][j] = lanes{H[p][j], H[p][j]};
         }
     }
-
-    // H[p][j] as the lane type T
-    scalar coeff(scalar, const label p, const label j) const { return H[p][j]; }
-    const lanes& coeff(lanes, const label p, const label j) const { return HL[p][j]; }
 
     // k_j k_m over jm = xx xy xz yy yz zz
     static void kProducts(const vector& k, scalar kk[6])
@@ -387,8 +381,8 @@ struct acousticForm
         T K[6];
         for (label p = 0; p < 6; ++p)
         {
-            K[p] = kk[0]*coeff(T(), p, 0);
-            for (label j = 1; j < 6; ++j) K[p] += kk[j]*coeff(T(), p, j);
+            K[p] = kk[0]*H[p][0];
+            for (label j = 1; j < 6; ++j) K[p] += kk[j]*H[p][j];
         }
         // u.K.u over span(b0[, b1]): the 2x2 form b_v.K.b_w (qa, qb, qc) and
         // its smaller eigenvalue (min2 written out)
