@@ -257,12 +257,6 @@ const symmTensor basis[6] =
 };
 const scalar weight[6] = {1, 2, 2, 1, 2, 1};
 
-// Smallest eigenvalue of the symmetric 2x2 [[a c] [c b]]
-inline scalar min2(const scalar a, const scalar b, const scalar c)
-{
-    return 0.5*(a + b) - Foam::sqrt(sqr(0.5*(a - b)) + sqr(c));
-}
-
 // Two values to a vector register (GCC's vector extension), for the grid of
 // directions two at a time; the square root and the minimum lane by lane
 typedef scalar lanes __attribute__((vector_size(2*sizeof(scalar))));
@@ -275,6 +269,14 @@ inline lanes laneSqrt(const lanes x) { return lanes{Foam::sqrt(x[0]), Foam::sqrt
 #endif
 inline scalar laneMin(const scalar a, const scalar b) { return min(a, b); }
 inline lanes laneMin(const lanes a, const lanes b) { return lanes{min(a[0], b[0]), min(a[1], b[1])}; }
+
+// Smallest eigenvalue of the symmetric 2x2 [[a c] [c b]] (T = scalar or lanes)
+template<class T>
+inline T min2(const T& a, const T& b, const T& c)
+{
+    const T h = 0.5*(a - b);
+    return 0.5*(a + b) - laneSqrt(h*h + c*c);
+}
 
 // The mode stiffness as a quartic form in (u, k): Q = u_i k_j H_ijlm u_l k_m
 // with H from the tangent C (vec coordinates, column b: dSigma of
@@ -385,7 +387,7 @@ struct acousticForm
             for (label j = 1; j < 6; ++j) K[p] += kk[j]*H[p][j];
         }
         // u.K.u over span(b0[, b1]): the 2x2 form b_v.K.b_w (qa, qb, qc) and
-        // its smaller eigenvalue (min2 written out)
+        // its smaller eigenvalue
         const T b00 = b[0][0], b01 = b[0][1], b02 = b[0][2];
         const T b10 = b[1][0], b11 = b[1][1], b12 = b[1][2];
         const T v0 = K[0]*b00 + K[1]*b01 + K[2]*b02;
@@ -403,12 +405,7 @@ struct acousticForm
         }
         auto smaller = [n](const T& xa, const T& xb, const T& xc)
         {
-            if (n == 1)
-            {
-                return xa;
-            }
-            const T h = 0.5*(xa - xb);
-            return 0.5*(xa + xb) - laneSqrt(h*h + xc*xc);
+            return n == 1 ? xa : min2(xa, xb, xc);
         };
         const T q = smaller(qa, qb, qc);
         if (!kink)
