@@ -121,7 +121,7 @@ NUMERICS_ENTRIES = {e.name: e for e in NUMERICS}
 
 def test_numerics_table_is_apart():
     """The developers' switches are in params.NUMERICS, not in the user's table."""
-    assert {"split", "tangent", "velocityGradient", "stabilisationStencil"} == set(NUMERICS_ENTRIES)
+    assert {"split", "nnSolve", "tangent", "velocityGradient", "stabilisationStencil"} == set(NUMERICS_ENTRIES)
     assert not set(NUMERICS_ENTRIES) & set(ENTRIES)
 
 

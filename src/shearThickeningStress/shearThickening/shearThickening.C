@@ -20,6 +20,7 @@
 #include "gaussGrad.H"
 #include "linear.H"
 #include "coeffReader.H"
+#include "fusedPBiCGStab.H"
 #include "functionObject.H"
 
 #include "shearThickeningCoeffs.C"
@@ -64,6 +65,7 @@ shearThickening<BasicTurbulenceModel>::shearThickening
     stabilisation_(1),
     maxTangentGain_(100),
     split_(splitType::balanced),
+    nnSolve_(nnSolveType::fused),
     tangent_(tangentType::consistent),
     gradient_(velocityGradientType::fluxConsistent),
     stencil_(stabilisationStencil::wide),

@@ -191,6 +191,7 @@ public:
     enum class frictionModel { pressure, fixed };
     enum class steadyMode { automatic, yes, no };
     enum class splitType { balanced, plain };
+    enum class nnSolveType { fused, segregated };
     enum class initialNNType { read, steady, isotropic, zero };
     enum class illPosedPolicy { warn, stop, off };
     enum class regularisationType { none, xiRelaxation, xiRelaxation3D };
@@ -205,6 +206,7 @@ public:
     static const Enum<frictionModel> frictionModelNames;
     static const Enum<steadyMode> steadyModeNames;
     static const Enum<splitType> splitTypeNames;
+    static const Enum<nnSolveType> nnSolveTypeNames;
     static const Enum<initialNNType> initialNNNames;
     static const Enum<illPosedPolicy> illPosedPolicyNames;
     static const Enum<regularisationType> regularisationTypeNames;
@@ -220,6 +222,7 @@ protected:
     scalar maxTangentGain_; // bound of the pressure gain in nu_d
     // numerics {}: comparisons with the defaults (docs/numerics.md)
     splitType split_;       // local step / transport: balanced or plain
+    nnSolveType nnSolve_;   // nn's six components together or OpenFOAM's
     tangentType tangent_;   // nn's response over dt in nu_d, or none
     velocityGradientType gradient_;  // L seen by the model
     stabilisationStencil stencil_;   // explicit side of the nuStab pair

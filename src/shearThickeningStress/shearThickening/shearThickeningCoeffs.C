@@ -124,6 +124,14 @@ shearThickening<BasicTurbulenceModel>::splitTypeNames
     { splitType::plain, "plain" },
 });
 
+template<class BasicTurbulenceModel>
+const Enum<typename shearThickening<BasicTurbulenceModel>::nnSolveType>
+shearThickening<BasicTurbulenceModel>::nnSolveTypeNames
+({
+    { nnSolveType::fused, "fused" },
+    { nnSolveType::segregated, "segregated" },
+});
+
 
 // * * * * * * * * * * * * * * * Reading helpers * * * * * * * * * * * * * //
 
@@ -480,6 +488,7 @@ void shearThickening<BasicTurbulenceModel>::readNumerics(coeffReader& d)
     // the default.
     coeffReader n(d, "numerics");
     split_ = n.choice("split", splitTypeNames, splitType::balanced);
+    nnSolve_ = n.choice("nnSolve", nnSolveTypeNames, nnSolveType::fused);
     tangent_ = n.choice("tangent", tangentTypeNames, tangentType::consistent);
     gradient_ = n.choice
     (
@@ -507,6 +516,11 @@ string shearThickening<BasicTurbulenceModel>::numericsSummary() const
         }
     };
     add("split", splitTypeNames[split_], split_ == splitType::balanced);
+    add
+    (
+        "nnSolve", nnSolveTypeNames[nnSolve_],
+        nnSolve_ == nnSolveType::fused
+    );
     add
     (
         "tangent", tangentTypeNames[tangent_],

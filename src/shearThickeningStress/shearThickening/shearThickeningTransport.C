@@ -94,7 +94,21 @@ void shearThickening<BasicTurbulenceModel>::transportNN
     // cancels with the internal values, is the new start's too
     nn_.primitiveFieldRef() = nnLocal;
     nn_.correctBoundaryConditions();
-    nnEqn.solve();
+    // PBiCGStab with DILU: the six components in one pass (the same
+    // arithmetic, bit for bit, at a fraction of the instructions)
+    const dictionary& controls = nnEqn.solverDict();
+    if
+    (
+        nnSolve_ == nnSolveType::fused
+     && fusedPBiCGStab::handles(nnEqn, controls)
+    )
+    {
+        fusedPBiCGStab::solve(nnEqn, controls);
+    }
+    else
+    {
+        nnEqn.solve(controls);
+    }
 }
 
 } // End namespace laminarModels

@@ -1,0 +1,59 @@
+"""nn's six components solved together (numerics { nnSolve fused; }, the default where nn's solver
+is PBiCGStab with DILU) give OpenFOAM's segregated solve (nnSolve segregated) bit for bit.
+
+The fused solver does OpenFOAM's arithmetic operation for operation, in the same order per
+component, so nothing may differ: the fields written in binary are compared byte for byte and
+every solver line of the log (initial and final residuals to 17 digits, iterations) must agree.
+The box (cases/box3d, 6^3, regularised, noise in nn) has walls and cyclic patches; the planar box
+an empty direction, whose two components OpenFOAM does not solve; two ranks add processor and
+processorCyclic patches, whose coupling goes through OpenFOAM's interface updates.
+"""
+import filecmp
+import re
+from pathlib import Path
+
+import pytest
+
+from shearthickening.foamcase import CASES, addCoeff, copyCase, latestTime, run, setEntries
+from studies.box3d import box
+
+pytestmark = pytest.mark.foam   # runs OpenFOAM
+
+
+def boxRun(dest, nnSolve, planar=False, np_=1):
+    case = copyCase(CASES / "box3d", dest)
+    box.setup(case, n=6, endTime=0.2, deltaT=0.02, planar=planar)
+    if nnSolve:
+        addCoeff(case / "constant" / "turbulenceProperties", f"numerics {{ nnSolve {nnSolve}; }}")
+    run("blockMesh > log.blockMesh 2>&1", case)
+    box.writePerturbedShear(case, 1.0, 1e-3)
+    setEntries(case / "system" / "controlDict", {"writeFormat": "binary"})   # every bit
+    if np_ > 1:
+        run("decomposePar > log.decomposePar 2>&1", case)
+        run(f"mpirun --allow-run-as-root --oversubscribe -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1",
+            case)
+        run("reconstructPar -latestTime > log.reconstructPar 2>&1", case)
+    else:
+        run("pimpleFoam > log.pimpleFoam 2>&1", case)
+    return case
+
+
+def solverLines(case):
+    """Each linear solve's field, residuals and iterations, without the solver's name."""
+    return re.findall(r"Solving for (.*)", Path(case, "log.pimpleFoam").read_text())
+
+
+@pytest.mark.parametrize("planar,np_", [(False, 1), (True, 1), (False, 2)], ids=["3D", "planar", "2 ranks"])
+def test_fused_equals_segregated_bit_for_bit(tmp_path, planar, np_):
+    fused = boxRun(tmp_path / "fused", None, planar, np_)
+    seg = boxRun(tmp_path / "segregated", "segregated", planar, np_)
+    log = Path(fused, "log.pimpleFoam").read_text()
+    assert "fusedDILUPBiCGStab:  Solving for nnxx" in log     # the default took the fused path
+    assert "fusedDILUPBiCGStab" not in Path(seg, "log.pimpleFoam").read_text()
+    assert ("Solving for nnxz" in log) != planar            # OpenFOAM's valid components only
+    t = latestTime(fused)
+    assert t == latestTime(seg) and float(t) == pytest.approx(0.2)
+    for f in ("nn", "U", "p", "xi"):
+        assert filecmp.cmp(fused / t / f, seg / t / f, shallow=False), f
+    a, b = solverLines(fused), solverLines(seg)
+    assert len(a) > 50 and a == b
