@@ -8,6 +8,7 @@
 #include "fusedPBiCGStab.H"
 #include "scalarIOField.H"
 #include "bitSet.H"
+#include "cyclicFvPatchField.H"
 
 namespace Foam
 {
@@ -157,6 +158,17 @@ class blockMatrix
     mutable scalarField xc_;    // one component at those cells
     mutable scalarField yc_;
 
+    // Where every coupled patch is a cyclic without a transform, its
+    // update y_P -= coeff x_N (cyclicFvPatchField's) is done here for all
+    // six components at once, the patches in their order
+    struct cyclicCoupling
+    {
+        const labelUList& cells;
+        const labelUList& nbrCells;
+        blockField coeffs;
+    };
+    PtrList<cyclicCoupling> cyclics_;
+
 public:
 
     blockMatrix
@@ -217,6 +229,50 @@ public:
             }
         }
         coupled_.transfer(cells);
+
+        typedef cyclicFvPatchField<symmTensor> cyclicField;
+        bool allCyclic = true;
+        forAll(interfaces_, patchi)
+        {
+            if (interfaces_.set(patchi))
+            {
+                const lduInterfaceField& f = interfaces_[patchi];
+                allCyclic = allCyclic
+                    && typeid(f) == typeid(cyclicField)
+                    && !refCast<const cyclicField>(f).doTransform();
+            }
+        }
+        if (!allCyclic)
+        {
+            return;
+        }
+        forAll(interfaces_, patchi)
+        {
+            if (!interfaces_.set(patchi))
+            {
+                continue;
+            }
+            const cyclicField& f = refCast<const cyclicField>(interfaces_[patchi]);
+            const labelUList& cells = m_.lduAddr().patchAddr(patchi);
+            blockField coeffs(cells.size(), Zero);
+            for (direction c = 0; c < N; ++c)
+            {
+                if (valid_[c])
+                {
+                    coeffs.replace(c, bouCoeffs_[c][patchi]);
+                }
+            }
+            cyclics_.append
+            (
+                new cyclicCoupling
+                {
+                    cells,
+                    f.cyclicPatch().cyclicPatch().neighbPatch().faceCells(),
+                    coeffs
+                }
+            );
+        }
+        coupled_.clear();
     }
 
     //- y = A x, coupled patches included (lduMatrix::Amul's order)
@@ -240,6 +296,20 @@ public:
             for (direction q = 0; q < N; q += 2)
             {
                 at(yl + q) = at(yl + q) + up*at(xu + q);
+            }
+        }
+        for (const cyclicCoupling& cc : cyclics_)
+        {
+            const scalar* __restrict__ pc = data(cc.coeffs);
+            forAll(cc.cells, i)
+            {
+                scalar* __restrict__ yP = py + N*cc.cells[i];
+                const scalar* __restrict__ xN = px + N*cc.nbrCells[i];
+                const scalar* __restrict__ ci = pc + N*i;
+                for (direction q = 0; q < N; q += 2)
+                {
+                    at(yP + q) = at(yP + q) - at(ci + q)*at(xN + q);
+                }
             }
         }
         if (coupled_.empty())
