@@ -54,7 +54,9 @@ PARTS = [
     ("    tangent viscosity", r"shearThickeningLocal::tangentViscosity\("),
     ("    particle stress", r"shearThickeningLocal::particleStress\("),
     ("  ill-posedness diagnostic", r"shearThickening<.*>::checkWellPosedness\("),
-    ("  nn transport solve", r"Foam::fvMatrix<Foam::SymmTensor<double> >::solve\(\)$"),
+    # OpenFOAM's segregated solve, or the fused one (nnSolve fused)
+    ("  nn transport solve", r"Foam::fvMatrix<Foam::SymmTensor<double> >::solveSegregatedOrCoupled\("
+                             r"|fusedPBiCGStab::solve\(Foam::fvMatrix"),
     ("  xi transport (regularised)", r"shearThickening<.*>::transportXi\("),
     ("  velocity gradient", r"shearThickening<.*>::velocityGradient\(\) const$"),
     ("  input checks", r"shearThickening<.*>::checkInputs\("),

@@ -490,6 +490,17 @@ protected:
         volVectorField& U
     ) const;
 
+    // The momentum equation's stress terms given the particle and the
+    // solvent's explicit stresses and gamma = alpha rho nuEff
+    tmp<fvVectorMatrix> momentumTerms
+    (
+        const tmp<volSymmTensorField>& tparticle,
+        const tmp<volTensorField>& tsolvent,
+        const tmp<volScalarField>& tgamma,
+        const surfaceScalarField& nuPf,
+        volVectorField& U
+    ) const;
+
     // Explicit side of the stabilisation pair, div(nuPf grad U)
     tmp<volVectorField> stabilisationExplicit
     (

@@ -168,6 +168,69 @@ tmp<fvVectorMatrix> shearThickening<BasicTurbulenceModel>::viscousLaplacian
 
 
 template<class BasicTurbulenceModel>
+tmp<fvVectorMatrix> shearThickening<BasicTurbulenceModel>::momentumTerms
+(
+    const tmp<volSymmTensorField>& tparticle,
+    const tmp<volTensorField>& tsolvent,
+    const tmp<volScalarField>& tgamma,
+    const surfaceScalarField& nuPf,
+    volVectorField& U
+) const
+{
+    // -div(particle) - div(solvent) - laplacian(gamma + nuPf, U) plus the
+    // stabilisation's explicit side.  Where both divergences are Gauss
+    // linear (the tutorials' and OpenFOAM's usual choice), one face flux of
+    // the two stresses' sum and one surface integral of it less the
+    // stabilisation's flux, instead of two fluxes and three integrals,
+    // equal to round-off
+    const word solventDiv("div(" + tsolvent().name() + ')');
+    auto gaussLinear = [this](const word& name)
+    {
+        const ITstream& s = this->mesh_.divScheme(name);
+        return
+            s.size() == 2 && s[0].isWord() && s[0].wordToken() == "Gauss"
+         && s[1].isWord() && s[1].wordToken() == "linear";
+    };
+    tmp<fvVectorMatrix> tEqn;
+    if (gaussLinear("div(Sigma)") && gaussLinear(solventDiv))
+    {
+        if (!stabFluxValid_)
+        {
+            const_cast<shearThickening<BasicTurbulenceModel>&>(*this)
+                .updateStabFlux(velocityGradient());
+        }
+        const volTensorField stress(tparticle() + tsolvent());
+        tparticle.clear();
+        tsolvent.clear();
+        tEqn =
+          - fvc::surfaceIntegrate
+            (
+                linear<tensor>(this->mesh_).dotInterpolate
+                (
+                    this->mesh_.Sf(), stress
+                )
+              - nuPf*stabFlux_
+            )
+          - viscousLaplacian(tgamma, nuPf, U);
+    }
+    else
+    {
+        tEqn =
+          - fvc::div(tparticle, "div(Sigma)")
+          - fvc::div(tsolvent)
+          - viscousLaplacian(tgamma, nuPf, U)
+          + stabilisationExplicit(nuPf, U);
+    }
+    if (wallGradient_ == wallGradientType::quadratic)
+    {
+        // both laplacians' wall flux the quadratic one at convergence
+        tEqn.ref() += wallGradientCorrection(tgamma(), nuPf, U);
+    }
+    return tEqn;
+}
+
+
+template<class BasicTurbulenceModel>
 tmp<fvVectorMatrix>
 shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
 {
@@ -177,20 +240,15 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff(volVectorField& U) const
     (
         stabilisation_*fvc::interpolate(this->alpha_*this->rho_*nuStab_)
     );
-    tmp<fvVectorMatrix> tEqn
+    const tmp<volScalarField> gamma(this->alpha_*this->rho_*this->nuEff());
+    return momentumTerms
     (
-      - fvc::div(this->alpha_*this->rho_*dev(Sigma_), "div(Sigma)")
-      - fvc::div((this->alpha_*this->rho_*this->nuEff())*dev2(T(fvc::grad(U))))
-      - viscousLaplacian(this->alpha_*this->rho_*this->nuEff(), nuPf, U)
-      + stabilisationExplicit(nuPf, U)
+        this->alpha_*this->rho_*dev(Sigma_),
+        gamma()*dev2(T(fvc::grad(U))),
+        gamma,
+        nuPf,
+        U
     );
-    if (wallGradient_ == wallGradientType::quadratic)
-    {
-        // both laplacians' wall flux the quadratic one at convergence
-        tEqn.ref() +=
-            wallGradientCorrection(this->alpha_*this->rho_*this->nuEff(), nuPf, U);
-    }
-    return tEqn;
 }
 
 
@@ -206,20 +264,15 @@ shearThickening<BasicTurbulenceModel>::divDevRhoReff
     (
         stabilisation_*fvc::interpolate(this->alpha_*rho*nuStab_)
     );
-    tmp<fvVectorMatrix> tEqn
+    const tmp<volScalarField> gamma(this->alpha_*rho*this->nuEff());
+    return momentumTerms
     (
-      - fvc::div(this->alpha_*rho*dev(Sigma_), "div(Sigma)")
-      - fvc::div((this->alpha_*rho*this->nuEff())*dev2(T(fvc::grad(U))))
-      - viscousLaplacian(this->alpha_*rho*this->nuEff(), nuPf, U)
-      + stabilisationExplicit(nuPf, U)
+        this->alpha_*rho*dev(Sigma_),
+        gamma()*dev2(T(fvc::grad(U))),
+        gamma,
+        nuPf,
+        U
     );
-    if (wallGradient_ == wallGradientType::quadratic)
-    {
-        // both laplacians' wall flux the quadratic one at convergence
-        tEqn.ref() +=
-            wallGradientCorrection(this->alpha_*rho*this->nuEff(), nuPf, U);
-    }
-    return tEqn;
 }
 
 } // End namespace laminarModels
