@@ -318,6 +318,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
 {
     laminarModel<BasicTurbulenceModel>::correct();
     initialiseXi();
+    divPhi_.clear();    // phi is this call's
 
     // The previous Pi selects the branch; without it the smallest root
     const bool havePrev = havePreviousPi();

@@ -272,6 +272,11 @@ protected:
     surfaceVectorField stabFlux_;
     bool stabFluxValid_;
 
+    // div(phi) of the current correct() call, formed once for the
+    // transports of nn and xi (divPhi())
+    mutable tmp<volScalarField> divPhi_;
+    const volScalarField& divPhi() const;
+
     void updateStabFlux(const volTensorField& gradU);
 
     // The coefficient subdictionary (fatal error naming it if missing)

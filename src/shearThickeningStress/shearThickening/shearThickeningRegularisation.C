@@ -95,7 +95,7 @@ shearThickening<BasicTurbulenceModel>::xiTransportOld
     {
         const surfaceScalarField& phi = this->phi_;
         const word scheme("div(" + phi.name() + ',' + xi_.name() + ')');
-        T += fvc::div(phi, xi0, scheme)() - fvc::div(phi)()*xi0();
+        T += fvc::div(phi, xi0, scheme)() - divPhi()()*xi0();
     }
     if (params_.ell > 0)
     {
@@ -132,7 +132,7 @@ void shearThickening<BasicTurbulenceModel>::transportXi
     if (advection_)
     {
         const surfaceScalarField& phi = this->phi_;
-        xiEqn += fvm::div(phi, xi_) - fvm::Sp(fvc::div(phi), xi_);
+        xiEqn += fvm::div(phi, xi_) - fvm::Sp(divPhi(), xi_);
     }
     if (params_.ell > 0)
     {

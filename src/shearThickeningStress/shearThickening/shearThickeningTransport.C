@@ -17,6 +17,17 @@ namespace laminarModels
 {
 
 template<class BasicTurbulenceModel>
+const volScalarField& shearThickening<BasicTurbulenceModel>::divPhi() const
+{
+    if (!divPhi_.valid())
+    {
+        divPhi_ = fvc::div(this->phi_);
+    }
+    return divPhi_();
+}
+
+
+template<class BasicTurbulenceModel>
 tmp<volSymmTensorField>
 shearThickening<BasicTurbulenceModel>::advectionOld() const
 {
@@ -31,7 +42,7 @@ shearThickening<BasicTurbulenceModel>::advectionOld() const
     const word scheme("div(" + phi.name() + ',' + nn_.name() + ')');
     tmp<volSymmTensorField> tadv0
     (
-        fvc::div(phi, nn0, scheme) - fvc::div(phi)*nn0
+        fvc::div(phi, nn0, scheme) - divPhi()*nn0
     );
     tadv0.ref().rename("advection0");
     return tadv0;
@@ -74,14 +85,16 @@ void shearThickening<BasicTurbulenceModel>::transportNN
     (
         "rDt", inv(dimTime), 1.0/this->runTime_.deltaTValue()
     );
-    fvSymmTensorMatrix nnEqn
-    (
-        fvm::Sp(rDt, nn_)
-      + fvm::div(phi, nn_, scheme)
-      - fvm::Sp(fvc::div(phi), nn_)
-     ==
-        rDt*nnLocal
-    );
+    // Assembled on the convection matrix, term for term as
+    // fvm::Sp(rDt, nn) + fvm::div(phi, nn) - fvm::Sp(div(phi), nn) ==
+    // rDt nnLocal would sum them (the same bits), without the three
+    // further matrices
+    tmp<fvSymmTensorMatrix> tnnEqn(fvm::div(phi, nn_, scheme));
+    fvSymmTensorMatrix& nnEqn = tnnEqn.ref();
+    const scalarField& V = this->mesh_.V();
+    nnEqn.diag() += V*rDt.value();
+    nnEqn.diag() -= V*divPhi().primitiveField();
+    nnEqn.source() += V*(rDt.value()*nnLocal.field());
     if (adv0.valid())
     {
         nnEqn -= adv0();    // onto the right-hand side
