@@ -1,14 +1,14 @@
 /*---------------------------------------------------------------------------*\
-    fusedPBiCGStab: see the header.  A "block" field holds a cell's six
-    components side by side (Field<symmTensor>, read as scalars [6 cell +
-    c]); every per-component scalar of the iteration (rho, alpha, omega,
-    the norms) is a symmTensor of six, reduced over processors at once.
+    fusedPBiCGStab: see the header.  The set-up is fvMatrix::solveSegregated's
+    (the boundary source, each component's diagonal and explicit coupled
+    part), the iteration PBiCGStab's with each slot's scalars of its own;
+    a slot whose component has converged keeps its solution while the
+    others go on with its coefficients zero.
 \*---------------------------------------------------------------------------*/
 
 #include "fusedPBiCGStab.H"
+#include "blockMatrix.H"
 #include "scalarIOField.H"
-#include "bitSet.H"
-#include "cyclicFvPatchField.H"
 
 namespace Foam
 {
@@ -18,411 +18,17 @@ namespace fusedPBiCGStab
 namespace
 {
 
-constexpr direction N = pTraits<symmTensor>::nComponents;
-
 // lduMatrix::solver's default maxIter (protected there)
 constexpr label defaultMaxIter = 1000;
 
-typedef Field<symmTensor> blockField;
-
-inline scalar* data(blockField& f)
-{
-    return reinterpret_cast<scalar*>(f.begin());
-}
-
-inline const scalar* data(const blockField& f)
-{
-    return reinterpret_cast<const scalar*>(f.begin());
-}
-
-
-// Two components in one vector register (SSE2 on x86-64; GCC lowers it to
-// scalars elsewhere).  Its products, sums and quotients are IEEE's, lane
-// by lane, so each lane has the bits of the scalar code.  A cell's six
-// components are three pairs; unaligned, since a cell is 48 bytes
-typedef scalar pair
-    __attribute__((vector_size(2*sizeof(scalar)), aligned(sizeof(scalar))));
-
-constexpr direction P = N/2;
-
-inline pair& at(scalar* p)
-{
-    return *reinterpret_cast<pair*>(p);
-}
-
-inline const pair& at(const scalar* p)
-{
-    return *reinterpret_cast<const pair*>(p);
-}
-
-inline pair both(const scalar a)
-{
-    return pair{a, a};
-}
-
-// A per-component coefficient (rho, alpha, ...) as P pairs
-struct cmptCoeffs
-{
-    pair v[P];
-
-    explicit cmptCoeffs(const symmTensor& t)
-    {
-        for (direction q = 0; q < P; ++q)
-        {
-            v[q] = pair{t[2*q], t[2*q + 1]};
-        }
-    }
-};
-
-
-// body(j, q) for each pair of each cell: j its first scalar, q its slot
-template<class Body>
-inline void forPairs(const label nCells, const Body& body)
-{
-    for (label i = 0; i < nCells; ++i)
-    {
-        for (direction q = 0; q < P; ++q)
-        {
-            body(N*i + 2*q, q);
-        }
-    }
-}
-
-
-// Per component, the sum over cells of op(a, b) in cell order (the order
-// of OpenFOAM's sumProd, sumMag, sumSqr), reduced over processors
-template<class Op>
-symmTensor cmptSum(const blockField& a, const blockField& b, const label comm)
-{
-    const scalar* __restrict__ pa = data(a);
-    const scalar* __restrict__ pb = data(b);
-    pair s[P] = {both(0), both(0), both(0)};
-    forPairs(a.size(), [&](const label j, const direction q)
-    {
-        s[q] += Op::apply(at(pa + j), at(pb + j));
-    });
-    symmTensor r;
-    for (direction q = 0; q < P; ++q)
-    {
-        r[2*q] = s[q][0];
-        r[2*q + 1] = s[q][1];
-    }
-    reduce(r, sumOp<symmTensor>(), UPstream::msgType(), comm);
-    return r;
-}
-
-// y = a x, scalar by scalar
-void product(const blockField& a, const blockField& x, blockField& y)
-{
-    const scalar* __restrict__ pa = data(a);
-    const scalar* __restrict__ px = data(x);
-    scalar* __restrict__ py = data(y);
-    for (label k = 0; k < N*y.size(); ++k)
-    {
-        py[k] = pa[k]*px[k];
-    }
-}
-
-struct prodOp
-{
-    static pair apply(const pair a, const pair b) { return a*b; }
-};
-
-struct magOp
-{
-    static pair apply(const pair a, const pair)
-    {
-        return pair{mag(a[0]), mag(a[1])};
-    }
-};
-
-
-// The matrix of one component per slot: the shared off-diagonal, the
-// diagonal with each component's boundary part, DILU's reciprocal diagonal
-class blockMatrix
-{
-    const lduMatrix& m_;
-    const label nCells_;
-    const label nFaces_;
-    const label* const __restrict__ l_;
-    const label* const __restrict__ u_;
-    const label* const __restrict__ losort_;
-    const scalar* const __restrict__ lower_;
-    const scalar* const __restrict__ upper_;
-    const blockField& diag_;
-    blockField rD_;
-    const lduInterfaceFieldPtrsList& interfaces_;
-    const PtrList<FieldField<Field, scalar>>& bouCoeffs_;
-    const List<bool>& valid_;
-    labelList coupled_;         // the cells coupled patches read or write
-    mutable scalarField xc_;    // one component at those cells
-    mutable scalarField yc_;
-
-    // Where every coupled patch is a cyclic without a transform, its
-    // update y_P -= coeff x_N (cyclicFvPatchField's) is done here for all
-    // six components at once, the patches in their order
-    struct cyclicCoupling
-    {
-        const labelUList& cells;
-        const labelUList& nbrCells;
-        blockField coeffs;
-    };
-    PtrList<cyclicCoupling> cyclics_;
-
-public:
-
-    blockMatrix
-    (
-        const lduMatrix& m,
-        const blockField& diag,
-        const lduInterfaceFieldPtrsList& interfaces,
-        const PtrList<FieldField<Field, scalar>>& bouCoeffs,
-        const List<bool>& valid
-    )
-    :
-        m_(m),
-        nCells_(diag.size()),
-        nFaces_(m.upper().size()),
-        l_(m.lduAddr().lowerAddr().begin()),
-        u_(m.lduAddr().upperAddr().begin()),
-        losort_(m.lduAddr().losortAddr().begin()),
-        lower_(m.lower().begin()),
-        upper_(m.upper().begin()),
-        diag_(diag),
-        rD_(diag),
-        interfaces_(interfaces),
-        bouCoeffs_(bouCoeffs),
-        valid_(valid),
-        xc_(nCells_, Zero),
-        yc_(nCells_, Zero)
-    {
-        // DILU: rD_u -= (upper lower)/rD_l face by face, then 1/rD
-        scalar* __restrict__ rD = data(rD_);
-        for (label f = 0; f < nFaces_; ++f)
-        {
-            const pair ul = both(upper_[f]*lower_[f]);
-            scalar* __restrict__ ru = rD + N*u_[f];
-            const scalar* __restrict__ rl = rD + N*l_[f];
-            for (direction q = 0; q < N; q += 2)
-            {
-                at(ru + q) = at(ru + q) - ul/at(rl + q);
-            }
-        }
-        for (label k = 0; k < N*nCells_; ++k)
-        {
-            rD[k] = 1.0/rD[k];
-        }
-
-        bitSet seen(nCells_);
-        DynamicList<label> cells;
-        forAll(interfaces_, patchi)
-        {
-            if (interfaces_.set(patchi))
-            {
-                for (const label i : m_.lduAddr().patchAddr(patchi))
-                {
-                    if (seen.set(i))
-                    {
-                        cells.append(i);
-                    }
-                }
-            }
-        }
-        coupled_.transfer(cells);
-
-        typedef cyclicFvPatchField<symmTensor> cyclicField;
-        bool allCyclic = true;
-        forAll(interfaces_, patchi)
-        {
-            if (interfaces_.set(patchi))
-            {
-                const lduInterfaceField& f = interfaces_[patchi];
-                allCyclic = allCyclic
-                    && typeid(f) == typeid(cyclicField)
-                    && !refCast<const cyclicField>(f).doTransform();
-            }
-        }
-        if (!allCyclic)
-        {
-            return;
-        }
-        forAll(interfaces_, patchi)
-        {
-            if (!interfaces_.set(patchi))
-            {
-                continue;
-            }
-            const cyclicField& f = refCast<const cyclicField>(interfaces_[patchi]);
-            const labelUList& cells = m_.lduAddr().patchAddr(patchi);
-            blockField coeffs(cells.size(), Zero);
-            for (direction c = 0; c < N; ++c)
-            {
-                if (valid_[c])
-                {
-                    coeffs.replace(c, bouCoeffs_[c][patchi]);
-                }
-            }
-            cyclics_.append
-            (
-                new cyclicCoupling
-                {
-                    cells,
-                    f.cyclicPatch().cyclicPatch().neighbPatch().faceCells(),
-                    coeffs
-                }
-            );
-        }
-        coupled_.clear();
-    }
-
-    //- y = A x, coupled patches included (lduMatrix::Amul's order)
-    void Amul(const blockField& x, blockField& y) const
-    {
-        product(diag_, x, y);
-        const scalar* __restrict__ px = data(x);
-        scalar* __restrict__ py = data(y);
-        for (label f = 0; f < nFaces_; ++f)
-        {
-            const scalar* __restrict__ xl = px + N*l_[f];
-            const scalar* __restrict__ xu = px + N*u_[f];
-            scalar* __restrict__ yl = py + N*l_[f];
-            scalar* __restrict__ yu = py + N*u_[f];
-            const pair lo = both(lower_[f]);
-            const pair up = both(upper_[f]);
-            for (direction q = 0; q < N; q += 2)
-            {
-                at(yu + q) = at(yu + q) + lo*at(xl + q);
-            }
-            for (direction q = 0; q < N; q += 2)
-            {
-                at(yl + q) = at(yl + q) + up*at(xu + q);
-            }
-        }
-        for (const cyclicCoupling& cc : cyclics_)
-        {
-            const scalar* __restrict__ pc = data(cc.coeffs);
-            forAll(cc.cells, i)
-            {
-                scalar* __restrict__ yP = py + N*cc.cells[i];
-                const scalar* __restrict__ xN = px + N*cc.nbrCells[i];
-                const scalar* __restrict__ ci = pc + N*i;
-                for (direction q = 0; q < N; q += 2)
-                {
-                    at(yP + q) = at(yP + q) - at(ci + q)*at(xN + q);
-                }
-            }
-        }
-        if (coupled_.empty())
-        {
-            return;
-        }
-        for (direction c = 0; c < N; ++c)
-        {
-            if (!valid_[c])
-            {
-                continue;
-            }
-            for (const label i : coupled_)
-            {
-                xc_[i] = px[N*i + c];
-                yc_[i] = py[N*i + c];
-            }
-            m_.initMatrixInterfaces
-            (
-                true, bouCoeffs_[c], interfaces_, xc_, yc_, c
-            );
-            m_.updateMatrixInterfaces
-            (
-                true, bouCoeffs_[c], interfaces_, xc_, yc_, c
-            );
-            for (const label i : coupled_)
-            {
-                py[N*i + c] = yc_[i];
-            }
-        }
-    }
-
-    //- w = M^-1 r, DILU: forward sweep in losort order, then backward
-    void precondition(const blockField& r, blockField& w) const
-    {
-        product(rD_, r, w);
-        scalar* __restrict__ pw = data(w);
-        const scalar* __restrict__ rD = data(rD_);
-        for (label face = 0; face < nFaces_; ++face)
-        {
-            const label f = losort_[face];
-            const pair lo = both(lower_[f]);
-            const scalar* __restrict__ wl = pw + N*l_[f];
-            scalar* __restrict__ wu = pw + N*u_[f];
-            const scalar* __restrict__ du = rD + N*u_[f];
-            for (direction q = 0; q < N; q += 2)
-            {
-                at(wu + q) = at(wu + q) - at(du + q)*lo*at(wl + q);
-            }
-        }
-        for (label f = nFaces_ - 1; f >= 0; --f)
-        {
-            const pair up = both(upper_[f]);
-            scalar* __restrict__ wl = pw + N*l_[f];
-            const scalar* __restrict__ wu = pw + N*u_[f];
-            const scalar* __restrict__ dl = rD + N*l_[f];
-            for (direction q = 0; q < N; q += 2)
-            {
-                at(wl + q) = at(wl + q) - at(dl + q)*up*at(wu + q);
-            }
-        }
-    }
-
-    //- Row sums, coupled coefficients included (lduMatrix::sumA)
-    void sumA(blockField& s) const
-    {
-        s = diag_;
-        scalar* __restrict__ ps = data(s);
-        for (label f = 0; f < nFaces_; ++f)
-        {
-            scalar* __restrict__ su = ps + N*u_[f];
-            scalar* __restrict__ sl = ps + N*l_[f];
-            const pair lo = both(lower_[f]);
-            const pair up = both(upper_[f]);
-            for (direction q = 0; q < N; q += 2)
-            {
-                at(su + q) = at(su + q) + lo;
-            }
-            for (direction q = 0; q < N; q += 2)
-            {
-                at(sl + q) = at(sl + q) + up;
-            }
-        }
-        forAll(interfaces_, patchi)
-        {
-            if (!interfaces_.set(patchi))
-            {
-                continue;
-            }
-            const labelUList& pa = m_.lduAddr().patchAddr(patchi);
-            for (direction c = 0; c < N; ++c)
-            {
-                if (valid_[c])
-                {
-                    const scalarField& pc = bouCoeffs_[c][patchi];
-                    forAll(pa, i)
-                    {
-                        ps[N*pa[i] + c] -= pc[i];
-                    }
-                }
-            }
-        }
-    }
-};
-
-
-// lduMatrix::setResidualField for one component, if a function object
-// asked for the field (its component is copied out only then)
+// lduMatrix::setResidualField for one slot, if a function object asked
+// for the field (the slot is copied out only then)
 void setResidual
 (
     const fvSymmTensorMatrix& eqn,
     const blockField& r,
-    const direction c,
+    const direction W,
+    const direction j,
     const word& name,
     const bool initial
 )
@@ -430,50 +36,32 @@ void setResidual
     const word lookup((initial ? "initialResidual:" : "residual:") + name);
     if (eqn.psi().mesh().thisDb().foundObject<scalarIOField>(lookup))
     {
-        eqn.setResidualField(r.component(c)(), name, initial);
+        scalarField rj(r.size()/W);
+        forAll(rj, i)
+        {
+            rj[i] = r[W*i + j];
+        }
+        eqn.setResidualField(rj, name, initial);
     }
 }
 
-} // End anonymous namespace
 
-
-bool handles(const fvSymmTensorMatrix& eqn, const dictionary& controls)
-{
-    label maxIter = -1;
-    controls.readIfPresent("maxIter", maxIter);
-    return
-        !eqn.diagonal()
-     && maxIter != 0
-     && controls.lookupOrDefault<word>("type", "segregated") == "segregated"
-     && controls.get<word>("solver") == "PBiCGStab"
-     && controls.found("preconditioner")
-     && lduMatrix::preconditioner::getName(controls) == "DILU";
-}
-
-
-SolverPerformance<symmTensor> solve
+// The source of fvMatrix::solveSegregated: every patch's boundary source
+// (coupled ones from their neighbour values), then per component less the
+// explicit part of the coupled patches; and the diagonal with each
+// component's boundary part.  As blocks
+void assemble
 (
-    fvSymmTensorMatrix& eqn,
-    const dictionary& controls
+    const fvSymmTensorMatrix& eqn,
+    const blockLayout& layout,
+    const lduInterfaceFieldPtrsList& interfaces,
+    const PtrList<FieldField<Field, scalar>>& bouCoeffs,
+    blockField& b,
+    blockField& d
 )
 {
-    volSymmTensorField& psi = const_cast<volSymmTensorField&>(eqn.psi());
-    const fvMesh& mesh = psi.mesh();
-    const label comm = mesh.comm();
-    const label n = psi.size();
-
-    // lduMatrix::solver's controls, read as it reads them
-    const label maxIter =
-        controls.lookupOrDefault<label>("maxIter", defaultMaxIter);
-    const label minIter = controls.lookupOrDefault<label>("minIter", 0);
-    const scalar tolerance =
-        controls.lookupOrDefault<scalar>("tolerance", 1e-6);
-    const scalar relTol = controls.lookupOrDefault<scalar>("relTol", 0);
-
-    // As fvMatrix::solveSegregated: the boundary source of every patch,
-    // then per component the diagonal's boundary part and the source less
-    // the explicit part of the coupled patches
-    blockField source(eqn.source());
+    const volSymmTensorField& psi = eqn.psi();
+    symmTensorField source(eqn.source());
     forAll(psi.boundaryField(), patchi)
     {
         const fvPatchSymmTensorField& ptf = psi.boundaryField()[patchi];
@@ -496,131 +84,202 @@ SolverPerformance<symmTensor> solve
             }
         }
     }
+    const direction W = layout.W;
+    for (direction j = 0; j < W; ++j)
+    {
+        const direction c = layout.cmpt[j];
+        scalarField dc(eqn.diag());
+        forAll(eqn.internalCoeffs(), patchi)
+        {
+            const labelUList& addr = eqn.lduAddr().patchAddr(patchi);
+            const Field<symmTensor>& ic = eqn.internalCoeffs()[patchi];
+            forAll(addr, i)
+            {
+                dc[addr[i]] += ic[i].component(c);
+            }
+        }
+        scalarField sc(source.component(c));
+        const scalarField xc(psi.primitiveField().component(c));
+        eqn.initMatrixInterfaces(true, bouCoeffs[c], interfaces, xc, sc, c);
+        eqn.updateMatrixInterfaces(true, bouCoeffs[c], interfaces, xc, sc, c);
+        forAll(sc, i)
+        {
+            b[W*i + j] = sc[i];
+            d[W*i + j] = dc[i];
+        }
+    }
+}
 
-    const symmTensor::labelType validCmpts =
-        mesh.validComponents<symmTensor>();
+
+// lduMatrix::solver::normFactor per slot: sum |A x - A xRef| + |b - A xRef|
+// + small, xRef the slot's average of x
+template<direction W>
+slots normFactor
+(
+    const blockMatrix<W>& A,
+    const blockField& x,
+    const blockField& Ax,
+    const blockField& b,
+    const label comm
+)
+{
+    const label n = x.size()/W;
+    slots xSum(Zero);
+    for (label i = 0; i < n; ++i)
+    {
+        for (direction j = 0; j < W; ++j)
+        {
+            xSum[j] += x[W*i + j];
+        }
+    }
+    label nTotal = n;
+    sumReduce(xSum, nTotal, UPstream::msgType(), comm);
+    const slots xRef(xSum/nTotal);
+
+    blockField AxRef(x.size());
+    A.sumA(AxRef);
+    for (label i = 0; i < n; ++i)
+    {
+        for (direction j = 0; j < W; ++j)
+        {
+            AxRef[W*i + j] *= xRef[j];
+        }
+    }
+    const blockField terms(mag(Ax - AxRef) + mag(b - AxRef));
+    return
+        slotSum<W, valueOp>(terms, terms, comm)
+      + slots::one*solverPerformance::small_;
+}
+
+} // End anonymous namespace
+
+
+bool handles(const fvSymmTensorMatrix& eqn, const dictionary& controls)
+{
+    // the components OpenFOAM solves: six, or four on a 2D or 1D mesh
+    const direction W =
+        blockLayout(eqn.psi().mesh().validComponents<symmTensor>()).W;
+    label maxIter = -1;
+    controls.readIfPresent("maxIter", maxIter);
+    return
+        !eqn.diagonal()
+     && maxIter != 0
+     && controls.lookupOrDefault<word>("type", "segregated") == "segregated"
+     && controls.get<word>("solver") == "PBiCGStab"
+     && controls.found("preconditioner")
+     && lduMatrix::preconditioner::getName(controls) == "DILU"
+     && (W == 4 || W == 6);
+}
+
+
+namespace
+{
+
+// The solve for W slots per cell
+template<direction W>
+SolverPerformance<symmTensor> solveBlock
+(
+    fvSymmTensorMatrix& eqn,
+    const dictionary& controls,
+    const blockLayout& layout
+)
+{
+    volSymmTensorField& psi = const_cast<volSymmTensorField&>(eqn.psi());
+    const fvMesh& mesh = psi.mesh();
+    const label comm = mesh.comm();
+    const label n = psi.size();
+
+    // lduMatrix::solver's controls, read as it reads them
+    const label maxIter =
+        controls.lookupOrDefault<label>("maxIter", defaultMaxIter);
+    const label minIter = controls.lookupOrDefault<label>("minIter", 0);
+    const scalar tolerance =
+        controls.lookupOrDefault<scalar>("tolerance", 1e-6);
+    const scalar relTol = controls.lookupOrDefault<scalar>("relTol", 0);
+
     const lduInterfaceFieldPtrsList interfaces =
         psi.boundaryField().scalarInterfaces();
-    List<bool> valid(N);
-    List<bool> active(N, false);
-    PtrList<FieldField<Field, scalar>> bouCoeffs(N);
-    List<solverPerformance> perf(N);
-    blockField diag(n);
-    for (direction c = 0; c < N; ++c)
+    PtrList<FieldField<Field, scalar>> bouCoeffs(6);
+    forAll(bouCoeffs, c)
     {
-        valid[c] = validCmpts[c] != -1;
-        perf[c] = solverPerformance
-        (
-            "fusedDILUPBiCGStab",
-            psi.name() + pTraits<symmTensor>::componentNames[c]
-        );
         bouCoeffs.set
         (
             c, new FieldField<Field, scalar>(eqn.boundaryCoeffs().component(c))
         );
-        scalarField d(eqn.diag());
-        if (valid[c])
-        {
-            forAll(eqn.internalCoeffs(), patchi)
-            {
-                const labelUList& addr = eqn.lduAddr().patchAddr(patchi);
-                const Field<symmTensor>& ic = eqn.internalCoeffs()[patchi];
-                forAll(addr, i)
-                {
-                    d[addr[i]] += ic[i].component(c);
-                }
-            }
-            scalarField sc(source.component(c));
-            const scalarField xc(psi.primitiveField().component(c));
-            eqn.initMatrixInterfaces(true, bouCoeffs[c], interfaces, xc, sc, c);
-            eqn.updateMatrixInterfaces
-            (
-                true, bouCoeffs[c], interfaces, xc, sc, c
-            );
-            source.replace(c, sc);
-        }
-        diag.replace(c, d);
+    }
+    blockField b(W*n);
+    blockField d(W*n);
+    assemble(eqn, layout, interfaces, bouCoeffs, b, d);
+    const blockMatrix<W> A(eqn, layout, d, interfaces, bouCoeffs);
+
+    List<solverPerformance> perf(W);
+    List<bool> active(W, false);
+    for (direction j = 0; j < W; ++j)
+    {
+        perf[j] = solverPerformance
+        (
+            "fusedDILUPBiCGStab",
+            psi.name() + pTraits<symmTensor>::componentNames[layout.cmpt[j]]
+        );
     }
 
-    const blockMatrix A(eqn, diag, interfaces, bouCoeffs, valid);
-
-    // Solved in place; a component's solution is kept once it converges,
-    // since the others' iterations then update it with zero coefficients
-    blockField& x = psi.primitiveFieldRef();
-    blockField xDone(x);
-    const auto finish = [&](const direction c)
+    blockField x(W*n);
+    layout.gather<W>(psi.primitiveField(), x);
+    blockField xDone(x);        // a slot's solution, kept once it converges
+    const auto finish = [&](const direction j)
     {
-        active[c] = false;
-        xDone.replace(c, x.component(c));
+        active[j] = false;
+        for (label i = 0; i < n; ++i)
+        {
+            xDone[W*i + j] = x[W*i + j];
+        }
+    };
+    const auto anyActive = [&active]()
+    {
+        for (const bool a : active) { if (a) return true; }
+        return false;
     };
 
-    blockField yA(n);
+    blockField yA(W*n);
     A.Amul(x, yA);
-    blockField rA(source - yA);
-    for (direction c = 0; c < N; ++c)
+    blockField rA(b - yA);
+    for (direction j = 0; j < W; ++j)
     {
-        if (valid[c])
-        {
-            setResidual(eqn, rA, c, perf[c].fieldName(), true);
-        }
+        setResidual(eqn, rA, W, j, perf[j].fieldName(), true);
+    }
+    const slots norm(normFactor(A, x, yA, b, comm));
+    const slots r0(slotSum<W, magOp>(rA, rA, comm));
+    for (direction j = 0; j < W; ++j)
+    {
+        perf[j].initialResidual() = r0[j]/norm[j];
+        perf[j].finalResidual() = perf[j].initialResidual();
+        active[j] =
+            minIter > 0 || !perf[j].checkConvergence(tolerance, relTol);
     }
 
-    // lduMatrix::solver::normFactor: sum |A x - A xRef| + |b - A xRef|
-    symmTensor normFactor;
+    if (anyActive())
     {
-        blockField AxRef(n);
-        A.sumA(AxRef);
-        symmTensor xSum = sum(x);
-        label nTotal = n;
-        sumReduce(xSum, nTotal, UPstream::msgType(), comm);
-        AxRef = cmptMultiply(AxRef, xSum/nTotal);
-        const blockField terms(cmptMag(yA - AxRef) + cmptMag(source - AxRef));
-        normFactor = sum(terms);
-        reduce(normFactor, sumOp<symmTensor>(), UPstream::msgType(), comm);
-        normFactor += symmTensor::one*solverPerformance::small_;
-    }
-
-    const symmTensor r0 = cmptSum<magOp>(rA, rA, comm);
-    bool any = false;
-    for (direction c = 0; c < N; ++c)
-    {
-        perf[c].initialResidual() = r0[c]/normFactor[c];
-        perf[c].finalResidual() = perf[c].initialResidual();
-        active[c] =
-            valid[c]
-         && (minIter > 0 || !perf[c].checkConvergence(tolerance, relTol));
-        any = any || active[c];
-    }
-
-    if (any)
-    {
-        blockField pA(n, Zero);
-        blockField AyA(n, Zero);
-        blockField sA(n);
-        blockField zA(n);
-        blockField tA(n);
+        blockField pA(W*n, Zero);
+        blockField AyA(W*n, Zero);
+        blockField sA(W*n);
+        blockField zA(W*n);
+        blockField tA(W*n);
         const blockField rA0(rA);
-        symmTensor rA0rA(Zero);
-        symmTensor alpha(Zero);
-        symmTensor omega(Zero);
+        slots rA0rA(Zero);
+        slots alpha(Zero);
+        slots omega(Zero);
         label iter = 0;
-
-        const auto anyActive = [&active]()
-        {
-            for (const bool a : active) { if (a) return true; }
-            return false;
-        };
 
         do
         {
-            const symmTensor rA0rAold = rA0rA;
-            rA0rA = cmptSum<prodOp>(rA0, rA, comm);
-            for (direction c = 0; c < N; ++c)
+            const slots rA0rAold = rA0rA;
+            rA0rA = slotSum<W, prodOp>(rA0, rA, comm);
+            for (direction j = 0; j < W; ++j)
             {
-                if (active[c] && perf[c].checkSingularity(mag(rA0rA[c])))
+                if (active[j] && perf[j].checkSingularity(mag(rA0rA[j])))
                 {
-                    finish(c);
-                    setResidual(eqn, rA, c, perf[c].fieldName(), false);
+                    finish(j);
+                    setResidual(eqn, rA, W, j, perf[j].fieldName(), false);
                 }
             }
 
@@ -630,156 +289,166 @@ SolverPerformance<symmTensor> solve
             }
             else
             {
-                symmTensor beta(Zero);
-                symmTensor om(Zero);
-                for (direction c = 0; c < N; ++c)
+                // pA = rA + beta (pA - omega AyA)
+                slots beta(Zero);
+                slots om(Zero);
+                for (direction j = 0; j < W; ++j)
                 {
-                    if (!active[c]) continue;
-                    if (perf[c].checkSingularity(mag(omega[c])))
+                    if (!active[j]) continue;
+                    if (perf[j].checkSingularity(mag(omega[j])))
                     {
-                        finish(c);
-                        setResidual(eqn, rA, c, perf[c].fieldName(), false);
+                        finish(j);
+                        setResidual(eqn, rA, W, j, perf[j].fieldName(), false);
                         continue;
                     }
-                    beta[c] = (rA0rA[c]/rA0rAold[c])*(alpha[c]/omega[c]);
-                    om[c] = omega[c];
+                    beta[j] = (rA0rA[j]/rA0rAold[j])*(alpha[j]/omega[j]);
+                    om[j] = omega[j];
                 }
-                // pA = rA + beta (pA - omega AyA)
-                const cmptCoeffs k(beta);
-                const cmptCoeffs m(om);
-                scalar* __restrict__ pp = data(pA);
-                const scalar* __restrict__ pr = data(rA);
-                const scalar* __restrict__ pv = data(AyA);
-                forPairs(n, [&](const label j, const direction q)
+                const slotPairs k(beta);
+                const slotPairs m(om);
+                scalar* __restrict__ pp = pA.data();
+                const scalar* __restrict__ pr = rA.cdata();
+                const scalar* __restrict__ pv = AyA.cdata();
+                forPairs<W>(n, [&](const label i, const direction q)
                 {
-                    at(pp + j) =
-                        at(pr + j) + k.v[q]*(at(pp + j) - m.v[q]*at(pv + j));
+                    at(pp + i) =
+                        at(pr + i) + k.v[q]*(at(pp + i) - m.v[q]*at(pv + i));
                 });
             }
             if (!anyActive()) break;
 
             A.precondition(pA, yA);
             A.Amul(yA, AyA);
-            const symmTensor rA0AyA = cmptSum<prodOp>(rA0, AyA, comm);
+            const slots rA0AyA = slotSum<W, prodOp>(rA0, AyA, comm);
             alpha = Zero;
-            for (direction c = 0; c < N; ++c)
+            for (direction j = 0; j < W; ++j)
             {
-                if (active[c]) alpha[c] = rA0rA[c]/rA0AyA[c];
+                if (active[j]) alpha[j] = rA0rA[j]/rA0AyA[j];
             }
             {
                 // sA = rA - alpha AyA
-                const cmptCoeffs a(alpha);
-                scalar* __restrict__ ps = data(sA);
-                const scalar* __restrict__ pr = data(rA);
-                const scalar* __restrict__ pv = data(AyA);
-                forPairs(n, [&](const label j, const direction q)
+                const slotPairs a(alpha);
+                scalar* __restrict__ ps = sA.data();
+                const scalar* __restrict__ pr = rA.cdata();
+                const scalar* __restrict__ pv = AyA.cdata();
+                forPairs<W>(n, [&](const label i, const direction q)
                 {
-                    at(ps + j) = at(pr + j) - a.v[q]*at(pv + j);
+                    at(ps + i) = at(pr + i) - a.v[q]*at(pv + i);
                 });
             }
 
-            // converged on sA: x += alpha y, and this component is done
-            const symmTensor sNorm = cmptSum<magOp>(sA, sA, comm);
-            for (direction c = 0; c < N; ++c)
+            // converged on sA: x += alpha yA, and this slot is done
+            const slots sNorm = slotSum<W, magOp>(sA, sA, comm);
+            for (direction j = 0; j < W; ++j)
             {
-                if (!active[c]) continue;
-                perf[c].finalResidual() = sNorm[c]/normFactor[c];
+                if (!active[j]) continue;
+                perf[j].finalResidual() = sNorm[j]/norm[j];
                 if
                 (
                     iter >= minIter
-                 && perf[c].checkConvergence(tolerance, relTol)
+                 && perf[j].checkConvergence(tolerance, relTol)
                 )
                 {
-                    scalar* __restrict__ px = data(x);
-                    const scalar* __restrict__ py = data(yA);
                     for (label i = 0; i < n; ++i)
                     {
-                        px[N*i + c] += alpha[c]*py[N*i + c];
+                        x[W*i + j] += alpha[j]*yA[W*i + j];
                     }
-                    perf[c].nIterations() = iter + 1;
-                    finish(c);
-                    alpha[c] = 0;
+                    perf[j].nIterations() = iter + 1;
+                    finish(j);
+                    alpha[j] = 0;
                 }
             }
             if (!anyActive()) break;
 
             A.precondition(sA, zA);
             A.Amul(zA, tA);
-            const symmTensor tAtA = cmptSum<prodOp>(tA, tA, comm);
-            const symmTensor tAsA = cmptSum<prodOp>(tA, sA, comm);
+            const slots tAtA = slotSum<W, prodOp>(tA, tA, comm);
+            const slots tAsA = slotSum<W, prodOp>(tA, sA, comm);
             omega = Zero;
-            for (direction c = 0; c < N; ++c)
+            for (direction j = 0; j < W; ++j)
             {
-                if (active[c]) omega[c] = tAsA[c]/tAtA[c];
+                if (active[j]) omega[j] = tAsA[j]/tAtA[j];
             }
             {
-                scalar* __restrict__ px = data(x);
-                scalar* __restrict__ pr = data(rA);
-                const scalar* __restrict__ py = data(yA);
-                const scalar* __restrict__ pz = data(zA);
-                const scalar* __restrict__ ps = data(sA);
-                const scalar* __restrict__ pt = data(tA);
-                const cmptCoeffs a(alpha);
-                const cmptCoeffs o(omega);
-                forPairs(n, [&](const label j, const direction q)
+                // x += alpha yA + omega zA, rA = sA - omega tA
+                const slotPairs a(alpha);
+                const slotPairs o(omega);
+                scalar* __restrict__ px = x.data();
+                scalar* __restrict__ pr = rA.data();
+                const scalar* __restrict__ py = yA.cdata();
+                const scalar* __restrict__ pz = zA.cdata();
+                const scalar* __restrict__ ps = sA.cdata();
+                const scalar* __restrict__ pt = tA.cdata();
+                forPairs<W>(n, [&](const label i, const direction q)
                 {
-                    at(px + j) =
-                        at(px + j) + (a.v[q]*at(py + j) + o.v[q]*at(pz + j));
-                    at(pr + j) = at(ps + j) - o.v[q]*at(pt + j);
+                    at(px + i) =
+                        at(px + i) + (a.v[q]*at(py + i) + o.v[q]*at(pz + i));
+                    at(pr + i) = at(ps + i) - o.v[q]*at(pt + i);
                 });
             }
-            const symmTensor rNorm = cmptSum<magOp>(rA, rA, comm);
+            const slots rNorm = slotSum<W, magOp>(rA, rA, comm);
 
             ++iter;
-            for (direction c = 0; c < N; ++c)
+            for (direction j = 0; j < W; ++j)
             {
-                if (!active[c]) continue;
-                perf[c].finalResidual() = rNorm[c]/normFactor[c];
-                perf[c].nIterations() = iter;
+                if (!active[j]) continue;
+                perf[j].finalResidual() = rNorm[j]/norm[j];
+                perf[j].nIterations() = iter;
                 const bool more =
                     (
                         iter < maxIter
-                     && !perf[c].checkConvergence(tolerance, relTol)
+                     && !perf[j].checkConvergence(tolerance, relTol)
                     )
                  || iter < minIter;
                 if (!more)
                 {
-                    finish(c);
-                    setResidual(eqn, rA, c, perf[c].fieldName(), false);
+                    finish(j);
+                    setResidual(eqn, rA, W, j, perf[j].fieldName(), false);
                 }
             }
         } while (anyActive());
     }
     else
     {
-        for (direction c = 0; c < N; ++c)
+        for (direction j = 0; j < W; ++j)
         {
-            if (valid[c])
-            {
-                setResidual(eqn, rA, c, perf[c].fieldName(), false);
-            }
+            setResidual(eqn, rA, W, j, perf[j].fieldName(), false);
         }
     }
 
-    x = xDone;
+    layout.scatter<W>(xDone, psi.primitiveFieldRef());
     psi.correctBoundaryConditions();
 
     SolverPerformance<symmTensor> perfVec
     (
         "fvMatrix<Type>::solveSegregated", psi.name()
     );
-    for (direction c = 0; c < N; ++c)
+    for (direction j = 0; j < W; ++j)
     {
-        if (!valid[c]) continue;
         if (SolverPerformance<symmTensor>::debug)
         {
-            perf[c].print(Info.masterStream(comm));
+            perf[j].print(Info.masterStream(comm));
         }
-        perfVec.replace(c, perf[c]);
-        perfVec.solverName() = perf[c].solverName();
+        perfVec.replace(layout.cmpt[j], perf[j]);
+        perfVec.solverName() = perf[j].solverName();
     }
     mesh.setSolverPerformance(psi.name(), perfVec);
     return perfVec;
+}
+
+} // End anonymous namespace
+
+
+SolverPerformance<symmTensor> solve
+(
+    fvSymmTensorMatrix& eqn,
+    const dictionary& controls
+)
+{
+    const blockLayout layout(eqn.psi().mesh().validComponents<symmTensor>());
+    return layout.W == 6
+        ? solveBlock<6>(eqn, controls, layout)
+        : solveBlock<4>(eqn, controls, layout);
 }
 
 } // End namespace fusedPBiCGStab
