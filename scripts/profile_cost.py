@@ -263,9 +263,11 @@ def main():
     print("[a] from commit de0650c M(L), s(L) without the split of E, which the update "
           "then counts; before, with it; since the shared split (cellSplit) the split is "
           "done once per step before the update and counted in rest of correct()")
+    # the library's default schedule (illPosedCheck 10): steps 1, 2, 4, 8, then every 10th
+    checks = sum(1 for k in range(1, args.steps + 1) if (k & (k - 1) == 0 and k < 10) or k % 10 == 0)
     print("the diagnostic runs at steps 1, 2, 4, 8, 10, 20, ...: "
-          + ", ".join(f"{n} {got[n]['  ill-posedness diagnostic']/8000/6 if args.steps == 20 else float('nan'):.0f}"
-                      for n in models) + " instructions per cell and check (20 steps: 6 checks)")
+          + ", ".join(f"{n} {got[n]['  ill-posedness diagnostic']/8000/checks:.0f}" for n in models)
+          + f" instructions per cell and check ({args.steps} steps: {checks} checks)")
 
     steps = 3000
     hp = parts(hom)

@@ -89,6 +89,20 @@ struct blockLayout
 };
 
 
+// y = a x, scalar by scalar
+inline void multiply(const blockField& a, const blockField& x, blockField& y)
+{
+    const scalar* __restrict__ pa = a.cdata();
+    const scalar* __restrict__ px = x.cdata();
+    scalar* __restrict__ py = y.data();
+    const label n = y.size();
+    for (label k = 0; k < n; ++k)
+    {
+        py[k] = pa[k]*px[k];
+    }
+}
+
+
 // A per-slot coefficient as pairs of slots
 struct slotPairs
 {

@@ -121,14 +121,9 @@ void blockMatrix<W_>::setCoupling()
 template<direction W_>
 void blockMatrix<W_>::Amul(const blockField& x, blockField& y) const
 {
+    multiply(diag_, x, y);
     const scalar* __restrict__ px = x.cdata();
     scalar* __restrict__ py = y.data();
-    const scalar* __restrict__ pd = diag_.cdata();
-    const label nk = y.size();
-    for (label k = 0; k < nk; ++k)
-    {
-        py[k] = pd[k]*px[k];
-    }
     for (label f = 0; f < nFaces_; ++f)
     {
         const scalar* __restrict__ xl = px + W_*l_[f];
@@ -186,14 +181,9 @@ void blockMatrix<W_>::Amul(const blockField& x, blockField& y) const
 template<direction W_>
 void blockMatrix<W_>::precondition(const blockField& r, blockField& w) const
 {
-    const scalar* __restrict__ pr = r.cdata();
+    multiply(rD_, r, w);
     scalar* __restrict__ pw = w.data();
     const scalar* __restrict__ rD = rD_.cdata();
-    const label nk = w.size();
-    for (label k = 0; k < nk; ++k)
-    {
-        pw[k] = rD[k]*pr[k];
-    }
     for (label face = 0; face < nFaces_; ++face)
     {
         const label f = losort_[face];
