@@ -26,9 +26,11 @@ shearThickening<BasicTurbulenceModel>::velocityGradient() const
         return tgrad;
     }
 
-    // Face velocity: tangential part interpolated, normal part from phi
+    // Face velocity: tangential part interpolated, normal part from phi,
+    // Uf += nf (Un - nf.Uf) with nf = Sf/|Sf| and Un = phi/|Sf|; and its
+    // Gauss gradient (gaussGrad::gradf) in the same pass over the faces,
+    // face by face the operations of those field expressions
     const fvMesh& mesh = this->mesh_;
-    const surfaceVectorField nf(mesh.Sf()/mesh.magSf());
     surfaceVectorField Uf(fvc::interpolate(U));
 
     // Wedge faces: the rotated cell velocity with its in-plane part from
@@ -50,15 +52,72 @@ shearThickening<BasicTurbulenceModel>::velocityGradient() const
         }
     }
 
-    surfaceScalarField Un(this->phi_/mesh.magSf());
-    Un.setOriented();   // a driver's phi may be built unoriented
-    Uf += nf*(Un - (nf & Uf));
-
+    const auto fluxNormal = []
+    (
+        const vector& S, const scalar magS, const scalar phi, vector& u
+    )
+    {
+        const vector n(S/magS);
+        u += n*(phi/magS - (n & u));
+    };
     tmp<volTensorField> tgrad
     (
-        fv::gaussGrad<vector>::gradf(Uf, "grad(" + U.name() + ')')
+        new volTensorField
+        (
+            IOobject
+            (
+                "grad(" + U.name() + ')',
+                Uf.instance(),
+                mesh,
+                IOobject::NO_READ,
+                IOobject::NO_WRITE
+            ),
+            mesh,
+            dimensioned<tensor>(Uf.dimensions()/dimLength, Zero),
+            extrapolatedCalculatedFvPatchField<tensor>::typeName
+        )
     );
     volTensorField& grad = tgrad.ref();
+    tensorField& ig = grad.primitiveFieldRef();
+    {
+        const labelUList& own = mesh.owner();
+        const labelUList& nei = mesh.neighbour();
+        const vectorField& Sf = mesh.Sf();
+        const scalarField& magSf = mesh.magSf();
+        const scalarField& phi = this->phi_;
+        vectorField& iUf = Uf.primitiveFieldRef();
+        forAll(own, facei)
+        {
+            fluxNormal(Sf[facei], magSf[facei], phi[facei], iUf[facei]);
+            const tensor SfUf(Sf[facei]*iUf[facei]);
+            ig[own[facei]] += SfUf;
+            ig[nei[facei]] -= SfUf;
+        }
+        surfaceVectorField::Boundary& Ufb = Uf.boundaryFieldRef();
+        forAll(Ufb, patchi)
+        {
+            const vectorField& pSf = mesh.Sf().boundaryField()[patchi];
+            const scalarField& pmagSf = mesh.magSf().boundaryField()[patchi];
+            const scalarField& pphi = this->phi_.boundaryField()[patchi];
+            vectorField& pUf = Ufb[patchi];
+            forAll(pUf, i)
+            {
+                fluxNormal(pSf[i], pmagSf[i], pphi[i], pUf[i]);
+            }
+        }
+        forAll(Ufb, patchi)
+        {
+            const labelUList& fc = mesh.boundary()[patchi].faceCells();
+            const vectorField& pSf = mesh.Sf().boundaryField()[patchi];
+            const vectorField& pUf = Ufb[patchi];
+            forAll(pUf, i)
+            {
+                ig[fc[i]] += pSf[i]*pUf[i];
+            }
+        }
+        ig /= mesh.V();
+        grad.correctBoundaryConditions();
+    }
 
     // Boundary faces: as Gauss (snGrad for dU/dn) but for the tangential
     // part only; d(U.n)/dn from snGrad would bring back the spurious
