@@ -3,7 +3,8 @@ is PBiCGStab with DILU) give OpenFOAM's segregated solve (nnSolve segregated) bi
 
 The fused solver does OpenFOAM's arithmetic operation for operation, in the same order per
 component, so nothing may differ: the fields written in binary are compared byte for byte and
-every solver line of the log (initial and final residuals to 17 digits, iterations) must agree.
+every solver line of the log (initial and final residuals to 17 digits, iterations) must agree,
+and so must the residual fields a solverInfo function object writes.
 The box (cases/box3d, 6^3, regularised, noise in nn) has walls and cyclic patches; the planar box
 an empty direction, whose two components OpenFOAM does not solve; two ranks add processor and
 processorCyclic patches, whose coupling goes through OpenFOAM's interface updates.
@@ -28,6 +29,10 @@ def boxRun(dest, nnSolve, planar=False, np_=1):
     run("blockMesh > log.blockMesh 2>&1", case)
     box.writePerturbedShear(case, 1.0, 1e-3)
     setEntries(case / "system" / "controlDict", {"writeFormat": "binary"})   # every bit
+    cd = case / "system" / "controlDict"      # and the residual fields of a solverInfo
+    cd.write_text(re.sub(r"functions\s*\{", "functions\n{\n    residuals { type solverInfo; libs "
+                         "(utilityFunctionObjects); fields (nn); writeResidualFields yes; }",
+                         cd.read_text(), count=1))
     if np_ > 1:
         run("decomposePar > log.decomposePar 2>&1", case)
         run(f"mpirun --allow-run-as-root --oversubscribe -np {np_} pimpleFoam -parallel > log.pimpleFoam 2>&1",
@@ -53,7 +58,9 @@ def test_fused_equals_segregated_bit_for_bit(tmp_path, planar, np_):
     assert ("Solving for nnxz" in log) != planar            # OpenFOAM's valid components only
     t = latestTime(fused)
     assert t == latestTime(seg) and float(t) == pytest.approx(0.2)
-    for f in ("nn", "U", "p", "xi"):
+    residuals = [f"initialResidual:nn{c}" for c in (("xx", "xy", "yy", "zz") if planar else
+                                                    ("xx", "xy", "xz", "yy", "yz", "zz"))]
+    for f in ["nn", "U", "p", "xi"] + residuals:
         assert filecmp.cmp(fused / t / f, seg / t / f, shallow=False), f
     a, b = solverLines(fused), solverLines(seg)
     assert len(a) > 50 and a == b
