@@ -61,6 +61,25 @@ def member(kind, dest, *settings):
     return case, cases.ENTRIES[kind](s)[0]["system/controlDict"]["endTime"]
 
 
+def stopTimers(runner):
+    """End the polling timers of a finished PyFoam run.
+
+    PyFoam's FoamThread re-arms its memory and stop-file timers from their own callbacks
+    (every 5 s). One that fires while the run ends arms a new timer after stopTimer() has
+    cancelled the old one, and that chain then runs for ever: it keeps printing "Getting LinuxMem"
+    for the dead process, and its non-daemon threads keep the interpreter from exiting (the
+    showcase once hung there). So cancel and join them until no callback re-arms one."""
+    thread = runner.run
+    while True:
+        timers = [getattr(thread, name, None) for name in ("timer", "timer2")]
+        for t in timers:
+            if t is not None:
+                t.cancel()
+                t.join()
+        if [getattr(thread, name, None) for name in ("timer", "timer2")] == timers:
+            return
+
+
 def runMember(case, endTime, label, quiet=False):
     case = str(case)
     for util in ("blockMesh", "setFields"):
@@ -68,11 +87,13 @@ def runMember(case, endTime, label, quiet=False):
             continue
         r = BasicRunner(argv=[util, "-case", case], silent=True, logname="PyFoamRunner." + util)
         r.start()
+        stopTimers(r)
         if not r.runOK():
             raise RuntimeError(f"{util} failed in {case}")
     t0 = time.perf_counter()
     r = ProgressRunner(["pimpleFoam", "-case", case], endTime, label, quiet)
     r.start()
+    stopTimers(r)
     wall = time.perf_counter() - t0
     if not quiet:
         print(f"  {'ok' if r.runOK() else 'FAILED'} in {wall:.2f} s", flush=True)
