@@ -1,7 +1,8 @@
-"""nn's six components solved together (numerics { nnSolve fused; }, the default where nn's solver
-is PBiCGStab with DILU) give OpenFOAM's segregated solve (nnSolve segregated) bit for bit.
+"""nn's transport fused (numerics { nnSolve fused; }, the default: its components solved together
+where nn's solver is PBiCGStab with DILU, and the old state's Gauss convection in one pass over
+the faces) gives OpenFOAM's operations (nnSolve segregated: fvMatrix::solve, fvc::div) bit for bit.
 
-The fused solver does OpenFOAM's arithmetic operation for operation, in the same order per
+The fused code does OpenFOAM's arithmetic operation for operation, in the same order per
 component, so nothing may differ: the fields written in binary are compared byte for byte and
 every solver line of the log (initial and final residuals to 17 digits, iterations) must agree,
 and so must the residual fields a solverInfo function object writes.

@@ -21,6 +21,7 @@
 #include "linear.H"
 #include "coeffReader.H"
 #include "fusedPBiCGStab.H"
+#include "fusedConvection.H"
 #include "functionObject.H"
 
 #include "shearThickeningCoeffs.C"

@@ -222,7 +222,7 @@ protected:
     scalar maxTangentGain_; // bound of the pressure gain in nu_d
     // numerics {}: comparisons with the defaults (docs/numerics.md)
     splitType split_;       // local step / transport: balanced or plain
-    nnSolveType nnSolve_;   // nn's six components together or OpenFOAM's
+    nnSolveType nnSolve_;   // nn's transport fused, or OpenFOAM's operations
     tangentType tangent_;   // nn's response over dt in nu_d, or none
     velocityGradientType gradient_;  // L seen by the model
     stabilisationStencil stencil_;   // explicit side of the nuStab pair

@@ -40,11 +40,38 @@ shearThickening<BasicTurbulenceModel>::advectionOld() const
     const surfaceScalarField& phi = this->phi_;
     const volSymmTensorField& nn0 = nn_.oldTime();
     const word scheme("div(" + phi.name() + ',' + nn_.name() + ')');
+    // Gauss linear, upwind or linearUpwind: the convection in one pass
+    // over the faces (fusedConvection.H, OpenFOAM's value bit for bit)
+    const tmp<symmTensorField> tconv
+    (
+        nnSolve_ == nnSolveType::fused
+      ? fusedConvection::div(phi, nn0, scheme)
+      : tmp<symmTensorField>()
+    );
+    if (!tconv.valid())
+    {
+        tmp<volSymmTensorField> tadv0
+        (
+            fvc::div(phi, nn0, scheme) - divPhi()*nn0
+        );
+        tadv0.ref().rename("advection0");
+        return tadv0;
+    }
+    // Only the cell values are used (the local step's source, the
+    // transport's right-hand side); the boundary extrapolates them
     tmp<volSymmTensorField> tadv0
     (
-        fvc::div(phi, nn0, scheme) - divPhi()*nn0
+        new volSymmTensorField
+        (
+            IOobject("advection0", this->runTime_.timeName(), this->mesh_),
+            this->mesh_,
+            dimensioned<symmTensor>(phi.dimensions()/dimVol, Zero),
+            extrapolatedCalculatedFvPatchField<symmTensor>::typeName
+        )
     );
-    tadv0.ref().rename("advection0");
+    tadv0.ref().primitiveFieldRef() =
+        tconv() - divPhi().primitiveField()*nn0.primitiveField();
+    tadv0.ref().correctBoundaryConditions();
     return tadv0;
 }
 
