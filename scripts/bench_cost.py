@@ -31,6 +31,9 @@ own initial field) differ:
                      the balanced split's own cost
   ST regularised ell split plain   the same for the regularised model (the
                      old transport of nn and xi, advection and gradient term)
+  ST nnSolve segregated  nn's transport by OpenFOAM's operations (fvMatrix::solve
+                     component by component, fvc::div) instead of the fused ones:
+                     the same bits, so against ST exact what the fusion saves
   ST wallGradient quadratic  the second-order wall gradient (its default is
                      linear) in the 2 x 400 wall cells of the 20^3 box
 
@@ -100,6 +103,7 @@ VARIANTS = [
     st("ST 3D option", " regularisation xiRelaxation3D; gammaXi 0.005; ell 0.02; "),
     st("ST split plain", " numerics { split plain; } "),
     st("ST regularised ell split plain", REG + " ell 0.05; numerics { split plain; } "),
+    st("ST nnSolve segregated", " numerics { nnSolve segregated; } "),
     st("ST wallGradient quadratic", " wallGradient quadratic; "),
 ]
 
