@@ -279,6 +279,9 @@ protected:
 
     void updateStabFlux(const volTensorField& gradU);
 
+    // stabFlux_, updated first if no stress update has set it
+    const surfaceVectorField& stabFlux() const;
+
     // The coefficient subdictionary (fatal error naming it if missing)
     const dictionary& coeffsSubDict() const;
 

@@ -125,12 +125,20 @@ tmp<volVectorField> shearThickening<BasicTurbulenceModel>::stabilisationExplicit
     // the state the stress was evaluated at.  A wall velocity changed since
     // (a reversal through a table) acts through the implicit side at once
     // instead of being cancelled by a gradient that already contains it.
+    return fvc::surfaceIntegrate(nuPf*stabFlux());
+}
+
+
+template<class BasicTurbulenceModel>
+const surfaceVectorField&
+shearThickening<BasicTurbulenceModel>::stabFlux() const
+{
     if (!stabFluxValid_)
     {
         const_cast<shearThickening<BasicTurbulenceModel>&>(*this)
             .updateStabFlux(velocityGradient());
     }
-    return fvc::surfaceIntegrate(nuPf*stabFlux_);
+    return stabFlux_;
 }
 
 
@@ -194,11 +202,6 @@ tmp<fvVectorMatrix> shearThickening<BasicTurbulenceModel>::momentumTerms
     tmp<fvVectorMatrix> tEqn;
     if (gaussLinear("div(Sigma)") && gaussLinear(solventDiv))
     {
-        if (!stabFluxValid_)
-        {
-            const_cast<shearThickening<BasicTurbulenceModel>&>(*this)
-                .updateStabFlux(velocityGradient());
-        }
         const volTensorField stress(tparticle() + tsolvent());
         tparticle.clear();
         tsolvent.clear();
@@ -209,7 +212,7 @@ tmp<fvVectorMatrix> shearThickening<BasicTurbulenceModel>::momentumTerms
                 (
                     this->mesh_.Sf(), stress
                 )
-              - nuPf*stabFlux_
+              - nuPf*stabFlux()
             )
           - viscousLaplacian(tgamma, nuPf, U);
     }
