@@ -109,11 +109,14 @@ void eigenDecompose(const symmTensor& E, scalar lambda[3], tensor& V)
 }
 
 
-void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee)
+void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee, eigenPairs* eig)
 {
-    scalar lambda[3];
-    tensor V;
-    eigenDecompose(E, lambda, V);
+    eigenPairs local;
+    eigenPairs& ev = eig ? *eig : local;
+    eigenDecompose(E, ev.lambda, ev.V);
+    ev.valid = true;
+    const scalar* lambda = ev.lambda;
+    const tensor& V = ev.V;
     Ec = Zero;
     Ee = Zero;
     for (label k = 0; k < 3; ++k)
@@ -136,16 +139,18 @@ void splitE
     const symmTensor& E,
     const label emptyAxis,
     symmTensor& Ec,
-    symmTensor& Ee
+    symmTensor& Ee,
+    eigenPairs* eig
 )
 {
     if (emptyAxis < 0)
     {
-        splitE(E, Ec, Ee);
+        splitE(E, Ec, Ee, eig);
         return;
     }
     // A tiny or huge E: split the exactly scaled copy (the projector below
     // divides by squares that would under- or overflow), then scale back
+    // (a decomposition of the copy is not E's: none is kept)
     const int e = scaleExponent(E);
     if (e != 0)
     {
@@ -162,7 +167,7 @@ void splitE
     const label j = (k == 2) ? 1 : 2;
     if (E[s[i][k]] != 0 || E[s[j][k]] != 0)
     {
-        splitE(E, Ec, Ee);
+        splitE(E, Ec, Ee, eig);
         return;
     }
     // Eigenvalues m +- r of the block [[a b] [b c]]; projector P on the
@@ -202,19 +207,23 @@ void splitE
     const symmTensor& E,
     const parameters& p,
     symmTensor& Ec,
-    symmTensor& Ee
+    symmTensor& Ee,
+    eigenPairs* eig
 )
 {
     if (!(p.splitWidth > 0))
     {
-        splitE(E, p.emptyAxis, Ec, Ee);
+        splitE(E, p.emptyAxis, Ec, Ee, eig);
         return;
     }
     // g is homogeneous of degree one in (lambda, delta): the eigenvalues of
     // any finite E (eigenDecompose scales) and |E| (magnitude) suffice
-    scalar lambda[3];
-    tensor V;
-    eigenDecompose(E, lambda, V);
+    eigenPairs local;
+    eigenPairs& ev = eig ? *eig : local;
+    eigenDecompose(E, ev.lambda, ev.V);
+    ev.valid = true;
+    const scalar* lambda = ev.lambda;
+    const tensor& V = ev.V;
     const scalar delta = p.splitWidth*magnitude(E);
     Ec = Zero;
     Ee = Zero;

@@ -45,11 +45,25 @@ struct strainEigen
     scalar magE;
 };
 
-strainEigen decompose(const symmTensor& E, const parameters& p)
+strainEigen decompose
+(
+    const symmTensor& E,
+    const eigenPairs* eig,
+    const parameters& p
+)
 {
     strainEigen es;
     tensor V;
-    eigenDecompose(E, es.lambda, V);
+    if (eig && eig->valid)
+    {
+        // the split's decomposition of the same E: the same values
+        for (label k = 0; k < 3; ++k) es.lambda[k] = eig->lambda[k];
+        V = eig->V;
+    }
+    else
+    {
+        eigenDecompose(E, es.lambda, V);
+    }
     scalar big = 0;
     es.mid = 0;
     for (label k = 0; k < 3; ++k)
@@ -722,7 +736,7 @@ scalar minModeStiffness
     {
         return GREAT;
     }
-    const strainEigen es(decompose(fs.E, p));
+    const strainEigen es(decompose(fs.E, fs.eig, p));
     const tangentBase tb(fs, p);
 
     // k and u in one coordinate plane (a 2D mesh): u follows from k, and

@@ -90,10 +90,25 @@ inline symmTensor closureContract(const symmTensor& B, const symmTensor& A);
 //  Jacobi rotations (exact for E = 0 and repeated eigenvalues)
 void eigenDecompose(const symmTensor& E, scalar lambda[3], tensor& V);
 
+//- eigenDecompose's result for E, kept by a split that computed it, so
+//  that the diagnostic (minModeStiffness) of the same E need not repeat it
+struct eigenPairs
+{
+    scalar lambda[3];
+    tensor V;
+    bool valid;     // set by the split where it decomposed E itself
+};
+
 //- Split E into compressive (Ec <= 0) and extensional (Ee >= 0) parts
 //  through a Jacobi eigen-decomposition (exact for E = 0 and repeated
-//  eigenvalues)
-void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee);
+//  eigenvalues); eig: where to keep that decomposition
+void splitE
+(
+    const symmTensor& E,
+    symmTensor& Ec,
+    symmTensor& Ee,
+    eigenPairs* eig = nullptr
+);
 
 //- splitE for planar flow: with emptyAxis k >= 0 and E_ik = 0 (i != k)
 //  the axis k is an eigenvector, so the in-plane 2x2 block is split in
@@ -103,7 +118,8 @@ void splitE
     const symmTensor& E,
     const label emptyAxis,
     symmTensor& Ec,
-    symmTensor& Ee
+    symmTensor& Ee,
+    eigenPairs* eig = nullptr
 );
 
 //- The model's split: the published kink (splitE above) or, with
@@ -112,7 +128,14 @@ void splitE
 //  delta = splitWidth |E|, Ee = E - Ec (docs/threeD.md: the kink's
 //  one-sided response at a zero eigenvalue becomes the mean of its two
 //  branches)
-void splitE(const symmTensor& E, const parameters& p, symmTensor& Ec, symmTensor& Ee);
+void splitE
+(
+    const symmTensor& E,
+    const parameters& p,
+    symmTensor& Ec,
+    symmTensor& Ee,
+    eigenPairs* eig = nullptr
+);
 
 //- xi = -A:Ec/|Ec|, 0 when Ec = 0
 inline scalar jammingCoordinate(const symmTensor& A, const symmTensor& Ec);
@@ -282,6 +305,7 @@ struct frozenState
     scalar xi;
     bool xiState;
     scalar nuS;
+    const eigenPairs* eig;  // E's decomposition where the split kept it
 };
 
 //- Smallest mode stiffness Q = dE : dSigma/dE : dE, dE = sym(u k^T), over

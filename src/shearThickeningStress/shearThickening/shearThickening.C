@@ -330,7 +330,9 @@ void shearThickening<BasicTurbulenceModel>::correct()
     const volTensorField& gradU = tgradU();
     checkInputs(gradU, this->nu()(), dt);
     resetStepState(havePrev);
-    const cellSplit split(gradU, params_);
+    const bool checkDue =
+        !steady_ && wellPosednessDue(this->runTime_.timeIndex());
+    const cellSplit split(gradU, params_, checkDue);
 
     // The old state's transports: the balanced split's sources (and nn's,
     // the steady path's right-hand side)
@@ -374,7 +376,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
 
     // 4. Where grid-scale modes can grow (the ill-posedness diagnostic),
     //    at the steps it is due
-    if (wellPosednessDue(this->runTime_.timeIndex()))
+    if (checkDue)
     {
         checkWellPosedness(gradU, split);
     }

@@ -344,25 +344,36 @@ protected:
 
     // E = symm(L) of each cell split into Ec and Ee (splitE), once per
     // correct() for the update, the stress and the diagnostic (each doing
-    // its own split cost 7 % of correct(), docs/cost.md)
+    // its own split cost 7 % of correct(), docs/cost.md); at a step the
+    // diagnostic runs (keepEigen), E's eigen-decomposition as well, where
+    // the split computed one, which the diagnostic would repeat
     struct cellSplit
     {
         symmTensorField Ec, Ee;
+        List<shearThickeningLocal::eigenPairs> eigen;
 
         cellSplit
         (
             const volTensorField& gradU,
-            const shearThickeningLocal::parameters& p
+            const shearThickeningLocal::parameters& p,
+            const bool keepEigen = false
         )
         :
             Ec(gradU.size()),
-            Ee(gradU.size())
+            Ee(gradU.size()),
+            eigen(keepEigen ? gradU.size() : 0)
         {
             forAll(gradU, celli)
             {
+                shearThickeningLocal::eigenPairs* eig = nullptr;
+                if (keepEigen)
+                {
+                    eig = &eigen[celli];
+                    eig->valid = false;
+                }
                 shearThickeningLocal::splitE
                 (
-                    symm(gradU[celli]), p, Ec[celli], Ee[celli]
+                    symm(gradU[celli]), p, Ec[celli], Ee[celli], eig
                 );
             }
         }

@@ -112,7 +112,8 @@ void shearThickening<BasicTurbulenceModel>::checkWellPosedness
         };
         return frozenState
         {
-            nn_[celli], E, Ec, st, xi_[celli], regularised(), nu[celli]
+            nn_[celli], E, Ec, st, xi_[celli], regularised(), nu[celli],
+            split.eigen.size() ? &split.eigen[celli] : nullptr
         };
     };
 
