@@ -109,12 +109,24 @@ void eigenDecompose(const symmTensor& E, scalar lambda[3], tensor& V)
 }
 
 
+namespace
+{
+
+// E's decomposition into ev (the caller's to keep, or its own scratch)
+inline const eigenPairs& decomposeInto(const symmTensor& E, eigenPairs& ev)
+{
+    eigenDecompose(E, ev.lambda, ev.V);
+    ev.valid = true;
+    return ev;
+}
+
+} // End anonymous namespace
+
+
 void splitE(const symmTensor& E, symmTensor& Ec, symmTensor& Ee, eigenPairs* eig)
 {
     eigenPairs local;
-    eigenPairs& ev = eig ? *eig : local;
-    eigenDecompose(E, ev.lambda, ev.V);
-    ev.valid = true;
+    const eigenPairs& ev = decomposeInto(E, eig ? *eig : local);
     const scalar* lambda = ev.lambda;
     const tensor& V = ev.V;
     Ec = Zero;
@@ -219,9 +231,7 @@ void splitE
     // g is homogeneous of degree one in (lambda, delta): the eigenvalues of
     // any finite E (eigenDecompose scales) and |E| (magnitude) suffice
     eigenPairs local;
-    eigenPairs& ev = eig ? *eig : local;
-    eigenDecompose(E, ev.lambda, ev.V);
-    ev.valid = true;
+    const eigenPairs& ev = decomposeInto(E, eig ? *eig : local);
     const scalar* lambda = ev.lambda;
     const tensor& V = ev.V;
     const scalar delta = p.splitWidth*magnitude(E);
