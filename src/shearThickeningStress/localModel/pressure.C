@@ -247,9 +247,29 @@ pressureState solvePressure
         setFriction(pf.fLast);
         return st;
     };
-    bool haveBracket = (PiHi > PiLo);
-    const scalar uLo = haveBracket ? Foam::log(PiLo) : 0;
-    const scalar uHi = haveBracket ? Foam::log(PiHi) : 0;
+    const bool haveBracket = (PiHi > PiLo);
+
+    // The bracket's ends in u, each taken where first needed: the search
+    // from the previous Pi compares with them only near an end, which a
+    // test of Pi with a wide margin (1e-9, against round-off of 1e-13 in u
+    // at most) rules out on most steps, so the comparisons and the root
+    // are those with both logarithms taken
+    scalar uLoV = 0, uHiV = 0;
+    bool uLoSet = false, uHiSet = false;
+    auto uLo = [&]()
+    {
+        if (!uLoSet) { uLoV = Foam::log(PiLo); uLoSet = true; }
+        return uLoV;
+    };
+    auto uHi = [&]()
+    {
+        if (!uHiSet) { uHiV = Foam::log(PiHi); uHiSet = true; }
+        return uHiV;
+    };
+    constexpr scalar margin = 1e-9;
+    // x below PiHi (above PiLo) by the margin: ln x below uHi (above uLo)
+    auto belowHi = [&](const scalar x) { return x*(1 + margin) < PiHi; };
+    auto aboveLo = [&](const scalar x) { return x > PiLo*(1 + margin); };
 
     if (haveBracket && havePrev && PiPrev > 0)
     {
@@ -258,7 +278,9 @@ pressureState solvePressure
         // PiPrev to round-off; likewise the probes below step Pi by the
         // factor e^(+-h), one exponential for both sides)
         const scalar lnPrev = Foam::log(PiPrev);
-        const scalar u0 = min(max(lnPrev, uLo), uHi);
+        const scalar u0 =
+            (belowHi(PiPrev) && aboveLo(PiPrev))
+          ? lnPrev : min(max(lnPrev, uLo()), uHi());
         const scalar Pi0 = (u0 == lnPrev) ? PiPrev : Foam::exp(u0);
         bool jam0;
         scalar d0 = 0;
@@ -276,16 +298,22 @@ pressureState solvePressure
         scalar h = slope ? min(max(2*mag(uNewton - u0), 1e-10), 0.01) : 1e-4;
         scalar uUp = u0, gUp = g0, uDn = u0, gDn = g0;
         scalar PiUp = Pi0, PiDn = Pi0;
+        // uUp < uHi and uDn > uLo
+        bool openUp = belowHi(Pi0) || uUp < uHi();
+        bool openDn = aboveLo(Pi0) || uDn > uLo();
         bool jam;
-        while (uUp < uHi || uDn > uLo)
+        while (openUp || openDn)
         {
             scalar rootUp = -1, rootDn = -1;
             bool foundUp = false, foundDn = false;
             const scalar eh = Foam::exp(h);
-            if (uUp < uHi)
+            if (openUp)
             {
-                const scalar u1 = min(uUp + h, uHi);
+                // min(uUp + h, uHi), and whether it is still below uHi
+                const bool inside = belowHi(PiUp*eh*(1 + margin));
+                const scalar u1 = inside ? uUp + h : min(uUp + h, uHi());
                 PiUp = (u1 == uUp + h) ? PiUp*eh : Foam::exp(u1);
+                openUp = inside || u1 < uHi();
                 const scalar g1 = pf.G(PiUp, jam);
                 if ((g1 < 0) != (gUp < 0) || g1 == 0)
                 {
@@ -295,10 +323,12 @@ pressureState solvePressure
                 uUp = u1;
                 gUp = g1;
             }
-            if (uDn > uLo)
+            if (openDn)
             {
-                const scalar u1 = max(uDn - h, uLo);
+                const bool inside = aboveLo(PiDn/eh/(1 + margin));
+                const scalar u1 = inside ? uDn - h : max(uDn - h, uLo());
                 PiDn = (u1 == uDn - h) ? PiDn/eh : Foam::exp(u1);
+                openDn = inside || u1 > uLo();
                 const scalar g1 = pf.G(PiDn, jam);
                 if ((g1 < 0) != (gDn < 0) || g1 == 0)
                 {
@@ -331,14 +361,15 @@ pressureState solvePressure
     {
         // Smallest positive root: scan upwards from PiLo
         const label n = 200;
-        scalar ua = uLo, ga = pf.Gu(uLo);
+        const scalar ua0 = uLo(), ub0 = uHi();
+        scalar ua = ua0, ga = pf.Gu(ua0);
         if (ga == 0)
         {
             return finish(PiLo);
         }
         for (label i = 1; i <= n; ++i)
         {
-            const scalar ub = uLo + (uHi - uLo)*i/n;
+            const scalar ub = ua0 + (ub0 - ua0)*i/n;
             const scalar gb = pf.Gu(ub);
             if ((gb < 0) != (ga < 0) || gb == 0)
             {
