@@ -148,10 +148,23 @@ void shearThickening<BasicTurbulenceModel>::checkInputs
         }
     };
 
+    // every cell: one test of what checkPoint checks, which then runs
+    // (and stops with its message) only where that test fails
+    const scalarField& nuI = nu.primitiveField();
+    const bool spatial = advection_;
     forAll(gradU, celli)
     {
-        checkPoint(gradU[celli], nu[celli], -1, celli);
-        const scalar gdt = cmptMax(cmptMag(gradU[celli]))*dt;
+        const scalar g = cmptMax(cmptMag(gradU[celli]));
+        const scalar gdt = g*dt;
+        const scalar nuS = nuI[celli];
+        if
+        (
+            !(nuS >= 1/maxMagnitude && nuS <= maxMagnitude && g <= maxMagnitude
+           && (!spatial || gdt <= 1e6) && gdt <= 1e100)
+        )
+        {
+            checkPoint(gradU[celli], nuS, -1, celli);
+        }
         if (gdt > gdtMax)
         {
             gdtMax = gdt;
