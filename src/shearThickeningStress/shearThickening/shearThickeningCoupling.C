@@ -91,7 +91,17 @@ void shearThickening<BasicTurbulenceModel>::updateStabFlux
         // mode of U has no cell gradient, so the implicit side damps it
         // instead of cancelling it.  Non-coupled boundary faces: compact
         // snGrad, so the pair cancels exactly there at convergence.
-        stabFlux_ = mesh.Sf() & fvc::interpolate(gradU);
+        // (a linear interpolation: Sf & its face value in one pass, the
+        // same operations without the face tensor field)
+        const ITstream& scheme =
+            mesh.interpolationScheme("interpolate(" + gradU.name() + ')');
+        const bool linearScheme =
+            scheme.size() == 1 && scheme[0].isWord()
+         && scheme[0].wordToken() == "linear";
+        stabFlux_ =
+            linearScheme
+          ? linear<tensor>(mesh).dotInterpolate(mesh.Sf(), gradU)
+          : mesh.Sf() & fvc::interpolate(gradU);
         surfaceVectorField::Boundary& bf = stabFlux_.boundaryFieldRef();
         forAll(bf, patchi)
         {
