@@ -22,6 +22,7 @@
 #include "coeffReader.H"
 #include "fusedPBiCGStab.H"
 #include "fusedConvection.H"
+#include "fusedDivergence.H"
 #include "functionObject.H"
 
 #include "shearThickeningCoeffs.C"

@@ -216,14 +216,7 @@ tmp<fvVectorMatrix> shearThickening<BasicTurbulenceModel>::momentumTerms
         tparticle.clear();
         tsolvent.clear();
         tEqn =
-          - fvc::surfaceIntegrate
-            (
-                linear<tensor>(this->mesh_).dotInterpolate
-                (
-                    this->mesh_.Sf(), stress
-                )
-              - nuPf*stabFlux()
-            )
+          - fusedDivergence::stressFlux(stress, nuPf, stabFlux())
           - viscousLaplacian(tgamma, nuPf, U);
     }
     else
