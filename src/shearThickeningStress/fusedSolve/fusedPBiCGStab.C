@@ -136,19 +136,29 @@ slots normFactor
     sumReduce(xSum, nTotal, UPstream::msgType(), comm);
     const slots xRef(xSum/nTotal);
 
-    blockField AxRef(x.size());
-    A.sumA(AxRef);
-    for (label i = 0; i < n; ++i)
+    // A xRef, the terms and their sums in one pass (the products, the
+    // differences and the sums in cell order: normFactor's bits)
+    blockField sumA(x.size());
+    A.sumA(sumA);
+    const slotPairs ref(xRef);
+    const scalar* __restrict__ ps = sumA.cdata();
+    const scalar* __restrict__ pAx = Ax.cdata();
+    const scalar* __restrict__ pb = b.cdata();
+    const auto magPair = [](const pair a) { return pair{mag(a[0]), mag(a[1])}; };
+    pair sum[3] = {both(0), both(0), both(0)};
+    forPairs<W>(n, [&](const label i, const direction q)
     {
-        for (direction j = 0; j < W; ++j)
-        {
-            AxRef[W*i + j] *= xRef[j];
-        }
+        const pair AxRef = at(ps + i)*ref.v[q];
+        sum[q] += magPair(at(pAx + i) - AxRef) + magPair(at(pb + i) - AxRef);
+    });
+    slots r(Zero);
+    for (direction q = 0; q < W/2; ++q)
+    {
+        r[2*q] = sum[q][0];
+        r[2*q + 1] = sum[q][1];
     }
-    const blockField terms(mag(Ax - AxRef) + mag(b - AxRef));
-    return
-        slotSum<W, valueOp>(terms, terms, comm)
-      + slots::one*solverPerformance::small_;
+    reduce(r, sumOp<slots>(), UPstream::msgType(), comm);
+    return r + slots::one*solverPerformance::small_;
 }
 
 } // End anonymous namespace
@@ -259,8 +269,9 @@ SolverPerformance<symmTensor> solveBlock
 
     if (anyActive())
     {
-        blockField pA(W*n, Zero);
-        blockField AyA(W*n, Zero);
+        // (each written before it is read: pA = rA first, AyA by Amul)
+        blockField pA(W*n);
+        blockField AyA(W*n);
         blockField sA(W*n);
         blockField zA(W*n);
         blockField tA(W*n);
