@@ -141,7 +141,15 @@ void blockMatrix<W_>::Amul(const blockField& x, blockField& y) const
             at(yl + q) = at(yl + q) + up*at(xu + q);
         }
     }
+    coupledUpdate(x, y);
+}
 
+
+template<direction W_>
+void blockMatrix<W_>::coupledUpdate(const blockField& x, blockField& y) const
+{
+    const scalar* __restrict__ px = x.cdata();
+    scalar* __restrict__ py = y.data();
     for (const cyclicCoupling& cc : cyclics_)
     {
         const scalar* __restrict__ pc = cc.coeffs.cdata();

@@ -57,6 +57,9 @@ class blockMatrix
 
     void setCoupling();
 
+    //- y -= the coupled patches' coefficients times x across them
+    void coupledUpdate(const blockField& x, blockField& y) const;
+
 public:
 
     blockMatrix
@@ -70,6 +73,13 @@ public:
 
     //- y = A x, coupled patches included
     void Amul(const blockField& x, blockField& y) const;
+
+    //- b -= the explicit part of the coupled patches at x (the update
+    //  fvMatrix::solveSegregated makes to each component's source)
+    void coupledSource(const blockField& x, blockField& b) const
+    {
+        coupledUpdate(x, b);
+    }
 
     //- w = M^-1 r, DILU: forward sweep in losort order, then backward
     void precondition(const blockField& r, blockField& w) const;

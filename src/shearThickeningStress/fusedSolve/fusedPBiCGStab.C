@@ -47,15 +47,14 @@ void setResidual
 
 
 // The source of fvMatrix::solveSegregated: every patch's boundary source
-// (coupled ones from their neighbour values), then per component less the
-// explicit part of the coupled patches; and the diagonal with each
-// component's boundary part.  As blocks
+// (coupled ones from their neighbour values); and the diagonal with each
+// component's boundary part.  As blocks (the explicit part of the coupled
+// patches then follows from blockMatrix::coupledSource)
+template<direction W>
 void assemble
 (
     const fvSymmTensorMatrix& eqn,
     const blockLayout& layout,
-    const lduInterfaceFieldPtrsList& interfaces,
-    const PtrList<FieldField<Field, scalar>>& bouCoeffs,
     blockField& b,
     blockField& d
 )
@@ -84,28 +83,26 @@ void assemble
             }
         }
     }
-    const direction W = layout.W;
-    for (direction j = 0; j < W; ++j)
+    layout.gather<W>(source, b);
+    const scalarField& diag = eqn.diag();
+    forAll(diag, i)
     {
-        const direction c = layout.cmpt[j];
-        scalarField dc(eqn.diag());
-        forAll(eqn.internalCoeffs(), patchi)
+        for (direction j = 0; j < W; ++j)
         {
-            const labelUList& addr = eqn.lduAddr().patchAddr(patchi);
-            const Field<symmTensor>& ic = eqn.internalCoeffs()[patchi];
+            d[W*i + j] = diag[i];
+        }
+    }
+    forAll(eqn.internalCoeffs(), patchi)
+    {
+        const labelUList& addr = eqn.lduAddr().patchAddr(patchi);
+        const Field<symmTensor>& ic = eqn.internalCoeffs()[patchi];
+        for (direction j = 0; j < W; ++j)
+        {
+            const direction c = layout.cmpt[j];
             forAll(addr, i)
             {
-                dc[addr[i]] += ic[i].component(c);
+                d[W*addr[i] + j] += ic[i].component(c);
             }
-        }
-        scalarField sc(source.component(c));
-        const scalarField xc(psi.primitiveField().component(c));
-        eqn.initMatrixInterfaces(true, bouCoeffs[c], interfaces, xc, sc, c);
-        eqn.updateMatrixInterfaces(true, bouCoeffs[c], interfaces, xc, sc, c);
-        forAll(sc, i)
-        {
-            b[W*i + j] = sc[i];
-            d[W*i + j] = dc[i];
         }
     }
 }
@@ -219,7 +216,7 @@ SolverPerformance<symmTensor> solveBlock
     }
     blockField b(W*n);
     blockField d(W*n);
-    assemble(eqn, layout, interfaces, bouCoeffs, b, d);
+    assemble<W>(eqn, layout, b, d);
     const blockMatrix<W> A(eqn, layout, d, interfaces, bouCoeffs);
 
     List<solverPerformance> perf(W);
@@ -235,6 +232,7 @@ SolverPerformance<symmTensor> solveBlock
 
     blockField x(W*n);
     layout.gather<W>(psi.primitiveField(), x);
+    A.coupledSource(x, b);
     blockField xDone(x);        // a slot's solution, kept once it converges
     const auto finish = [&](const direction j)
     {
