@@ -19,6 +19,8 @@
 #include "wordRes.H"
 #include "gaussGrad.H"
 #include "linear.H"
+#include "gaussLaplacianScheme.H"
+#include "snGradScheme.H"
 #include "coeffReader.H"
 #include "fusedPBiCGStab.H"
 #include "fusedConvection.H"
@@ -35,6 +37,7 @@
 #include "shearThickeningCoupling.C"
 #include "shearThickeningWellPosedness.C"
 #include "shearThickeningRegularisation.C"
+#include "shearThickeningXiLaplacian.C"
 
 namespace Foam
 {
@@ -321,6 +324,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
     laminarModel<BasicTurbulenceModel>::correct();
     initialiseXi();
     divPhi_.clear();    // phi is this call's
+    xiCorrection0_.clear();
 
     // The previous Pi selects the branch; without it the smallest root
     const bool havePrev = havePreviousPi();

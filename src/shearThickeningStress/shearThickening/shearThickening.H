@@ -456,6 +456,16 @@ protected:
         const volScalarField::Internal& rate
     ) const;
 
+    // Regularised model: the gradient term's Gauss laplacian of xi
+    // (shearThickeningXiLaplacian.C): its snGrad scheme (invalid for
+    // another laplacian scheme), fvc::laplacian(ell2, xi0) and
+    // fvm::laplacian(ell2, xi), the latter reusing the former's
+    // non-orthogonal correction while xi holds xi0's values
+    tmp<fv::snGradScheme<scalar>> xiSnGradScheme() const;
+    tmp<volScalarField> xiLaplacianOld(const dimensionedScalar& ell2) const;
+    tmp<fvScalarMatrix> xiLaplacianMatrix(const dimensionedScalar& ell2);
+    mutable tmp<surfaceScalarField> xiCorrection0_;
+
     // Regularised model: transport and gradient term of xi, implicit
     // over the step, from the local update xiLocal (minus transport0,
     // the old transport, where the split is balanced)

@@ -100,8 +100,7 @@ shearThickening<BasicTurbulenceModel>::xiTransportOld
     if (params_.ell > 0)
     {
         const dimensionedScalar ell2("ell2", dimArea, sqr(params_.ell));
-        const word scheme("laplacian(ell2," + xi_.name() + ')');
-        T -= rate*fvc::laplacian(ell2, xi0, scheme)();
+        T -= rate*xiLaplacianOld(ell2)();
     }
     return tT;
 }
@@ -141,7 +140,7 @@ void shearThickening<BasicTurbulenceModel>::transportXi
         // rest (and the steady state is the filter (1 - ell^2 lap) xi =
         // xi_inst whatever the rate)
         const dimensionedScalar ell2("ell2", dimArea, sqr(params_.ell));
-        xiEqn -= rate*fvm::laplacian(ell2, xi_);
+        xiEqn -= rate*xiLaplacianMatrix(ell2);
     }
     if (transport0)
     {

@@ -1,0 +1,144 @@
+/*---------------------------------------------------------------------------*\
+    shearThickening: the regularised model's gradient term ell^2 lap(xi),
+    as OpenFOAM's Gauss laplacian forms it (gaussLaplacianScheme: the
+    snGrad scheme's face gradient and its non-orthogonal correction), with
+    one change of where, not of what: the correction of the old xi, which
+    the old transport T(xi0) needs, is kept for the implicit term, which
+    needs that of the current xi, while the two are the same field values
+    (the first outer corrector of every step).  The correction is a cell
+    gradient interpolated to the faces, most of the term's cost.  Any
+    laplacian scheme but Gauss: fvc/fvm::laplacian as they are.
+    Included by shearThickening.C (template class).
+\*---------------------------------------------------------------------------*/
+
+namespace Foam
+{
+namespace laminarModels
+{
+
+template<class BasicTurbulenceModel>
+tmp<fv::snGradScheme<scalar>>
+shearThickening<BasicTurbulenceModel>::xiSnGradScheme() const
+{
+    // "Gauss <interpolation> <snGrad>", read as laplacianScheme::New and
+    // gaussLaplacianScheme's constructor read it
+    const fvMesh& mesh = this->mesh_;
+    ITstream& is =
+        mesh.laplacianScheme("laplacian(ell2," + xi_.name() + ')');
+    is.rewind();
+    const word type(is);
+    if (type != fv::gaussLaplacianScheme<scalar, scalar>::typeName)
+    {
+        is.rewind();
+        return tmp<fv::snGradScheme<scalar>>();
+    }
+    surfaceInterpolationScheme<scalar>::New(mesh, is);
+    tmp<fv::snGradScheme<scalar>> tsg(fv::snGradScheme<scalar>::New(mesh, is));
+    is.rewind();
+    return tsg;
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<volScalarField> shearThickening<BasicTurbulenceModel>::xiLaplacianOld
+(
+    const dimensionedScalar& ell2
+) const
+{
+    const volScalarField& xi0 = xi_.oldTime();
+    const tmp<fv::snGradScheme<scalar>> tsg(xiSnGradScheme());
+    if (!tsg.valid())
+    {
+        return fvc::laplacian(ell2, xi0, "laplacian(ell2," + xi_.name() + ')');
+    }
+    // fvc::laplacian(gamma, vf): div(gamma snGrad(vf) |Sf|), snGrad with
+    // its correction
+    const fvMesh& mesh = this->mesh_;
+    const surfaceScalarField Gamma
+    (
+        IOobject(ell2.name(), xi0.instance(), mesh), mesh, ell2
+    );
+    tmp<surfaceScalarField> tsn
+    (
+        fv::snGradScheme<scalar>::snGrad(xi0, tsg().deltaCoeffs(xi0), "snGrad")
+    );
+    if (tsg().corrected())
+    {
+        xiCorrection0_ = tsg().correction(xi0);
+        tsn.ref() += xiCorrection0_();
+    }
+    return fvc::div(Gamma*tsn*mesh.magSf());
+}
+
+
+template<class BasicTurbulenceModel>
+tmp<fvScalarMatrix> shearThickening<BasicTurbulenceModel>::xiLaplacianMatrix
+(
+    const dimensionedScalar& ell2
+)
+{
+    const tmp<fv::snGradScheme<scalar>> tsg(xiSnGradScheme());
+    tmp<surfaceScalarField> tcorr0(xiCorrection0_);
+    xiCorrection0_.clear();
+    if (!tsg.valid())
+    {
+        return fvm::laplacian(ell2, xi_);
+    }
+    // gaussLaplacianScheme<scalar, scalar>::fvmLaplacian, term for term
+    const fvMesh& mesh = this->mesh_;
+    const surfaceScalarField Gamma
+    (
+        IOobject(ell2.name(), xi_.instance(), mesh), mesh, ell2
+    );
+    const surfaceScalarField gammaMagSf(Gamma*mesh.magSf());
+    tmp<fvScalarMatrix> tfvm
+    (
+        fv::gaussLaplacianScheme<scalar, scalar>::fvmLaplacianUncorrected
+        (
+            gammaMagSf, tsg().deltaCoeffs(xi_), xi_
+        )
+    );
+    if (!tsg().corrected())
+    {
+        return tfvm;
+    }
+    // the old xi's correction where it is this one's: the same values
+    // (cells and boundary, bit for bit) and the same gradient scheme
+    const volScalarField& xi0 = xi_.oldTime();
+    auto same = [](const scalarField& a, const scalarField& b)
+    {
+        return
+            a.size() == b.size()
+         && std::memcmp(a.cdata(), b.cdata(), a.byteSize()) == 0;
+    };
+    bool reuse =
+        tcorr0.valid()
+     && static_cast<const tokenList&>(mesh.gradScheme("grad(" + xi_.name() + ')'))
+     == static_cast<const tokenList&>(mesh.gradScheme("grad(" + xi0.name() + ')'))
+     && same(xi_.primitiveField(), xi0.primitiveField());
+    forAll(xi_.boundaryField(), patchi)
+    {
+        reuse = reuse
+         && same(xi_.boundaryField()[patchi], xi0.boundaryField()[patchi]);
+    }
+    const tmp<surfaceScalarField> tcorr
+    (
+        reuse ? tcorr0 : tsg().correction(xi_)
+    );
+    fvScalarMatrix& fvm = tfvm.ref();
+    if (mesh.fluxRequired(xi_.name()))
+    {
+        fvm.faceFluxCorrectionPtr() = new surfaceScalarField(gammaMagSf*tcorr());
+        fvm.source() -=
+            mesh.V()*fvc::div(*fvm.faceFluxCorrectionPtr())().primitiveField();
+    }
+    else
+    {
+        fvm.source() -=
+            mesh.V()*fvc::div(gammaMagSf*tcorr())().primitiveField();
+    }
+    return tfvm;
+}
+
+} // End namespace laminarModels
+} // End namespace Foam
