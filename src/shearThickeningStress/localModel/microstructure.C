@@ -274,10 +274,17 @@ void expmAugmented6(const Mat6& X, const Vec6& x, Mat6& R, Vec6& r)
 // rest is at most |t_j| theta/(j + 1 - theta).  Near a steady state
 // (G [a; 1] = 0: the local rate vanishes) the terms vanish at once and a
 // few are summed; never more than the degree the norm alone would need
-void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a)
+void expmAugmented6Apply
+(
+    const Mat6& X,
+    const Vec6& x,
+    const Vec6& a0,
+    Vec6& a,
+    const scalar nrmGiven
+)
 {
     constexpr label n = 6;
-    const scalar nrm = augmentedNorm(X, x);
+    const scalar nrm = nrmGiven < 0 ? augmentedNorm(X, x) : nrmGiven;
     label m, degree;
     if (!substepsAndDegree(nrm, m, degree))
     {

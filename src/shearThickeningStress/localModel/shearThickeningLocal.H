@@ -363,8 +363,16 @@ symmTensor microstructureRate
 );
 
 //- exp([[X, x], [0, 0]]) [a0; 1] for a 6x6 X: the augmented exponential
-//  applied to a state (substeps on the vector, or scaling and squaring)
-void expmAugmented6Apply(const Mat6& X, const Vec6& x, const Vec6& a0, Vec6& a);
+//  applied to a state (substeps on the vector, or scaling and squaring);
+//  nrm: the caller's augmentedNorm(X, x) where it has it
+void expmAugmented6Apply
+(
+    const Mat6& X,
+    const Vec6& x,
+    const Vec6& a0,
+    Vec6& a,
+    const scalar nrm = -1
+);
 
 //- Exact update over dt with L frozen (augmented 7x7 matrix exponential;
 //  valid for singular M, e.g. E = 0).  source: a constant rate added to

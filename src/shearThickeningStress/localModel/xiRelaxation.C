@@ -32,13 +32,11 @@ namespace
 // where substeps on the vector cost more (advanceExactXi)
 void propagateXiSquaring
 (
-    const Mat6& M,
-    const Vec6& s,
-    const symmTensor& sourceA,
+    const Mat6& X,
+    const Vec6& x,
     const Vec6& wv,
     const scalar rho,
     const scalar sx,
-    const scalar dt,
     const scalar nrm,
     const symmTensor& A0,
     const scalar xi0,
@@ -56,8 +54,8 @@ void propagateXiSquaring
     const scalar ys = sx*scale;
     for (label i = 0; i < n; ++i)
     {
-        for (label j = 0; j < n; ++j) Y[i][j] = M[i][j]*dt*scale;
-        y[i] = (s[i] + sourceA.component(i))*dt*scale;
+        for (label j = 0; j < n; ++j) Y[i][j] = X[i][j]*scale;
+        y[i] = x[i]*scale;
         yw[i] = wv[i]*scale;
     }
     // R = [[R11, 0, r1], [r2, r22, r23], [0, 0, 1]], from I
@@ -166,13 +164,12 @@ static const scalar resolventMinRate = 0.5;
 
 bool propagateXiResolvent
 (
-    const Mat6& M,
-    const Vec6& s,
-    const symmTensor& sourceA,
+    const Mat6& X,
+    const Vec6& x,
+    const scalar nrmX,
     const Vec6& wv,
     const scalar rho,
     const scalar sx,
-    const scalar dt,
     const symmTensor& A0,
     const scalar xi0,
     symmTensor& A,
@@ -180,15 +177,12 @@ bool propagateXiResolvent
 )
 {
     constexpr label n = 6;
-    Mat6 X;
-    Vec6 x, a0, a1;
+    Vec6 a0, a1;
     for (label i = 0; i < n; ++i)
     {
-        for (label j = 0; j < n; ++j) X[i][j] = M[i][j]*dt;
-        x[i] = (s[i] + sourceA.component(i))*dt;
         a0[i] = A0.component(i);
     }
-    expmAugmented6Apply(X, x, a0, a1);
+    expmAugmented6Apply(X, x, a0, a1, nrmX);
 
     const scalar q = Foam::exp(rho);
     const scalar w7 = (1 - q)/(-rho);
@@ -291,6 +285,15 @@ symmTensor advanceExactXi
     const scalar sx = sourceXi*dt;
 
     constexpr label n = 6;
+    // X = M dt and x = (s + sA) dt, formed once for the norms and
+    // whichever propagation follows (the same products each would form)
+    Mat6 X;
+    Vec6 x;
+    for (label i = 0; i < n; ++i)
+    {
+        for (label j = 0; j < n; ++j) X[i][j] = M[i][j]*dt;
+        x[i] = (s[i] + sourceA.component(i))*dt;
+    }
     // the 1-norm of G, which sets the substeps' or the squaring's degree
     // (the resolvent needs only that of the A block)
     auto normG = [&]()
@@ -299,27 +302,30 @@ symmTensor advanceExactXi
         for (label j = 0; j < n; ++j)
         {
             scalar c = mag(wv[j]);
-            for (label i = 0; i < n; ++i) c += mag(M[i][j]*dt);
+            for (label i = 0; i < n; ++i) c += mag(X[i][j]);
             nrm = max(nrm, c);
         }
         scalar c = mag(sx);
-        for (label i = 0; i < n; ++i) c += mag((s[i] + sourceA.component(i))*dt);
+        for (label i = 0; i < n; ++i) c += mag(x[i]);
         return max(nrm, c);
     };
-    // 1-norm of M dt alone (the A block)
+    // 1-norm of M dt alone (the A block), and of [M dt, x] (augmentedNorm's)
     scalar nrmM = 0;
     for (label j = 0; j < n; ++j)
     {
         scalar c = 0;
-        for (label i = 0; i < n; ++i) c += mag(M[i][j]*dt);
+        for (label i = 0; i < n; ++i) c += mag(X[i][j]);
         nrmM = max(nrmM, c);
     }
+    scalar cx = 0;
+    for (label i = 0; i < n; ++i) cx += mag(x[i]);
+    const scalar nrmX = max(nrmM, cx);
     symmTensor A(Zero);
     label m, degree;
     if
     (
         -rho >= max(resolventMinRate, 2*nrmM)
-     && propagateXiResolvent(M, s, sourceA, wv, rho, sx, dt, A0, xi0, A, xi)
+     && propagateXiResolvent(X, x, nrmX, wv, rho, sx, A0, xi0, A, xi)
     )
     {
         // xi's row alone stiff: done
@@ -337,8 +343,8 @@ symmTensor advanceExactXi
         const scalar ys = sx*h;
         for (label i = 0; i < n; ++i)
         {
-            for (label j = 0; j < n; ++j) Y[i][j] = M[i][j]*dt*h;
-            y[i] = (s[i] + sourceA.component(i))*dt*h;
+            for (label j = 0; j < n; ++j) Y[i][j] = X[i][j]*h;
+            y[i] = x[i]*h;
             yw[i] = wv[i]*h;
             v[i] = A0.component(i);
         }
@@ -399,10 +405,7 @@ symmTensor advanceExactXi
     }
     else
     {
-        propagateXiSquaring
-        (
-            M, s, sourceA, wv, rho, sx, dt, normG(), A0, xi0, A, xi
-        );
+        propagateXiSquaring(X, x, wv, rho, sx, normG(), A0, xi0, A, xi);
     }
 
     if (dAds)
