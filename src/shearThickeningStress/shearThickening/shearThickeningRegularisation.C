@@ -100,7 +100,7 @@ shearThickening<BasicTurbulenceModel>::xiTransportOld
     if (params_.ell > 0)
     {
         const dimensionedScalar ell2("ell2", dimArea, sqr(params_.ell));
-        T -= rate*xiLaplacianOld(ell2)();
+        T.field() -= rate.field()*xiLaplacianOld(ell2);
     }
     return tT;
 }

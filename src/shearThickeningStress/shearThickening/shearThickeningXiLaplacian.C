@@ -40,7 +40,7 @@ shearThickening<BasicTurbulenceModel>::xiSnGradScheme() const
 
 
 template<class BasicTurbulenceModel>
-tmp<volScalarField> shearThickening<BasicTurbulenceModel>::xiLaplacianOld
+tmp<scalarField> shearThickening<BasicTurbulenceModel>::xiLaplacianOld
 (
     const dimensionedScalar& ell2
 ) const
@@ -49,25 +49,68 @@ tmp<volScalarField> shearThickening<BasicTurbulenceModel>::xiLaplacianOld
     const tmp<fv::snGradScheme<scalar>> tsg(xiSnGradScheme());
     if (!tsg.valid())
     {
-        return fvc::laplacian(ell2, xi0, "laplacian(ell2," + xi_.name() + ')');
+        return tmp<scalarField>
+        (
+            new scalarField
+            (
+                fvc::laplacian
+                (
+                    ell2, xi0, "laplacian(ell2," + xi_.name() + ')'
+                )().primitiveField()
+            )
+        );
     }
-    // fvc::laplacian(gamma, vf): div(gamma snGrad(vf) |Sf|), snGrad with
-    // its correction
+    // fvc::laplacian(gamma, vf) = div((gamma snGrad(vf)) |Sf|), snGrad =
+    // deltaCoeffs (vf_N - vf_P) plus its correction: each face's value and
+    // flux and the sums over its cells in one pass over the faces, in the
+    // order of OpenFOAM's field operations
     const fvMesh& mesh = this->mesh_;
-    const surfaceScalarField Gamma
-    (
-        IOobject(ell2.name(), xi0.instance(), mesh), mesh, ell2
-    );
-    tmp<surfaceScalarField> tsn
-    (
-        fv::snGradScheme<scalar>::snGrad(xi0, tsg().deltaCoeffs(xi0), "snGrad")
-    );
-    if (tsg().corrected())
+    const fv::snGradScheme<scalar>& sg = tsg();
+    const tmp<surfaceScalarField> tdc(sg.deltaCoeffs(xi0));
+    const surfaceScalarField& dc = tdc();
+    if (sg.corrected())
     {
-        xiCorrection0_ = tsg().correction(xi0);
-        tsn.ref() += xiCorrection0_();
+        xiCorrection0_ = sg.correction(xi0);
     }
-    return fvc::div(Gamma*tsn*mesh.magSf());
+    const bool corrected = xiCorrection0_.valid();
+    const scalar g = ell2.value();
+    const scalarField& x = xi0.primitiveField();
+    const scalarField& magSf = mesh.magSf();
+    const labelUList& own = mesh.owner();
+    const labelUList& nei = mesh.neighbour();
+    tmp<scalarField> tlap(new scalarField(x.size(), Zero));
+    scalarField& lap = tlap.ref();
+    forAll(own, f)
+    {
+        scalar sn = dc[f]*(x[nei[f]] - x[own[f]]);
+        if (corrected)
+        {
+            sn = sn + xiCorrection0_()[f];
+        }
+        const scalar h = (g*sn)*magSf[f];
+        lap[own[f]] += h;
+        lap[nei[f]] -= h;
+    }
+    forAll(mesh.boundary(), patchi)
+    {
+        const fvPatchScalarField& pxi = xi0.boundaryField()[patchi];
+        scalarField psn
+        (
+            pxi.coupled() ? pxi.snGrad(dc.boundaryField()[patchi]) : pxi.snGrad()
+        );
+        if (corrected)
+        {
+            psn += xiCorrection0_().boundaryField()[patchi];
+        }
+        const scalarField ph((g*psn)*mesh.magSf().boundaryField()[patchi]);
+        const labelUList& fc = mesh.boundary()[patchi].faceCells();
+        forAll(ph, i)
+        {
+            lap[fc[i]] += ph[i];
+        }
+    }
+    lap /= mesh.Vsc();
+    return tlap;
 }
 
 
