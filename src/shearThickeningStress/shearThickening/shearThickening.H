@@ -459,12 +459,17 @@ protected:
     // Regularised model: the gradient term's Gauss laplacian of xi
     // (shearThickeningXiLaplacian.C): its snGrad scheme (invalid for
     // another laplacian scheme), fvc::laplacian(ell2, xi0) (its cell
-    // values) and
-    // fvm::laplacian(ell2, xi), the latter reusing the former's
-    // non-orthogonal correction while xi holds xi0's values
+    // values) and xiEqn -= rate*fvm::laplacian(ell2, xi), the latter on
+    // xiEqn's coefficients, reusing the former's non-orthogonal correction
+    // while xi holds xi0's values
     tmp<fv::snGradScheme<scalar>> xiSnGradScheme() const;
     tmp<scalarField> xiLaplacianOld(const dimensionedScalar& ell2) const;
-    tmp<fvScalarMatrix> xiLaplacianMatrix(const dimensionedScalar& ell2);
+    void subtractXiLaplacian
+    (
+        fvScalarMatrix& xiEqn,
+        const volScalarField::Internal& rate,
+        const dimensionedScalar& ell2
+    );
     mutable tmp<surfaceScalarField> xiCorrection0_;
 
     // Regularised model: transport and gradient term of xi, implicit

@@ -140,7 +140,7 @@ void shearThickening<BasicTurbulenceModel>::transportXi
         // rest (and the steady state is the filter (1 - ell^2 lap) xi =
         // xi_inst whatever the rate)
         const dimensionedScalar ell2("ell2", dimArea, sqr(params_.ell));
-        xiEqn -= rate*xiLaplacianMatrix(ell2);
+        subtractXiLaplacian(xiEqn, rate, ell2);
     }
     if (transport0)
     {

@@ -115,72 +115,115 @@ tmp<scalarField> shearThickening<BasicTurbulenceModel>::xiLaplacianOld
 
 
 template<class BasicTurbulenceModel>
-tmp<fvScalarMatrix> shearThickening<BasicTurbulenceModel>::xiLaplacianMatrix
+void shearThickening<BasicTurbulenceModel>::subtractXiLaplacian
 (
+    fvScalarMatrix& xiEqn,
+    const volScalarField::Internal& rate,
     const dimensionedScalar& ell2
 )
 {
     const tmp<fv::snGradScheme<scalar>> tsg(xiSnGradScheme());
-    tmp<surfaceScalarField> tcorr0(xiCorrection0_);
+    const tmp<surfaceScalarField> tcorr0(xiCorrection0_);
     xiCorrection0_.clear();
-    if (!tsg.valid())
-    {
-        return fvm::laplacian(ell2, xi_);
-    }
-    // gaussLaplacianScheme<scalar, scalar>::fvmLaplacian, term for term
     const fvMesh& mesh = this->mesh_;
+    // (a flux-required xi would keep a face flux correction, which
+    // OpenFOAM does not scale by the rate: it stops there as before)
+    if (!tsg.valid() || mesh.fluxRequired(xi_.name()) || !xiEqn.asymmetric())
+    {
+        xiEqn -= rate*fvm::laplacian(ell2, xi_);
+        return;
+    }
+
+    // xiEqn -= rate*fvm::laplacian(ell2, xi) on xiEqn's coefficients: the
+    // laplacian of gaussLaplacianScheme<scalar, scalar>::fvmLaplacian
+    // (fvmLaplacianUncorrected and the correction's source), scaled row by
+    // row (fvMatrix::operator*=) and subtracted (fvMatrix::operator-=),
+    // each coefficient by the same operations in the same order
     const surfaceScalarField Gamma
     (
         IOobject(ell2.name(), xi_.instance(), mesh), mesh, ell2
     );
     const surfaceScalarField gammaMagSf(Gamma*mesh.magSf());
-    tmp<fvScalarMatrix> tfvm
-    (
-        fv::gaussLaplacianScheme<scalar, scalar>::fvmLaplacianUncorrected
-        (
-            gammaMagSf, tsg().deltaCoeffs(xi_), xi_
-        )
-    );
-    if (!tsg().corrected())
+    const tmp<surfaceScalarField> tdc(tsg().deltaCoeffs(xi_));
+    const scalarField& dc = tdc();
+    const scalarField& gms = gammaMagSf;
+    const scalarField& r = rate.field();
+    const labelUList& l = xiEqn.lduAddr().lowerAddr();
+    const labelUList& u = xiEqn.lduAddr().upperAddr();
+    scalarField& upper = xiEqn.upper();
+    scalarField& lower = xiEqn.lower();
+    scalarField lapDiag(xi_.size(), Zero);
+    forAll(upper, f)
     {
-        return tfvm;
+        const scalar uf = dc[f]*gms[f];
+        lapDiag[l[f]] -= uf;
+        lapDiag[u[f]] -= uf;
+        upper[f] -= uf*r[l[f]];
+        lower[f] -= uf*r[u[f]];
     }
-    // the old xi's correction where it is this one's: the same values
-    // (cells and boundary, bit for bit) and the same gradient scheme
-    const volScalarField& xi0 = xi_.oldTime();
-    auto same = [](const scalarField& a, const scalarField& b)
+    lapDiag *= r;
+    xiEqn.diag() -= lapDiag;
+
+    if (tsg().corrected())
     {
-        return
-            a.size() == b.size()
-         && std::memcmp(a.cdata(), b.cdata(), a.byteSize()) == 0;
-    };
-    bool reuse =
-        tcorr0.valid()
-     && static_cast<const tokenList&>(mesh.gradScheme("grad(" + xi_.name() + ')'))
-     == static_cast<const tokenList&>(mesh.gradScheme("grad(" + xi0.name() + ')'))
-     && same(xi_.primitiveField(), xi0.primitiveField());
+        // the old xi's correction where it is this one's: the same values
+        // (cells and boundary, bit for bit) and the same gradient scheme
+        const volScalarField& xi0 = xi_.oldTime();
+        auto same = [](const scalarField& a, const scalarField& b)
+        {
+            return
+                a.size() == b.size()
+             && std::memcmp(a.cdata(), b.cdata(), a.byteSize()) == 0;
+        };
+        bool reuse =
+            tcorr0.valid()
+         && static_cast<const tokenList&>
+            (
+                mesh.gradScheme("grad(" + xi_.name() + ')')
+            )
+         == static_cast<const tokenList&>
+            (
+                mesh.gradScheme("grad(" + xi0.name() + ')')
+            )
+         && same(xi_.primitiveField(), xi0.primitiveField());
+        forAll(xi_.boundaryField(), patchi)
+        {
+            reuse = reuse
+             && same(xi_.boundaryField()[patchi], xi0.boundaryField()[patchi]);
+        }
+        const tmp<surfaceScalarField> tcorr
+        (
+            reuse ? tcorr0 : tsg().correction(xi_)
+        );
+        scalarField lapSource(xi_.size(), Zero);
+        lapSource -= mesh.V()*fvc::div(gammaMagSf*tcorr())().primitiveField();
+        lapSource *= r;
+        xiEqn.source() -= lapSource;
+    }
+
     forAll(xi_.boundaryField(), patchi)
     {
-        reuse = reuse
-         && same(xi_.boundaryField()[patchi], xi0.boundaryField()[patchi]);
+        const fvPatchScalarField& pvf = xi_.boundaryField()[patchi];
+        const fvsPatchScalarField& pGamma = gammaMagSf.boundaryField()[patchi];
+        const fvsPatchScalarField& pdc = tdc().boundaryField()[patchi];
+        scalarField ic
+        (
+            pvf.coupled()
+          ? pGamma*pvf.gradientInternalCoeffs(pdc)
+          : pGamma*pvf.gradientInternalCoeffs()
+        );
+        scalarField bc
+        (
+            pvf.coupled()
+          ? -pGamma*pvf.gradientBoundaryCoeffs(pdc)
+          : -pGamma*pvf.gradientBoundaryCoeffs()
+        );
+        const scalarField pr(mesh.boundary()[patchi].patchInternalField(r));
+        ic *= pr;
+        bc *= pr;
+        xiEqn.internalCoeffs()[patchi] -= ic;
+        xiEqn.boundaryCoeffs()[patchi] -= bc;
     }
-    const tmp<surfaceScalarField> tcorr
-    (
-        reuse ? tcorr0 : tsg().correction(xi_)
-    );
-    fvScalarMatrix& fvm = tfvm.ref();
-    if (mesh.fluxRequired(xi_.name()))
-    {
-        fvm.faceFluxCorrectionPtr() = new surfaceScalarField(gammaMagSf*tcorr());
-        fvm.source() -=
-            mesh.V()*fvc::div(*fvm.faceFluxCorrectionPtr())().primitiveField();
-    }
-    else
-    {
-        fvm.source() -=
-            mesh.V()*fvc::div(gammaMagSf*tcorr())().primitiveField();
-    }
-    return tfvm;
 }
 
 } // End namespace laminarModels
