@@ -250,8 +250,9 @@ NUMERICS = (
        "the steady state does not depend on the step; plain, the Lie split, only to compare (its steady "
        "state is O(deltaT) off)"),
     _w("nnSolve", ("fused", "segregated"), "nn's transport: fused, its components in one pass over the "
-       "faces (the solve where nn's solver is PBiCGStab with DILU, the old state's Gauss convection); "
-       "segregated, OpenFOAM's operations (fvMatrix::solve, fvc::div), only to compare: the same bits"),
+       "faces (the solve where nn's solver is PBiCGStab with DILU, the old state's Gauss convection of nn "
+       "and of the regularised model's xi); segregated, OpenFOAM's operations (fvMatrix::solve, fvc::div), "
+       "only to compare: the same bits"),
     _w("tangent", ("consistent", "frozen"), "whether the differential viscosity includes the response "
        "of nn over the step"),
     _w("velocityGradient", ("fluxConsistent", "cellCentred"), "L from face velocities whose normal part "

@@ -58,7 +58,115 @@ void internalFaces
     }
 }
 
+// The same for a scalar field, face by face
+template<bool corrected>
+void internalFaces
+(
+    const surfaceScalarField& phi,
+    const surfaceScalarField& w,
+    const volScalarField& vf,
+    const scalarField& corr,
+    scalarField& d
+)
+{
+    const fvMesh& mesh = vf.mesh();
+    const scalarField& v = vf.primitiveField();
+    const labelUList& own = mesh.owner();
+    const labelUList& nei = mesh.neighbour();
+    const scalarField& wi = w;
+    const scalarField& phii = phi;
+    forAll(own, f)
+    {
+        const label P = own[f], N = nei[f];
+        scalar sf = wi[f]*(v[P] - v[N]) + v[N];
+        if (corrected)
+        {
+            sf = sf + corr[f];
+        }
+        const scalar flux = phii[f]*sf;
+        d[P] += flux;
+        d[N] -= flux;
+    }
+}
+
 } // End anonymous namespace
+
+
+template<class Type>
+tmp<Field<Type>> divOf
+(
+    const surfaceScalarField& phi,
+    const GeometricField<Type, fvPatchField, volMesh>& vf,
+    const word& scheme
+)
+{
+    const fvMesh& mesh = vf.mesh();
+    const tmp<fv::convectionScheme<Type>> tcs
+    (
+        fv::convectionScheme<Type>::New(mesh, phi, mesh.divScheme(scheme))
+    );
+    typedef fv::gaussConvectionScheme<Type> gaussScheme;
+    if (typeid(tcs()) != typeid(gaussScheme))
+    {
+        return tmp<Field<Type>>();
+    }
+    const surfaceInterpolationScheme<Type>& is =
+        refCast<const gaussScheme>(tcs()).interpScheme();
+    const word& type = is.type();
+    if (type != "linear" && type != "upwind" && type != "linearUpwind")
+    {
+        return tmp<Field<Type>>();
+    }
+
+    // surfaceInterpolationScheme::interpolate(vf): the weights, then the
+    // explicit correction where the scheme has one
+    const tmp<surfaceScalarField> tw(is.weights(vf));
+    const surfaceScalarField& w = tw();
+    tmp<GeometricField<Type, fvsPatchField, surfaceMesh>> tcorr;
+    if (is.corrected())
+    {
+        tcorr = is.correction(vf);
+    }
+
+    tmp<Field<Type>> tdiv(new Field<Type>(vf.size(), Zero));
+    Field<Type>& d = tdiv.ref();
+    if (tcorr.valid())
+    {
+        internalFaces<true>(phi, w, vf, tcorr().primitiveField(), d);
+    }
+    else
+    {
+        internalFaces<false>(phi, w, vf, Field<Type>::null(), d);
+    }
+    forAll(mesh.boundary(), patchi)
+    {
+        const fvPatchField<Type>& pvf = vf.boundaryField()[patchi];
+        const scalarField& pw = w.boundaryField()[patchi];
+        Field<Type> sf
+        (
+            pvf.coupled()
+          ? Field<Type>
+            (
+                pw*pvf.patchInternalField()
+              + (1.0 - pw)*pvf.patchNeighbourField()
+            )
+          : Field<Type>(pvf)
+        );
+        if (tcorr.valid())
+        {
+            sf += tcorr().boundaryField()[patchi];
+        }
+        const Field<Type> flux(phi.boundaryField()[patchi]*sf);
+        const labelUList& fc = mesh.boundary()[patchi].faceCells();
+        forAll(fc, i)
+        {
+            d[fc[i]] += flux[i];
+        }
+    }
+    d /= mesh.Vsc();
+    return tdiv;
+}
+
 
 
 tmp<symmTensorField> div
@@ -68,71 +176,18 @@ tmp<symmTensorField> div
     const word& scheme
 )
 {
-    const fvMesh& mesh = vf.mesh();
-    const tmp<fv::convectionScheme<symmTensor>> tcs
-    (
-        fv::convectionScheme<symmTensor>::New(mesh, phi, mesh.divScheme(scheme))
-    );
-    typedef fv::gaussConvectionScheme<symmTensor> gaussScheme;
-    if (typeid(tcs()) != typeid(gaussScheme))
-    {
-        return tmp<symmTensorField>();
-    }
-    const surfaceInterpolationScheme<symmTensor>& is =
-        refCast<const gaussScheme>(tcs()).interpScheme();
-    const word& type = is.type();
-    if (type != "linear" && type != "upwind" && type != "linearUpwind")
-    {
-        return tmp<symmTensorField>();
-    }
+    return divOf(phi, vf, scheme);
+}
 
-    // surfaceInterpolationScheme::interpolate(vf): the weights, then the
-    // explicit correction where the scheme has one
-    const tmp<surfaceScalarField> tw(is.weights(vf));
-    const surfaceScalarField& w = tw();
-    tmp<surfaceSymmTensorField> tcorr;
-    if (is.corrected())
-    {
-        tcorr = is.correction(vf);
-    }
 
-    tmp<symmTensorField> tdiv(new symmTensorField(vf.size(), Zero));
-    symmTensorField& d = tdiv.ref();
-    if (tcorr.valid())
-    {
-        internalFaces<true>(phi, w, vf, tcorr().primitiveField(), d);
-    }
-    else
-    {
-        internalFaces<false>(phi, w, vf, symmTensorField::null(), d);
-    }
-    forAll(mesh.boundary(), patchi)
-    {
-        const fvPatchSymmTensorField& pvf = vf.boundaryField()[patchi];
-        const scalarField& pw = w.boundaryField()[patchi];
-        symmTensorField sf
-        (
-            pvf.coupled()
-          ? symmTensorField
-            (
-                pw*pvf.patchInternalField()
-              + (1.0 - pw)*pvf.patchNeighbourField()
-            )
-          : symmTensorField(pvf)
-        );
-        if (tcorr.valid())
-        {
-            sf += tcorr().boundaryField()[patchi];
-        }
-        const symmTensorField flux(phi.boundaryField()[patchi]*sf);
-        const labelUList& fc = mesh.boundary()[patchi].faceCells();
-        forAll(fc, i)
-        {
-            d[fc[i]] += flux[i];
-        }
-    }
-    d /= mesh.Vsc();
-    return tdiv;
+tmp<scalarField> div
+(
+    const surfaceScalarField& phi,
+    const volScalarField& vf,
+    const word& scheme
+)
+{
+    return divOf(phi, vf, scheme);
 }
 
 } // End namespace fusedConvection

@@ -1,6 +1,6 @@
 /*---------------------------------------------------------------------------*\
-    fusedConvection: fvc::div(phi, vf, scheme) of a symmetric tensor in one
-    pass over the faces, where the scheme is Gauss with a linear, upwind or
+    fusedConvection: fvc::div(phi, vf, scheme) of a symmetric tensor (or a
+    scalar) in one pass over the faces, where the scheme is Gauss with a linear, upwind or
     linearUpwind interpolation.  OpenFOAM forms the face values, then the
     face fluxes, then their surface integral, each a field of its own; here
     each face's value, flux and contribution to its two cells follow one
@@ -27,6 +27,14 @@ tmp<symmTensorField> div
 (
     const surfaceScalarField& phi,
     const volSymmTensorField& vf,
+    const word& scheme
+);
+
+//- The same for a scalar (the regularised model's xi), face by face
+tmp<scalarField> div
+(
+    const surfaceScalarField& phi,
+    const volScalarField& vf,
     const word& scheme
 );
 

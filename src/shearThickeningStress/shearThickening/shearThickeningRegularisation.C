@@ -95,7 +95,23 @@ shearThickening<BasicTurbulenceModel>::xiTransportOld
     {
         const surfaceScalarField& phi = this->phi_;
         const word scheme("div(" + phi.name() + ',' + xi_.name() + ')');
-        T += fvc::div(phi, xi0, scheme)() - divPhi()()*xi0();
+        // in one pass over the faces where the scheme allows it, as nn's
+        // (advectionOld)
+        const tmp<scalarField> tconv
+        (
+            nnSolve_ == nnSolveType::fused
+          ? fusedConvection::div(phi, xi0, scheme)
+          : tmp<scalarField>()
+        );
+        if (tconv.valid())
+        {
+            T.field() +=
+                tconv() - divPhi().primitiveField()*xi0.primitiveField();
+        }
+        else
+        {
+            T += fvc::div(phi, xi0, scheme)() - divPhi()()*xi0();
+        }
     }
     if (params_.ell > 0)
     {
