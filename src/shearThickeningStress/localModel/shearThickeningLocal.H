@@ -263,7 +263,8 @@ scalar tangentViscosity
 //  sources (the balanced split's old transport; zero: the local model
 //  alone, bit for bit).  At E = 0, r = 0 and xi moves by sourceXi dt only.
 //  Returns A (as advanceExact, with dAds likewise) and sets xi.  Ec, Ee:
-//  splitE of E = symm(L), which the caller does once per step.
+//  splitE of E = symm(L), which the caller does once per step; rate: r
+//  (xiRelaxationRate of E) where the caller has it.
 symmTensor advanceExactXi
 (
     const symmTensor& A0,
@@ -276,7 +277,8 @@ symmTensor advanceExactXi
     scalar& xi,
     symmTensor* dAds = nullptr,
     const symmTensor& sourceA = symmTensor::zero,
-    const scalar sourceXi = 0
+    const scalar sourceXi = 0,
+    const scalar* rate = nullptr
 );
 
 //- The relaxation rate r = gammaDot/gammaXi for the strain rate E

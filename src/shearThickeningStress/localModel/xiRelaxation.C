@@ -242,7 +242,8 @@ symmTensor advanceExactXi
     scalar& xi,
     symmTensor* dAds,
     const symmTensor& sourceA,
-    const scalar sourceXi
+    const scalar sourceXi,
+    const scalar* rate
 )
 {
     // one split of E (the caller's) for M, s and xi's direction
@@ -253,7 +254,7 @@ symmTensor advanceExactXi
     // the direction of Ec, from its exactly scaled copy (any finite Ec)
     const symmTensor Ecs(scaled(Ec));
     const scalar magEcs = Foam::sqrt(Ecs && Ecs);
-    const scalar r = xiRelaxationRate(E, p);
+    const scalar r = rate ? *rate : xiRelaxationRate(E, p);
 
     // G = [[M, 0, s + sA], [r c, -r, sXi], [0, 0, 0]] dt on [a, xi, 1], with
     // c.a = -A:Ec/|Ec| (off-diagonal components count twice; 0 for Ec = 0)

@@ -364,7 +364,7 @@ void shearThickening<BasicTurbulenceModel>::correct()
     advanceLocal
     (
         gradU, split, dt, nnLocal, dnnds_, xiLocal, orNull(tadv0),
-        orNull(txiT0)
+        orNull(txiT0), orNull(txiRate)
     );
 
     // 2. Transport of nn and xi from the local state: implicit, so no

@@ -421,7 +421,7 @@ protected:
     // frozen, and its response dAds to the rate (consistent tangent; else
     // zero).  adv0, xiT0: the old transports, which the local step carries
     // as constant sources with the opposite sign (balanced split; null:
-    // none)
+    // none); xiRate: the regularised model's relaxation rate (xiRate())
     void advanceLocal
     (
         const volTensorField& gradU,
@@ -431,7 +431,8 @@ protected:
         DimensionedField<symmTensor, volMesh>& dAds,
         DimensionedField<scalar, volMesh>& xiLocal,
         const volSymmTensorField* adv0 = nullptr,
-        const volScalarField::Internal* xiT0 = nullptr
+        const volScalarField::Internal* xiT0 = nullptr,
+        const volScalarField::Internal* xiRate = nullptr
     ) const;
 
     // Step 2 of correct(): the transport of nn from the local update

@@ -95,7 +95,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
     DimensionedField<symmTensor, volMesh>& dAds,
     DimensionedField<scalar, volMesh>& xiLocal,
     const volSymmTensorField* adv0,
-    const volScalarField::Internal* xiT0
+    const volScalarField::Internal* xiT0,
+    const volScalarField::Internal* xiRate
 ) const
 {
     using namespace shearThickeningLocal;
@@ -120,7 +121,8 @@ void shearThickening<BasicTurbulenceModel>::advanceLocal
                 nn0[celli], xi0[celli], L, split.Ec[celli], split.Ee[celli],
                 dt, params_, xiLocal[celli], d,
                 adv0 ? symmTensor(-(*adv0)[celli]) : symmTensor::zero,
-                xiT0 ? -(*xiT0)[celli] : 0
+                xiT0 ? -(*xiT0)[celli] : 0,
+                xiRate ? &(*xiRate)[celli] : nullptr
             );
         }
         return;
