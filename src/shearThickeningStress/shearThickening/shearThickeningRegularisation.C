@@ -143,12 +143,36 @@ void shearThickening<BasicTurbulenceModel>::transportXi
     // fixed point of the full equations whatever dt
     const scalar dt = this->runTime_.deltaTValue();
     const dimensionedScalar rDt("rDt", inv(dimTime), 1.0/dt);
-    fvScalarMatrix xiEqn(fvm::Sp(rDt, xi_) - rDt*xiLocal);
+    tmp<fvScalarMatrix> txiEqn;
     if (advection_)
     {
-        const surfaceScalarField& phi = this->phi_;
-        xiEqn += fvm::div(phi, xi_) - fvm::Sp(divPhi(), xi_);
+        // fvm::Sp(rDt, xi) - rDt xiLocal + (fvm::div(phi, xi) - fvm::Sp(div(phi),
+        // xi)) assembled on the convection matrix, each coefficient summed
+        // as those matrices' sums would sum it (the zeros they start from
+        // included: the same bits), without the four further matrices
+        txiEqn = fvm::div(this->phi_, xi_);
+        fvScalarMatrix& eqn = txiEqn.ref();
+        const scalarField& V = this->mesh_.V();
+        const scalarField& dp = divPhi().primitiveField();
+        const scalarField& xl = xiLocal.field();
+        scalarField& diag = eqn.diag();
+        scalarField& source = eqn.source();
+        forAll(diag, i)
+        {
+            diag[i] = (0.0 + V[i]*rDt.value()) + (diag[i] - (0.0 + V[i]*dp[i]));
+            source[i] = (0.0 + V[i]*(rDt.value()*xl[i])) + source[i];
+        }
+        forAll(eqn.internalCoeffs(), patchi)
+        {
+            eqn.internalCoeffs()[patchi] = 0.0 + eqn.internalCoeffs()[patchi];
+            eqn.boundaryCoeffs()[patchi] = 0.0 + eqn.boundaryCoeffs()[patchi];
+        }
     }
+    else
+    {
+        txiEqn = fvm::Sp(rDt, xi_) - rDt*xiLocal;
+    }
+    fvScalarMatrix& xiEqn = txiEqn.ref();
     if (params_.ell > 0)
     {
         // (gammaDot/gammaXi) ell^2 lap(xi): the rate in front, as for the
