@@ -186,29 +186,37 @@ bool propagateXiResolvent
 
     const scalar q = Foam::exp(rho);
     const scalar w7 = (1 - q)/(-rho);
-    scalar K[n][n], w[n];
+    // K's rows two entries to a vector register (GCC's vector extension,
+    // each lane's operations IEEE's: the scalar code's bits)
+    typedef scalar pair __attribute__((vector_size(2*sizeof(scalar))));
+    pair K[n][n/2];
+    scalar w[n];
     for (label i = 0; i < n; ++i)
     {
-        for (label j = 0; j < n; ++j) K[i][j] = X[i][j] - (i == j ? rho : 0);
+        for (label j = 0; j < n; ++j) K[i][j/2][j%2] = X[i][j] - (i == j ? rho : 0);
         w[i] = a1[i] - q*a0[i] - x[i]*w7;
     }
     // Elimination without pivoting: K is strictly diagonally dominant by
     // columns here (|M dt|_1 <= -rho/2), for which it needs none and is
     // stable (Golub & Van Loan, Matrix Computations, 3.4.3).  Unrolled:
-    // the loops' bookkeeping cost more than their 70 multiply-adds
+    // the loops' bookkeeping cost more than their 70 multiply-adds.  Row
+    // i's update K_ij -= f K_cj, j > c, by pairs from the one holding
+    // c + 1: its other lane, at or left of column c, is never read again
     #pragma GCC unroll 6
     for (label c = 0; c < n; ++c)
     {
-        if (!(mag(K[c][c]) > 0))
+        const scalar Kcc = K[c][c/2][c%2];
+        if (!(mag(Kcc) > 0))
         {
             return false;
         }
         #pragma GCC unroll 6
         for (label i = c + 1; i < n; ++i)
         {
-            const scalar f = K[i][c]/K[c][c];
-            #pragma GCC unroll 6
-            for (label j = c + 1; j < n; ++j) K[i][j] -= f*K[c][j];
+            const scalar f = K[i][c/2][c%2]/Kcc;
+            const pair ff = {f, f};
+            #pragma GCC unroll 3
+            for (label h = (c + 1)/2; h < n/2; ++h) K[i][h] -= ff*K[c][h];
             w[i] -= f*w[c];
         }
     }
@@ -217,8 +225,8 @@ bool propagateXiResolvent
     {
         scalar sum = w[i];
         #pragma GCC unroll 6
-        for (label j = i + 1; j < n; ++j) sum -= K[i][j]*w[j];
-        w[i] = sum/K[i][i];
+        for (label j = i + 1; j < n; ++j) sum -= K[i][j/2][j%2]*w[j];
+        w[i] = sum/K[i][i/2][i%2];
     }
     scalar sum = q*xi0 + sx*w7;
     for (label j = 0; j < n; ++j) sum += wv[j]*w[j];
