@@ -18,7 +18,8 @@ blockMatrix<W_>::blockMatrix
     const blockLayout& layout,
     const blockField& diag,
     const lduInterfaceFieldPtrsList& interfaces,
-    const PtrList<FieldField<Field, scalar>>& bouCoeffs
+    const PtrList<FieldField<Field, scalar>>& bouCoeffs,
+    blockField& rDStorage
 )
 :
     m_(m),
@@ -31,13 +32,14 @@ blockMatrix<W_>::blockMatrix
     lower_(m.lower().begin()),
     upper_(m.upper().begin()),
     diag_(diag),
-    rD_(diag),
+    rD_(rDStorage),
     interfaces_(interfaces),
     bouCoeffs_(bouCoeffs),
     xc_(nCells_, Zero),
     yc_(nCells_, Zero)
 {
     // DILU: rD_u -= (upper lower)/rD_l face by face, then 1/rD
+    rD_ = diag;
     scalar* __restrict__ rD = rD_.data();
     for (label f = 0; f < nFaces_; ++f)
     {

@@ -34,7 +34,7 @@ class blockMatrix
     const scalar* const __restrict__ lower_;
     const scalar* const __restrict__ upper_;
     const blockField& diag_;
-    blockField rD_;
+    blockField& rD_;
     const lduInterfaceFieldPtrsList& interfaces_;
     const PtrList<FieldField<Field, scalar>>& bouCoeffs_;  // by component
 
@@ -68,7 +68,8 @@ public:
         const blockLayout& layout,
         const blockField& diag,
         const lduInterfaceFieldPtrsList& interfaces,
-        const PtrList<FieldField<Field, scalar>>& bouCoeffs
+        const PtrList<FieldField<Field, scalar>>& bouCoeffs,
+        blockField& rD      // DILU's reciprocal diagonal: the caller's storage
     );
 
     //- y = A x, coupled patches included

@@ -59,31 +59,32 @@ void assemble
     blockField& d
 )
 {
+    // (the additions of addBoundarySource, component by component, on
+    // the blocks)
     const volSymmTensorField& psi = eqn.psi();
-    symmTensorField source(eqn.source());
+    layout.gather<W>(eqn.source(), b);
     forAll(psi.boundaryField(), patchi)
     {
         const fvPatchSymmTensorField& ptf = psi.boundaryField()[patchi];
         const Field<symmTensor>& pbc = eqn.boundaryCoeffs()[patchi];
         const labelUList& addr = eqn.lduAddr().patchAddr(patchi);
-        if (!ptf.coupled())
+        const tmp<Field<symmTensor>> tpnf
+        (
+            ptf.coupled() ? ptf.patchNeighbourField() : tmp<Field<symmTensor>>()
+        );
+        forAll(addr, i)
         {
-            forAll(addr, i)
+            const symmTensor s
+            (
+                ptf.coupled()
+              ? symmTensor(cmptMultiply(pbc[i], tpnf()[i])) : pbc[i]
+            );
+            for (direction j = 0; j < W; ++j)
             {
-                source[addr[i]] += pbc[i];
-            }
-        }
-        else
-        {
-            const tmp<Field<symmTensor>> tpnf = ptf.patchNeighbourField();
-            const Field<symmTensor>& pnf = tpnf();
-            forAll(addr, i)
-            {
-                source[addr[i]] += cmptMultiply(pbc[i], pnf[i]);
+                b[W*addr[i] + j] += s[layout.cmpt[j]];
             }
         }
     }
-    layout.gather<W>(source, b);
     const scalarField& diag = eqn.diag();
     forAll(diag, i)
     {
@@ -117,7 +118,8 @@ slots normFactor
     const blockField& x,
     const blockField& Ax,
     const blockField& b,
-    const label comm
+    const label comm,
+    blockField& sumA
 )
 {
     const label n = x.size()/W;
@@ -135,7 +137,6 @@ slots normFactor
 
     // A xRef, the terms and their sums in one pass (the products, the
     // differences and the sums in cell order: normFactor's bits)
-    blockField sumA(x.size());
     A.sumA(sumA);
     const slotPairs ref(xRef);
     const scalar* __restrict__ ps = sumA.cdata();
@@ -188,7 +189,8 @@ SolverPerformance<symmTensor> solveBlock
 (
     fvSymmTensorMatrix& eqn,
     const dictionary& controls,
-    const blockLayout& layout
+    const blockLayout& layout,
+    workspace& ws
 )
 {
     volSymmTensorField& psi = const_cast<volSymmTensorField&>(eqn.psi());
@@ -214,10 +216,13 @@ SolverPerformance<symmTensor> solveBlock
             c, new FieldField<Field, scalar>(eqn.boundaryCoeffs().component(c))
         );
     }
-    blockField b(W*n);
-    blockField d(W*n);
+    // the block fields, ws's (written before they are read)
+    label nFields = 0;
+    const auto field = [&]() -> blockField& { return ws.get(nFields++, W*n); };
+    blockField& b = field();
+    blockField& d = field();
     assemble<W>(eqn, layout, b, d);
-    const blockMatrix<W> A(eqn, layout, d, interfaces, bouCoeffs);
+    const blockMatrix<W> A(eqn, layout, d, interfaces, bouCoeffs, field());
 
     List<solverPerformance> perf(W);
     List<bool> active(W, false);
@@ -230,10 +235,11 @@ SolverPerformance<symmTensor> solveBlock
         );
     }
 
-    blockField x(W*n);
+    blockField& x = field();
     layout.gather<W>(psi.primitiveField(), x);
     A.coupledSource(x, b);
-    blockField xDone(x);        // a slot's solution, kept once it converges
+    blockField& xDone = field();    // a slot's solution, kept once it converges
+    xDone = x;
     const auto finish = [&](const direction j)
     {
         active[j] = false;
@@ -248,14 +254,18 @@ SolverPerformance<symmTensor> solveBlock
         return false;
     };
 
-    blockField yA(W*n);
+    blockField& yA = field();
     A.Amul(x, yA);
-    blockField rA(b - yA);
+    blockField& rA = field();
+    for (label k = 0; k < W*n; ++k)
+    {
+        rA[k] = b[k] - yA[k];
+    }
     for (direction j = 0; j < W; ++j)
     {
         setResidual(eqn, rA, W, j, perf[j].fieldName(), true);
     }
-    const slots norm(normFactor(A, x, yA, b, comm));
+    const slots norm(normFactor(A, x, yA, b, comm, field()));
     const slots r0(slotSum<W, magOp>(rA, rA, comm));
     for (direction j = 0; j < W; ++j)
     {
@@ -268,12 +278,13 @@ SolverPerformance<symmTensor> solveBlock
     if (anyActive())
     {
         // (each written before it is read: pA = rA first, AyA by Amul)
-        blockField pA(W*n);
-        blockField AyA(W*n);
-        blockField sA(W*n);
-        blockField zA(W*n);
-        blockField tA(W*n);
-        const blockField rA0(rA);
+        blockField& pA = field();
+        blockField& AyA = field();
+        blockField& sA = field();
+        blockField& zA = field();
+        blockField& tA = field();
+        blockField& rA0 = field();
+        rA0 = rA;
         slots rA0rA(Zero);
         slots alpha(Zero);
         slots omega(Zero);
@@ -448,16 +459,32 @@ SolverPerformance<symmTensor> solveBlock
 } // End anonymous namespace
 
 
+scalarField& workspace::get(const label i, const label size)
+{
+    if (fields_.size() <= i)
+    {
+        fields_.resize(i + 1);
+    }
+    if (!fields_.set(i))
+    {
+        fields_.set(i, new scalarField(size));
+    }
+    fields_[i].setSize(size);
+    return fields_[i];
+}
+
+
 SolverPerformance<symmTensor> solve
 (
     fvSymmTensorMatrix& eqn,
-    const dictionary& controls
+    const dictionary& controls,
+    workspace& ws
 )
 {
     const blockLayout layout(eqn.psi().mesh().validComponents<symmTensor>());
     return layout.W == 6
-        ? solveBlock<6>(eqn, controls, layout)
-        : solveBlock<4>(eqn, controls, layout);
+        ? solveBlock<6>(eqn, controls, layout, ws)
+        : solveBlock<4>(eqn, controls, layout, ws);
 }
 
 } // End namespace fusedPBiCGStab

@@ -25,20 +25,38 @@
 #define fusedPBiCGStab_H
 
 #include "fvMatrices.H"
+#include "scalarField.H"
+#include "PtrList.H"
 
 namespace Foam
 {
 namespace fusedPBiCGStab
 {
 
+//- The block fields of a solve, kept from one solve to the next.  A field
+//  of six components a cell is large enough that malloc hands it back to
+//  the system when it is freed, so a solve that allocated its own would
+//  meet every page of them afresh, a page fault each (4 of 10 the model's
+//  extra page faults and CPU time callgrind does not see: docs/cost.md)
+class workspace
+{
+    PtrList<scalarField> fields_;
+
+public:
+
+    //- Field i, of the given size (its contents are the last solve's)
+    scalarField& get(const label i, const label size);
+};
+
 //- Whether solve() does what eqn.solve(controls) would
 bool handles(const fvSymmTensorMatrix& eqn, const dictionary& controls);
 
-//- Solve eqn for its field, in place of eqn.solve(controls)
+//- Solve eqn for its field, in place of eqn.solve(controls), in ws's fields
 SolverPerformance<symmTensor> solve
 (
     fvSymmTensorMatrix& eqn,
-    const dictionary& controls
+    const dictionary& controls,
+    workspace& ws
 );
 
 } // End namespace fusedPBiCGStab

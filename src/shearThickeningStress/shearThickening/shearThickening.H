@@ -147,6 +147,7 @@ Usage (constant/turbulenceProperties)
 #include "laminarModel.H"
 #include "Enum.H"
 #include "shearThickeningLocal.H"
+#include "fusedPBiCGStab.H"
 
 namespace Foam
 {
@@ -275,6 +276,9 @@ protected:
     // div(phi) of the current correct() call, formed once for the
     // transports of nn and xi (divPhi())
     mutable tmp<volScalarField> divPhi_;
+
+    // The fused nn solve's block fields, kept between steps
+    fusedPBiCGStab::workspace nnWorkspace_;
     const volScalarField& divPhi() const;
 
     void updateStabFlux(const volTensorField& gradU);

@@ -143,7 +143,7 @@ void shearThickening<BasicTurbulenceModel>::transportNN
      && fusedPBiCGStab::handles(nnEqn, controls)
     )
     {
-        fusedPBiCGStab::solve(nnEqn, controls);
+        fusedPBiCGStab::solve(nnEqn, controls, nnWorkspace_);
     }
     else
     {
