@@ -36,8 +36,9 @@ namespace fusedPBiCGStab
 //- The block fields of a solve, kept from one solve to the next.  A field
 //  of six components a cell is large enough that malloc hands it back to
 //  the system when it is freed, so a solve that allocated its own would
-//  meet every page of them afresh, a page fault each (4 of 10 the model's
-//  extra page faults and CPU time callgrind does not see: docs/cost.md)
+//  meet every page of them afresh, a page fault each: kernel time that
+//  instruction counts do not show (the 8000-cell box's 40 steps: 51 900
+//  faults, 12 900 with the workspace, Newtonian's run 19 200; docs/cost.md)
 class workspace
 {
     PtrList<scalarField> fields_;

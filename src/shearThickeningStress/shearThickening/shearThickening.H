@@ -39,6 +39,7 @@ Description
       shearThickeningUpdate.C            steps 1 and 3 of correct()
       shearThickeningTransport.C         step 2 for nn, the balanced split
       shearThickeningRegularisation.C    the regularised model's xi
+      shearThickeningXiLaplacian.C       xi's gradient term, ell^2 lap(xi)
       shearThickeningWellPosedness.C     step 4
       shearThickeningCoupling.C          R(), devRhoReff(), divDevRhoReff()
 

@@ -32,6 +32,7 @@ shearThickening<BasicTurbulenceModel>::xiSnGradScheme() const
         is.rewind();
         return tmp<fv::snGradScheme<scalar>>();
     }
+    // (the interpolation of gamma, read past: gamma is uniform, ell^2)
     surfaceInterpolationScheme<scalar>::New(mesh, is);
     tmp<fv::snGradScheme<scalar>> tsg(fv::snGradScheme<scalar>::New(mesh, is));
     is.rewind();
