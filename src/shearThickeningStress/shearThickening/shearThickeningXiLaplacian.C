@@ -124,7 +124,13 @@ void shearThickening<BasicTurbulenceModel>::subtractXiLaplacian
 )
 {
     const tmp<fv::snGradScheme<scalar>> tsg(xiSnGradScheme());
-    const tmp<surfaceScalarField> tcorr0(xiCorrection0_);
+    // the old xi's correction, if the old transport formed one (not with a
+    // plain split): taken over (a tmp's copy of an empty one is an error)
+    tmp<surfaceScalarField> tcorr0;
+    if (xiCorrection0_.valid())
+    {
+        tcorr0 = xiCorrection0_;
+    }
     xiCorrection0_.clear();
     const fvMesh& mesh = this->mesh_;
     // (a flux-required xi would keep a face flux correction, which
