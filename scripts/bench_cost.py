@@ -40,6 +40,9 @@ own initial field) differ:
 Each variant is run REPEAT times, interleaved, and the median is reported.
 Nothing is subtracted: the solver time is pimpleFoam's final ExecutionTime
 (CPU seconds, start-up included) and the wall time is the whole process.
+The page faults are the run's minor faults (getrusage of the child): kernel
+time that callgrind's instruction count does not see (docs/cost.md, seventh
+round: per-solve allocations of large fields showed up there).
 Writes output/bench_cost.csv and prints a table.
 
     .venv/bin/python scripts/bench_cost.py [--cells 20 20 20] [--steps 40]
@@ -57,6 +60,7 @@ import argparse
 import csv
 import os
 import re
+import resource
 import shutil
 import statistics
 import subprocess
@@ -260,18 +264,20 @@ boundaryField
 
 def run_case(case, tree=None):
     env = foam_env(tree)
+    faults0 = resource.getrusage(resource.RUSAGE_CHILDREN).ru_minflt
     t0 = time.perf_counter()
     with open(case / "log.pimpleFoam", "w") as log:
         r = subprocess.run(["pimpleFoam", "-case", str(case)], stdout=log,
                            stderr=subprocess.STDOUT, env=env)
     wall = time.perf_counter() - t0
+    faults = resource.getrusage(resource.RUSAGE_CHILDREN).ru_minflt - faults0
     text = (case / "log.pimpleFoam").read_text()
     if r.returncode != 0 or "\nEnd" not in text:
         sys.exit(f"bench_cost: pimpleFoam failed in {case}:\n"
                  + "\n".join(text.splitlines()[-15:]))
     cpu = [float(x) for x in re.findall(r"ExecutionTime = ([0-9.eE+-]+) s", text)]
     steps = len(re.findall(r"^Time = ", text, re.M))
-    return wall, cpu[-1], steps
+    return wall, cpu[-1], steps, faults
 
 
 def instructions(case):
@@ -379,9 +385,10 @@ def main():
         wall = statistics.median(s[0] for s in samples[name])
         cpu = statistics.median(s[1] for s in samples[name])
         steps = samples[name][0][2]
+        faults = statistics.median(s[3] for s in samples[name])
         rows.append(dict(variant=name, cells=ncell, steps=steps,
                          solver_cpu_s=cpu, wall_s=wall,
-                         us_per_cell_step=1e6*cpu/(ncell*steps)))
+                         us_per_cell_step=1e6*cpu/(ncell*steps), page_faults=int(faults)))
     ref = {r["variant"]: r for r in rows}
     for r in rows:
         r["ratio_vs_Maxwell"] = r["solver_cpu_s"]/ref["Maxwell"]["solver_cpu_s"]
@@ -399,11 +406,11 @@ def main():
           f"strain/step {args.strain_step}, nCorrectors {args.correctors}, "
           f"median of {args.repeat}")
     print(f"{'variant':28s} {'solver CPU s':>12s} {'wall s':>8s} "
-          f"{'us/cell/step':>13s} {'/Maxwell':>9s} {'/Newtonian':>10s}")
+          f"{'us/cell/step':>13s} {'/Maxwell':>9s} {'/Newtonian':>10s} {'page faults':>12s}")
     for r in rows:
         print(f"{r['variant']:28s} {r['solver_cpu_s']:12.3f} {r['wall_s']:8.3f} "
               f"{r['us_per_cell_step']:13.3f} {r['ratio_vs_Maxwell']:9.2f} "
-              f"{r['ratio_vs_Newtonian']:10.2f}")
+              f"{r['ratio_vs_Newtonian']:10.2f} {r['page_faults']:12d}")
     if "ST exact" in ref:
         st = ref["ST exact"]["ratio_vs_Maxwell"]
         print(f"goal: ST exact <= 1.5x Maxwell per step: {st:.2f}x "

@@ -37,7 +37,7 @@ namespace fusedPBiCGStab
 //  of six components a cell is large enough that malloc hands it back to
 //  the system when it is freed, so a solve that allocated its own would
 //  meet every page of them afresh, a page fault each: kernel time that
-//  instruction counts do not show (the 8000-cell box's 40 steps: 51 900
+//  instruction counts do not show (the 8000-cell box's 40 steps: 53 200
 //  faults, 12 900 with the workspace, Newtonian's run 19 200; docs/cost.md)
 class workspace
 {
